@@ -1,0 +1,96 @@
+//! The crate's error type: bad input is an [`Error`]; a solver that ran but could not
+//! succeed reports a status inside `Ok` instead.
+
+use std::path::PathBuf;
+
+/// Everything that can be wrong with the input handed to arkad.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A vector or matrix argument has the wrong size.
+    #[error("{what}: expected {expected} values, got {got}")]
+    Dimension {
+        /// Which argument.
+        what: String,
+        /// The size the model requires.
+        expected: usize,
+        /// The size that was given.
+        got: usize,
+    },
+    /// A numeric argument is NaN, infinite or out of its domain.
+    #[error("invalid {what}: {why}")]
+    InvalidArgument {
+        /// Which argument.
+        what: String,
+        /// Why it is rejected.
+        why: String,
+    },
+    /// A file could not be read.
+    #[error("{}: {message}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's message.
+        message: String,
+    },
+    /// A robot description (URDF, TOML) is malformed.
+    #[error("{source_name}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Parse {
+        /// The file name, or a description such as `<built-in panda>`.
+        source_name: String,
+        /// The 1-based line of the offending element, when known.
+        line: Option<usize>,
+        /// What is wrong, naming the element.
+        message: String,
+    },
+    /// The model is inconsistent (for instance a joint whose parent link does not exist).
+    #[error("invalid model: {0}")]
+    Model(String),
+    /// A robot, frame or joint name that does not exist.
+    #[error("unknown {kind} '{name}'{}", if candidates.is_empty() { String::new() } else { format!(" (candidates: {})", candidates.join(", ")) })]
+    UnknownName {
+        /// What was looked up: "robot", "frame", "joint".
+        kind: &'static str,
+        /// The name that was given.
+        name: String,
+        /// Names that exist.
+        candidates: Vec<String>,
+    },
+}
+
+/// `Result` with the crate's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    /// Shorthand for [`Error::InvalidArgument`].
+    pub fn invalid(what: impl Into<String>, why: impl Into<String>) -> Self {
+        Error::InvalidArgument {
+            what: what.into(),
+            why: why.into(),
+        }
+    }
+}
+
+/// Checks that a slice has the expected length.
+pub(crate) fn check_len(what: &str, got: usize, expected: usize) -> Result<()> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(Error::Dimension {
+            what: what.to_string(),
+            expected,
+            got,
+        })
+    }
+}
+
+/// Checks that every value is finite.
+pub(crate) fn check_finite(what: &str, values: &[f64]) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(Error::invalid(
+            what,
+            format!("element {i} is {} (must be finite)", values[i]),
+        )),
+    }
+}
