@@ -1,0 +1,58 @@
+//! Direct kinematics: the world pose of every joint and frame.
+//!
+//! One base-to-tip pass, `world_from_joint[i] = world_from_joint[parent(i)] · parent_from_joint_i(q_i)`
+//! (Siciliano et al. 2009, §2.9, eq. 2.50, generalised to trees as in Featherstone 2008, §4.1).
+
+use crate::error::Result;
+use crate::model::{Data, Model};
+use crate::spatial::Transform;
+
+/// Computes `data.joint_values`, `data.parent_from_joint` and `data.world_from_joint` for
+/// configuration `q` (length [`Model::nq`], rad or m). Allocates nothing.
+pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    model.check_q("q", q)?;
+    forward_pass(model, data, q);
+    Ok(())
+}
+
+/// The base-to-tip pass, after the arguments were checked.
+pub(crate) fn forward_pass(model: &Model, data: &mut Data, q: &[f64]) {
+    for (i, joint) in model.joints().iter().enumerate() {
+        let qi = joint.value(q);
+        data.joint_values[i] = qi;
+        let parent_from_child = joint.parent_from_child(qi);
+        data.parent_from_joint[i] = parent_from_child;
+        data.world_from_joint[i] = match joint.parent {
+            Some(p) => data.world_from_joint[p] * parent_from_child,
+            None => parent_from_child,
+        };
+    }
+}
+
+/// Computes `data.world_from_frame` and `data.world_from_ee` from the joint poses of the last
+/// [`forward_kinematics`] call. Allocates nothing.
+pub fn update_frames(model: &Model, data: &mut Data) {
+    for (k, frame) in model.frames().iter().enumerate() {
+        data.world_from_frame[k] = match frame.parent {
+            Some(j) => data.world_from_joint[j] * frame.joint_from_frame,
+            None => frame.joint_from_frame,
+        };
+    }
+    data.world_from_ee = data.world_from_frame[model.ee_frame()] * model.tool();
+}
+
+/// Forward kinematics of all joints and frames; returns the end-effector pose
+/// (`world_from_ee`).
+///
+/// ```
+/// use arkad::model::robots;
+/// let model = robots::builtin("puma560").unwrap();
+/// let mut data = model.data();
+/// let pose = arkad::kinematics::ee_pose(&model, &mut data, &[0.0; 6]).unwrap();
+/// assert!((pose.translation.z - 0.67183 - 0.4318 - 0.0203 * 0.0).abs() < 1.0);
+/// ```
+pub fn ee_pose(model: &Model, data: &mut Data, q: &[f64]) -> Result<Transform> {
+    forward_kinematics(model, data, q)?;
+    update_frames(model, data);
+    Ok(data.world_from_ee)
+}
