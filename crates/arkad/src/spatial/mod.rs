@@ -8,8 +8,23 @@
 //! - Quaternions are written `{η, ε}` = `(w, x, y, z)`; constructors name the order.
 //! - Roll-pitch-yaw is `R = Rz(yaw)·Ry(pitch)·Rx(roll)` and is always listed roll, pitch, yaw.
 
+pub mod axis_angle;
+pub mod euler;
+pub mod quaternion;
 pub mod rotation;
 pub mod transform;
 
+pub use axis_angle::{axis_angle_to_rotation, exp_so3, log_so3, rotation_to_axis_angle, AxisAngle};
+pub use euler::{
+    euler_to_rotation, rotation_to_euler, rotation_to_rpy, rpy_to_rotation, EulerKind,
+    EulerSequence, EulerSolution, GIMBAL_LOCK_TOLERANCE,
+};
+pub use quaternion::{
+    quat_canonical, quat_from_rotation, quat_from_wxyz, quat_from_xyzw, quat_to_rotation,
+    quat_to_wxyz, quat_to_xyzw, rotation_slerp, slerp,
+};
 pub use rotation::{rot_x, rot_y, rot_z, skew, vee};
+pub use transform::orthonormalize;
 pub use transform::{Transform, TransformExt};
+pub mod inertia;
+pub use inertia::Inertia;

@@ -24,7 +24,7 @@ pub trait TransformExt: Sized {
     fn to_matrix4(&self) -> Matrix4<f64>;
     /// Reads a 4×4 homogeneous matrix, checking the bottom row and re-orthonormalising the
     /// rotation block (an error when it is far from a rotation, see
-    /// [`orthonormalize`](crate::spatial::transform::orthonormalize)).
+    /// [`orthonormalize`]).
     fn try_from_matrix4(m: &Matrix4<f64>) -> Result<Self>;
     /// The 4×4 matrix as row-major nested arrays.
     fn to_rows(&self) -> [[f64; 4]; 4];
@@ -92,7 +92,10 @@ pub const ORTHONORMALITY_TOLERANCE: f64 = 1e-3;
 /// [`ORTHONORMALITY_TOLERANCE`]).
 pub fn orthonormalize(m: &Matrix3<f64>) -> Result<Rotation3<f64>> {
     if m.iter().any(|v| !v.is_finite()) {
-        return Err(Error::invalid("rotation matrix", "contains a non-finite value"));
+        return Err(Error::invalid(
+            "rotation matrix",
+            "contains a non-finite value",
+        ));
     }
     let err = (m.transpose() * m - Matrix3::identity()).norm();
     let det = m.determinant();
