@@ -1,1 +1,99 @@
-fn main() {}
+//! `arkad`: the command-line shell over the arkad library. The only crate that prints.
+//!
+//! Exit codes: 0 success, 1 an I/O failure on output, 2 bad input (unknown robot, malformed
+//! file, wrong joint count, …), 3 a solver found no solution.
+
+mod args;
+mod commands;
+mod output;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// What a command can fail with, and the exit code that goes with it.
+#[derive(Debug)]
+pub enum CliError {
+    /// Bad input: exit 2.
+    Input(String),
+    /// A solver ran but found no solution: exit 3.
+    NoSolution(String),
+    /// Writing the output failed: exit 1.
+    Output(String),
+}
+
+impl From<arkad::Error> for CliError {
+    fn from(e: arkad::Error) -> Self {
+        CliError::Input(e.to_string())
+    }
+}
+
+impl From<std::io::Error> for CliError {
+    fn from(e: std::io::Error) -> Self {
+        CliError::Output(e.to_string())
+    }
+}
+
+/// Result of a command.
+pub type CliResult = Result<(), CliError>;
+
+#[derive(Parser)]
+#[command(
+    name = "arkad",
+    version,
+    about = "Robot manipulator kinematics and dynamics"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the built-in robots.
+    Robots(commands::robots::Args),
+    /// Print a robot model: DH table or joint list, limits, masses; optionally export it.
+    Info(commands::info::Args),
+    /// Direct kinematics: the end-effector pose at a configuration.
+    Fk(commands::fk::Args),
+    /// Batch interface: JSON lines in on standard input, one JSON line out per line.
+    Eval(commands::eval::Args),
+    /// Time the library's hot paths on this machine (ns per call).
+    Bench(commands::bench::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match cli.command {
+        Command::Robots(a) => commands::robots::run(a),
+        Command::Info(a) => commands::info::run(a),
+        Command::Fk(a) => commands::fk::run(a),
+        Command::Eval(a) => commands::eval::run(a),
+        Command::Bench(a) => commands::bench::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(CliError::Input(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(2)
+        }
+        Err(CliError::NoSolution(m)) => {
+            eprintln!("no solution: {m}");
+            ExitCode::from(3)
+        }
+        Err(CliError::Output(m)) => {
+            // A closed pipe (`arkad eval … | head`) is not worth a message.
+            if !m.contains("Broken pipe") {
+                eprintln!("error: {m}");
+            }
+            ExitCode::from(1)
+        }
+    }
+}

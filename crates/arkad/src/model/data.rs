@@ -43,6 +43,9 @@ impl Data {
     /// World pose of each joint's reported frame (see [`Model::link_frames`]), valid after
     /// [`update_frames`](crate::kinematics::update_frames).
     pub fn joint_poses<'a>(&'a self, model: &'a Model) -> impl Iterator<Item = &'a Transform> + 'a {
-        model.link_frames().iter().map(|&f| &self.world_from_frame[f])
+        model
+            .link_frames()
+            .iter()
+            .map(|&f| &self.world_from_frame[f])
     }
 }

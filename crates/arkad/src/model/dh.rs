@@ -15,8 +15,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{Frame, Joint, JointKind, JointLimits, Model, ModelParts, DEFAULT_GRAVITY};
 use super::joint::Drive;
+use super::{Frame, Joint, JointKind, JointLimits, Model, ModelParts, DEFAULT_GRAVITY};
 use crate::error::{check_finite, Error, Result};
 use crate::spatial::{rot_x, rot_z, Inertia, Transform, TransformExt};
 
@@ -122,7 +122,10 @@ impl DhLink {
         };
         match convention {
             DhConvention::Standard => (constant, tx(self.a) * rx(self.alpha)),
-            DhConvention::Modified => (rx(self.alpha) * tx(self.a) * constant, Transform::identity()),
+            DhConvention::Modified => (
+                rx(self.alpha) * tx(self.a) * constant,
+                Transform::identity(),
+            ),
         }
     }
 }
@@ -154,12 +157,9 @@ impl DhTable {
     /// `base · A_1 ⋯ A_n · tool`, computed directly from the table (a check on the model).
     pub fn fkine(&self, q: &[f64]) -> Result<Transform> {
         crate::error::check_len("q", q.len(), self.links.len())?;
-        Ok(self
-            .links
-            .iter()
-            .zip(q)
-            .fold(self.base, |t, (l, &qi)| t * l.transform(self.convention, qi))
-            * self.tool)
+        Ok(self.links.iter().zip(q).fold(self.base, |t, (l, &qi)| {
+            t * l.transform(self.convention, qi)
+        }) * self.tool)
     }
 }
 
@@ -193,9 +193,20 @@ impl Model {
                 &[link.a, link.alpha, link.d, link.theta, link.offset],
             )?;
             let (pre, post) = link.split(table.convention);
-            let axis = if link.flip { -Vector3::z_axis() } else { Vector3::z_axis() };
+            let axis = if link.flip {
+                -Vector3::z_axis()
+            } else {
+                Vector3::z_axis()
+            };
             let parent = i.checked_sub(1);
-            let mut joint = Joint::new(format!("joint{}", i + 1), link.kind, parent, prev_post * pre, axis, i);
+            let mut joint = Joint::new(
+                format!("joint{}", i + 1),
+                link.kind,
+                parent,
+                prev_post * pre,
+                axis,
+                i,
+            );
             joint.limits = link.limits;
             joint.drive = link.drive;
             joints.push(joint);

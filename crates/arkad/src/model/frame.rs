@@ -18,7 +18,11 @@ pub struct Frame {
 
 impl Frame {
     /// A frame on the body of `parent` (or the world), placed at `joint_from_frame`.
-    pub fn new(name: impl Into<String>, parent: Option<usize>, joint_from_frame: Transform) -> Self {
+    pub fn new(
+        name: impl Into<String>,
+        parent: Option<usize>,
+        joint_from_frame: Transform,
+    ) -> Self {
         Self {
             name: name.into(),
             parent,

@@ -125,7 +125,7 @@ impl Model {
                 ("effort", l.effort),
             ] {
                 if let Some(v) = v {
-                    if !(v >= 0.0) || v.is_nan() {
+                    if v.is_nan() || v < 0.0 {
                         return bad(format!("joint '{}': negative {what} limit {v}", j.name));
                     }
                 }
@@ -133,20 +133,31 @@ impl Model {
             let d = &j.drive;
             check_finite(
                 &format!("{name}: drive of joint '{}'", j.name),
-                &[d.motor_inertia, d.gear_ratio, d.viscous, d.coulomb[0], d.coulomb[1]],
+                &[
+                    d.motor_inertia,
+                    d.gear_ratio,
+                    d.viscous,
+                    d.coulomb[0],
+                    d.coulomb[1],
+                ],
             )?;
             if d.motor_inertia < 0.0 {
                 return bad(format!("joint '{}': negative motor inertia", j.name));
             }
         }
-        let nq = joints.iter().map(|j| j.coupling.index + 1).max().unwrap_or(0);
+        let nq = joints
+            .iter()
+            .map(|j| j.coupling.index + 1)
+            .max()
+            .unwrap_or(0);
         for k in 0..nq {
             if !joints.iter().any(|j| j.coupling.index == k) {
                 return bad(format!("configuration index {k} drives no joint"));
             }
         }
         for (i, b) in link_inertias.iter().enumerate() {
-            validate_inertia(b).map_err(|m| err(format!("body of joint '{}': {m}", joints[i].name)))?;
+            validate_inertia(b)
+                .map_err(|m| err(format!("body of joint '{}': {m}", joints[i].name)))?;
         }
         for (k, f) in frames.iter().enumerate() {
             if f.parent.is_some_and(|p| p >= n) {
@@ -186,7 +197,8 @@ impl Model {
             let f = &self.frames[self.ee_frame];
             let frame_from_tool = f.joint_from_frame * self.tool;
             if let Some(j) = f.parent {
-                self.body_inertias[j] = self.body_inertias[j].combined(&p.transformed(&frame_from_tool));
+                self.body_inertias[j] =
+                    self.body_inertias[j].combined(&p.transformed(&frame_from_tool));
             }
         }
     }
@@ -226,7 +238,9 @@ impl Model {
 
     /// Names of the configuration variables, in q order.
     pub fn dof_names(&self) -> Vec<&str> {
-        (0..self.nq).map(|k| self.dof_joint(k).name.as_str()).collect()
+        (0..self.nq)
+            .map(|k| self.dof_joint(k).name.as_str())
+            .collect()
     }
 
     /// Body inertias in joint frames, payload included.
@@ -335,6 +349,16 @@ impl Model {
         leaves
     }
 
+    /// Whether some joint has two children (the tree branches), so that the chain to the end
+    /// effector is a choice.
+    pub fn is_tree_branching(&self) -> bool {
+        let mut children = vec![0usize; self.njoints() + 1];
+        for j in &self.joints {
+            children[j.parent.map_or(self.njoints(), |p| p)] += 1;
+        }
+        children.iter().any(|&c| c > 1)
+    }
+
     /// The same model with another end-effector frame.
     pub fn with_ee_frame(mut self, frame: &str) -> Result<Self> {
         let k = self.frame_index(frame)?;
@@ -386,8 +410,14 @@ impl Model {
 
     /// The position limits as two vectors (lower, upper), in q order.
     pub fn position_limits(&self) -> (DVector<f64>, DVector<f64>) {
-        let lo = DVector::from_iterator(self.nq, (0..self.nq).map(|k| self.dof_joint(k).limits.lower));
-        let hi = DVector::from_iterator(self.nq, (0..self.nq).map(|k| self.dof_joint(k).limits.upper));
+        let lo = DVector::from_iterator(
+            self.nq,
+            (0..self.nq).map(|k| self.dof_joint(k).limits.lower),
+        );
+        let hi = DVector::from_iterator(
+            self.nq,
+            (0..self.nq).map(|k| self.dof_joint(k).limits.upper),
+        );
         (lo, hi)
     }
 
@@ -433,12 +463,18 @@ fn validate_inertia(b: &Inertia) -> std::result::Result<(), String> {
     if !b.mass.is_finite() || b.mass < 0.0 {
         return Err(format!("mass {} must be finite and non-negative", b.mass));
     }
-    if b.com.iter().chain(b.inertia_com.iter()).any(|v| !v.is_finite()) {
+    if b.com
+        .iter()
+        .chain(b.inertia_com.iter())
+        .any(|v| !v.is_finite())
+    {
         return Err("centre of mass and inertia must be finite".into());
     }
     let asym = (b.inertia_com - b.inertia_com.transpose()).abs().max();
     if asym > 1e-9 * (1.0 + b.inertia_com.abs().max()) {
-        return Err(format!("inertia matrix is not symmetric (asymmetry {asym:.3e})"));
+        return Err(format!(
+            "inertia matrix is not symmetric (asymmetry {asym:.3e})"
+        ));
     }
     Ok(())
 }

@@ -16,7 +16,10 @@ impl Model {
         self.check_q("reference configuration", q_ref)?;
         let n = self.njoints();
         if let Some(&bad) = locked.iter().find(|&&j| j >= n) {
-            return Err(Error::invalid("locked joints", format!("joint index {bad} of {n}")));
+            return Err(Error::invalid(
+                "locked joints",
+                format!("joint index {bad} of {n}"),
+            ));
         }
         let mut is_locked: Vec<bool> = (0..n).map(|j| locked.contains(&j)).collect();
         // A coordinate is locked with its master (the first joint it drives); its mimics follow.
@@ -47,7 +50,8 @@ impl Model {
                 anchor_from_body[j] = base_tf * joint.parent_from_child(joint.value(q_ref));
                 if let Some(a) = base_anchor {
                     let a = new_index[a].expect("anchors are kept joints");
-                    inertias[a] = inertias[a].combined(&self.link_inertias()[j].transformed(&anchor_from_body[j]));
+                    inertias[a] = inertias[a]
+                        .combined(&self.link_inertias()[j].transformed(&anchor_from_body[j]));
                 }
             } else {
                 let next = dof_map.iter().flatten().count();
@@ -55,7 +59,10 @@ impl Model {
                 let mut kept = joint.clone();
                 kept.parent = base_anchor.map(|a| new_index[a].expect("kept"));
                 kept.parent_from_joint = base_tf * joint.parent_from_joint;
-                kept.coupling = Coupling { index, ..joint.coupling };
+                kept.coupling = Coupling {
+                    index,
+                    ..joint.coupling
+                };
                 anchor[j] = Some(j);
                 new_index[j] = Some(joints.len());
                 joints.push(kept);
@@ -88,7 +95,11 @@ impl Model {
             gravity: *self.gravity(),
             ee_frame: self.ee_frame(),
             tool: *self.tool(),
-            dh: if is_locked.iter().any(|&l| l) { None } else { self.dh().cloned() },
+            dh: if is_locked.iter().any(|&l| l) {
+                None
+            } else {
+                self.dh().cloned()
+            },
         })?;
         if let Some(p) = self.payload() {
             model = model.with_payload(*p)?;

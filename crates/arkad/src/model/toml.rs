@@ -1,1 +1,522 @@
-//! TOML robot descriptions.
+//! arkad's TOML robot description, in two forms.
+//!
+//! **DH form** (`[[links]]`), with Robotics Toolbox's field names so that models port
+//! directly (see the README for a complete example):
+//!
+//! ```toml
+//! name = "puma560"
+//! description = "Puma 560 (Unimation)"   # optional
+//! convention = "standard"                # or "modified"
+//! gravity = [0.0, 0.0, -9.81]            # optional
+//! base = [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]   # optional, also `tool`
+//! [[links]]
+//! joint = "revolute"                     # or "prismatic"
+//! a = 0.0
+//! alpha = 1.5707963267948966
+//! d = 0.67183
+//! theta = 0.0                            # constant θ of a prismatic joint
+//! offset = 0.0
+//! flip = false
+//! qlim = [-2.7925, 2.7925]
+//! qdlim = 8.0                            # optional velocity, acceleration, jerk, effort limits
+//! qddlim = 20.0
+//! qdddlim = 200.0
+//! taulim = 97.6
+//! m = 0.0                                # optional dynamics: mass,
+//! r = [0.0, 0.0, 0.0]                    # centre of mass in DH frame i,
+//! I = [[0.0,0,0],[0,0.35,0],[0,0,0]]     # inertia about the centre of mass, frame-i axes,
+//! Jm = 2.0e-4                            # motor inertia, gear ratio, viscous and Coulomb
+//! G = -62.6111                           # friction (motor side)
+//! B = 1.48e-3
+//! Tc = [0.395, -0.435]
+//! ```
+//!
+//! **Tree form** (`[[joints]]` and `[[frames]]`), which holds any [`Model`], URDF ones
+//! included: the root frame's name, then each joint with its parent frame, the frame of the
+//! body it moves (`child`), its placement `xyz`/`rpy` in the parent frame, its axis, the same
+//! limit and drive fields as above, an optional `mimic = { joint, multiplier, offset }`, and
+//! the body's inertia (`m`, `r`, `I`) in the child frame; each further frame is placed by
+//! `xyz`/`rpy` in its parent frame. `ee` names the end-effector frame, `tool` its tool.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use nalgebra::{Matrix3, Matrix4, Unit, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::{
+    Coupling, DhConvention, DhLink, DhTable, Drive, Frame, Joint, JointKind, JointLimits, Model,
+    ModelParts, DEFAULT_GRAVITY,
+};
+use crate::error::{Error, Result};
+use crate::spatial::{euler::rotation_to_rpy, Inertia, Transform, TransformExt};
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotFile {
+    name: String,
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    description: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    convention: Option<DhConvention>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    gravity: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    base: Option<[[f64; 4]; 4]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    tool: Option<[[f64; 4]; 4]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    root: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    ee: Option<String>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    links: Vec<LinkEntry>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    joints: Vec<JointEntry>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    frames: Vec<FrameEntry>,
+}
+
+/// Limit, inertia and drive fields shared by both forms.
+#[derive(Debug, Default, Serialize, Deserialize)]
+#[allow(non_snake_case)]
+struct Common {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    qlim: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    qdlim: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    qddlim: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    qdddlim: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    taulim: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    r: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    I: Option<[[f64; 3]; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    Jm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    G: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    B: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    Tc: Option<[f64; 2]>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LinkEntry {
+    joint: JointKind,
+    #[serde(default)]
+    a: f64,
+    #[serde(default)]
+    alpha: f64,
+    #[serde(default)]
+    d: f64,
+    #[serde(default)]
+    theta: f64,
+    #[serde(default)]
+    offset: f64,
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    flip: bool,
+    #[serde(flatten)]
+    common: Common,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MimicEntry {
+    joint: String,
+    #[serde(default = "one")]
+    multiplier: f64,
+    #[serde(default)]
+    offset: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct JointEntry {
+    name: String,
+    #[serde(rename = "type")]
+    kind: JointKind,
+    parent: String,
+    child: String,
+    #[serde(default)]
+    xyz: [f64; 3],
+    #[serde(default)]
+    rpy: [f64; 3],
+    axis: [f64; 3],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    mimic: Option<MimicEntry>,
+    #[serde(flatten)]
+    common: Common,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FrameEntry {
+    name: String,
+    parent: String,
+    #[serde(default)]
+    xyz: [f64; 3],
+    #[serde(default)]
+    rpy: [f64; 3],
+}
+
+impl Common {
+    fn limits(&self) -> JointLimits {
+        let [lower, upper] = self.qlim.unwrap_or([f64::NEG_INFINITY, f64::INFINITY]);
+        JointLimits {
+            lower,
+            upper,
+            velocity: self.qdlim,
+            acceleration: self.qddlim,
+            jerk: self.qdddlim,
+            effort: self.taulim,
+        }
+    }
+
+    fn inertia(&self) -> Inertia {
+        Inertia::new(
+            self.m.unwrap_or(0.0),
+            Vector3::from(self.r.unwrap_or_default()),
+            Matrix3::from_row_slice(&self.I.unwrap_or_default().concat()),
+        )
+    }
+
+    fn drive(&self) -> Drive {
+        let d = Drive::default();
+        Drive {
+            motor_inertia: self.Jm.unwrap_or(d.motor_inertia),
+            gear_ratio: self.G.unwrap_or(d.gear_ratio),
+            viscous: self.B.unwrap_or(d.viscous),
+            coulomb: self.Tc.unwrap_or(d.coulomb),
+        }
+    }
+
+    fn from_parts(l: &JointLimits, b: &Inertia, d: &Drive) -> Self {
+        let rows = |m: &Matrix3<f64>| [0, 1, 2].map(|i| [0, 1, 2].map(|j| m[(i, j)]));
+        let massless = b.is_zero() && b.com == Vector3::zeros();
+        Common {
+            qlim: l.is_bounded().then_some([l.lower, l.upper]),
+            qdlim: l.velocity,
+            qddlim: l.acceleration,
+            qdddlim: l.jerk,
+            taulim: l.effort,
+            m: (!massless).then_some(b.mass),
+            r: (!massless).then_some(b.com.into()),
+            I: (!massless).then(|| rows(&b.inertia_com)),
+            Jm: (d.motor_inertia != 0.0).then_some(d.motor_inertia),
+            G: (d.gear_ratio != 1.0).then_some(d.gear_ratio),
+            B: (d.viscous != 0.0).then_some(d.viscous),
+            Tc: (d.coulomb != [0.0, 0.0]).then_some(d.coulomb),
+        }
+    }
+}
+
+fn matrix4(rows: &[[f64; 4]; 4], what: &str, source: &str) -> Result<Transform> {
+    let m = Matrix4::from_row_slice(&rows.concat());
+    Transform::try_from_matrix4(&m).map_err(|e| parse_error(source, None, format!("{what}: {e}")))
+}
+
+fn parse_error(source: &str, line: Option<usize>, message: String) -> Error {
+    Error::Parse {
+        source_name: source.to_string(),
+        line,
+        message,
+    }
+}
+
+/// Reads a robot description in either TOML form. `source_name` names the input in errors.
+pub fn from_toml_str(text: &str, source_name: &str) -> Result<Model> {
+    let file: RobotFile = toml::from_str(text).map_err(|e| {
+        let line = e.span().map(|s| text[..s.start].matches('\n').count() + 1);
+        parse_error(source_name, line, e.message().to_string())
+    })?;
+    let gravity = file.gravity.map(Vector3::from);
+    let tool = file
+        .tool
+        .as_ref()
+        .map(|t| matrix4(t, "tool", source_name))
+        .transpose()?;
+    match (file.links.is_empty(), file.joints.is_empty()) {
+        (false, true) => {
+            let convention = file.convention.ok_or_else(|| {
+                parse_error(
+                    source_name,
+                    None,
+                    "a [[links]] table needs `convention`".into(),
+                )
+            })?;
+            let mut table = DhTable::new(
+                convention,
+                file.links
+                    .iter()
+                    .map(|l| DhLink {
+                        kind: l.joint,
+                        a: l.a,
+                        alpha: l.alpha,
+                        d: l.d,
+                        theta: l.theta,
+                        offset: l.offset,
+                        flip: l.flip,
+                        limits: l.common.limits(),
+                        inertia: l.common.inertia(),
+                        drive: l.common.drive(),
+                    })
+                    .collect(),
+            );
+            if let Some(b) = &file.base {
+                table.base = matrix4(b, "base", source_name)?;
+            }
+            table.tool = tool.unwrap_or_else(Transform::identity);
+            let model = Model::from_dh(file.name, file.description, table, gravity)
+                .map_err(|e| parse_error(source_name, None, e.to_string()))?;
+            match &file.ee {
+                Some(ee) => model.with_ee_frame(ee),
+                None => Ok(model),
+            }
+        }
+        (true, false) => tree_model(file, gravity, tool, source_name),
+        _ => Err(parse_error(
+            source_name,
+            None,
+            "give either [[links]] (DH form) or [[joints]] (tree form)".into(),
+        )),
+    }
+}
+
+fn tree_model(
+    file: RobotFile,
+    gravity: Option<Vector3<f64>>,
+    tool: Option<Transform>,
+    source: &str,
+) -> Result<Model> {
+    let err = |m: String| parse_error(source, None, m);
+    let root = file.root.clone().unwrap_or_else(|| "world".into());
+    let mut frames = vec![Frame::new(root.clone(), None, Transform::identity())];
+    let mut by_name: HashMap<String, usize> = HashMap::from([(root, 0)]);
+    let mut joints: Vec<Joint> = Vec::new();
+    let mut inertias = Vec::new();
+    let mut link_frames = Vec::new();
+    let mut dofs = 0;
+    let frame_of = |by_name: &HashMap<String, usize>, name: &str, what: &str| {
+        by_name.get(name).copied().ok_or_else(|| {
+            err(format!(
+                "{what}: unknown parent frame '{name}' (frames must be listed after their parents)"
+            ))
+        })
+    };
+    for j in &file.joints {
+        let what = format!("joint '{}'", j.name);
+        let pf = frame_of(&by_name, &j.parent, &what)?;
+        let parent = &frames[pf];
+        let axis = Unit::try_new(Vector3::from(j.axis), 1e-12)
+            .ok_or_else(|| err(format!("{what}: zero axis")))?;
+        let placement = parent.joint_from_frame * Transform::from_xyz_rpy(j.xyz, j.rpy);
+        let index = match &j.mimic {
+            None => {
+                dofs += 1;
+                dofs - 1
+            }
+            Some(m) => {
+                let master = joints
+                    .iter()
+                    .find(|o| o.name == m.joint)
+                    .ok_or_else(|| err(format!("{what}: mimics unknown joint '{}'", m.joint)))?;
+                master.coupling.index
+            }
+        };
+        let mut joint = Joint::new(
+            j.name.clone(),
+            j.kind,
+            parent.parent,
+            placement,
+            axis,
+            index,
+        );
+        if let Some(m) = &j.mimic {
+            joint.coupling = Coupling {
+                index,
+                multiplier: m.multiplier,
+                offset: m.offset,
+            };
+        }
+        joint.limits = j.common.limits();
+        joint.drive = j.common.drive();
+        let mut child = Frame::new(j.child.clone(), Some(joints.len()), Transform::identity());
+        child.parent_frame = Some(pf);
+        if by_name.insert(j.child.clone(), frames.len()).is_some() {
+            return Err(err(format!("{what}: frame '{}' is defined twice", j.child)));
+        }
+        link_frames.push(frames.len());
+        frames.push(child);
+        joints.push(joint);
+        inertias.push(j.common.inertia());
+    }
+    for f in &file.frames {
+        let pf = frame_of(&by_name, &f.parent, &format!("frame '{}'", f.name))?;
+        let parent = &frames[pf];
+        let mut frame = Frame::new(
+            f.name.clone(),
+            parent.parent,
+            parent.joint_from_frame * Transform::from_xyz_rpy(f.xyz, f.rpy),
+        );
+        frame.parent_frame = Some(pf);
+        if by_name.insert(f.name.clone(), frames.len()).is_some() {
+            return Err(err(format!("frame '{}' is defined twice", f.name)));
+        }
+        frames.push(frame);
+    }
+    let ee_frame = match &file.ee {
+        Some(ee) => frame_of(&by_name, ee, "ee")?,
+        None => frames.len() - 1,
+    };
+    Model::new(ModelParts {
+        name: file.name,
+        description: file.description,
+        joints,
+        link_inertias: inertias,
+        frames,
+        link_frames,
+        gravity: gravity.unwrap_or(Vector3::from(DEFAULT_GRAVITY)),
+        ee_frame,
+        tool: tool.unwrap_or_else(Transform::identity),
+        dh: None,
+    })
+    .map_err(|e| err(e.to_string()))
+}
+
+/// Reads a robot description from a TOML file.
+pub fn from_toml_file(path: &Path) -> Result<Model> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    from_toml_str(&text, &path.display().to_string())
+}
+
+fn rows4(t: &Transform) -> [[f64; 4]; 4] {
+    t.to_rows()
+}
+
+fn xyz_rpy(t: &Transform) -> ([f64; 3], [f64; 3]) {
+    let rpy = rotation_to_rpy(&t.rotation).primary;
+    (t.translation.vector.into(), rpy)
+}
+
+/// Writes a model as TOML: the DH form for models built from a DH table, the tree form for
+/// any other. Reading the text back gives the same kinematics and dynamics (the payload is not
+/// part of the description and is left out).
+pub fn to_toml_string(model: &Model) -> String {
+    let identity = |t: &Transform| *t == Transform::identity();
+    let mut file = RobotFile {
+        name: model.name().to_string(),
+        description: model.description().to_string(),
+        convention: None,
+        gravity: Some((*model.gravity()).into()),
+        base: None,
+        tool: (!identity(model.tool())).then(|| rows4(model.tool())),
+        root: None,
+        ee: None,
+        links: Vec::new(),
+        joints: Vec::new(),
+        frames: Vec::new(),
+    };
+    if let Some(dh) = model.dh() {
+        file.convention = Some(dh.convention);
+        file.base = (!identity(&dh.base)).then(|| rows4(&dh.base));
+        let n = dh.links.len();
+        if model.ee_frame() != model.link_frames()[n - 1] {
+            file.ee = Some(model.frames()[model.ee_frame()].name.clone());
+        }
+        file.links = dh
+            .links
+            .iter()
+            .map(|l| LinkEntry {
+                joint: l.kind,
+                a: l.a,
+                alpha: l.alpha,
+                d: l.d,
+                theta: l.theta,
+                offset: l.offset,
+                flip: l.flip,
+                common: Common::from_parts(&l.limits, &l.inertia, &l.drive),
+            })
+            .collect();
+    } else {
+        tree_entries(model, &mut file);
+    }
+    toml::to_string(&file).expect("the description serialises")
+}
+
+fn tree_entries(model: &Model, file: &mut RobotFile) {
+    let frames = model.frames();
+    file.root = Some(frames[0].name.clone());
+    file.ee = Some(frames[model.ee_frame()].name.clone());
+    // Each body's frame: its link frame when that sits at the joint frame, else a new name.
+    let body_frame: Vec<String> = model
+        .joints()
+        .iter()
+        .enumerate()
+        .map(|(i, j)| {
+            let f = &frames[model.link_frames()[i]];
+            if f.joint_from_frame == Transform::identity() {
+                f.name.clone()
+            } else {
+                format!("{}_body", j.name)
+            }
+        })
+        .collect();
+    let root_name = frames[0].name.clone();
+    for (i, j) in model.joints().iter().enumerate() {
+        let parent = j
+            .parent
+            .map_or(root_name.clone(), |p| body_frame[p].clone());
+        let (xyz, rpy) = xyz_rpy(&j.parent_from_joint);
+        let mimic = model
+            .joints()
+            .iter()
+            .position(|o| o.coupling.index == j.coupling.index)
+            .filter(|&m| m != i)
+            .map(|m| MimicEntry {
+                joint: model.joints()[m].name.clone(),
+                multiplier: j.coupling.multiplier,
+                offset: j.coupling.offset,
+            });
+        file.joints.push(JointEntry {
+            name: j.name.clone(),
+            kind: j.kind,
+            parent,
+            child: body_frame[i].clone(),
+            xyz,
+            rpy,
+            axis: (*j.axis().as_ref()).into(),
+            mimic,
+            common: Common::from_parts(&j.limits, &model.link_inertias()[i], &j.drive),
+        });
+    }
+    for f in frames.iter().skip(1) {
+        if body_frame.contains(&f.name) {
+            continue;
+        }
+        let parent = f
+            .parent
+            .map_or(root_name.clone(), |p| body_frame[p].clone());
+        let (xyz, rpy) = xyz_rpy(&f.joint_from_frame);
+        file.frames.push(FrameEntry {
+            name: f.name.clone(),
+            parent,
+            xyz,
+            rpy,
+        });
+    }
+}

@@ -1,9 +1,226 @@
-//! Built-in robots.
+//! Built-in robots, embedded in the library (no files needed at run time).
+//!
+//! The DH robots `puma560`, `stanford`, `panda-mdh` and `kr5` carry exactly the parameters of
+//! Robotics Toolbox for Python 1.5.0 (`roboticstoolbox.models.DH.*`); `panda`, `ur5` and `iiwa`
+//! are the URDFs the shared Pinocchio references were computed from (example-robot-data 6.0.0
+//! and pybullet 3.2.7), reduced to the chain that ends at their default end effector.
+
+use std::path::Path;
 
 use super::Model;
 use crate::error::{Error, Result};
 
-/// A built-in robot by name.
+/// Where a built-in robot's description comes from.
+#[derive(Debug, Clone, Copy)]
+enum Source {
+    Toml(&'static str),
+    /// URDF text and the default end-effector frame.
+    Urdf(&'static str, &'static str),
+}
+
+/// A built-in robot: its name, a one-line description, and its embedded description.
+#[derive(Debug, Clone, Copy)]
+pub struct Builtin {
+    /// The name `builtin` takes.
+    pub name: &'static str,
+    /// One-line description.
+    pub description: &'static str,
+    source: Source,
+}
+
+impl Builtin {
+    /// The embedded description text (TOML or URDF).
+    pub fn text(&self) -> &'static str {
+        match self.source {
+            Source::Toml(t) | Source::Urdf(t, _) => t,
+        }
+    }
+
+    /// The default end-effector frame of a URDF robot.
+    pub fn default_ee(&self) -> Option<&'static str> {
+        match self.source {
+            Source::Toml(_) => None,
+            Source::Urdf(_, ee) => Some(ee),
+        }
+    }
+
+    /// Builds the whole model. URDF robots keep every joint (the Panda's fingers too); see
+    /// [`builtin`] for the model reduced to the default chain.
+    pub fn full_model(&self) -> Result<Model> {
+        let source_name = format!("<built-in {}>", self.name);
+        match self.source {
+            Source::Toml(text) => super::toml::from_toml_str(text, &source_name),
+            Source::Urdf(text, _) => super::urdf::from_urdf_str(text, &source_name),
+        }
+    }
+}
+
+macro_rules! toml_robot {
+    ($name:literal, $file:literal, $description:literal) => {
+        Builtin {
+            name: $name,
+            description: $description,
+            source: Source::Toml(include_str!(concat!("data/", $file))),
+        }
+    };
+}
+
+/// Every built-in robot.
+pub const BUILTINS: &[Builtin] = &[
+    toml_robot!(
+        "puma560",
+        "puma560.toml",
+        "Unimation Puma 560, 6R, standard DH, with motors and friction"
+    ),
+    toml_robot!(
+        "stanford",
+        "stanford.toml",
+        "Stanford arm, RRPRRR, standard DH, with motor inertia"
+    ),
+    toml_robot!(
+        "panda-mdh",
+        "panda-mdh.toml",
+        "Franka Emika Panda, 7R, modified DH, rigid bodies"
+    ),
+    toml_robot!(
+        "kr5",
+        "kr5.toml",
+        "KUKA KR5, 6R, standard DH, kinematics only"
+    ),
+    Builtin {
+        name: "panda",
+        description:
+            "Franka Emika Panda, 7R, URDF; end effector panda_hand_tcp, fingers locked at 0",
+        source: Source::Urdf(include_str!("data/panda.urdf"), "panda_hand_tcp"),
+    },
+    Builtin {
+        name: "ur5",
+        description: "Universal Robots UR5, 6R, URDF; end effector tool0",
+        source: Source::Urdf(include_str!("data/ur5.urdf"), "tool0"),
+    },
+    Builtin {
+        name: "iiwa",
+        description: "KUKA LBR iiwa 14, 7R, URDF (pybullet); end effector lbr_iiwa_link_7",
+        source: Source::Urdf(include_str!("data/iiwa.urdf"), "lbr_iiwa_link_7"),
+    },
+    toml_robot!(
+        "scara",
+        "scara.toml",
+        "SCARA, RRPR, 0.6 m reach (Adept Cobra s600 proportions)"
+    ),
+    toml_robot!(
+        "gantry",
+        "gantry.toml",
+        "Cartesian gantry, PPP, 1.2 × 0.8 × 0.5 m"
+    ),
+    toml_robot!(
+        "planar2r",
+        "planar2r.toml",
+        "Planar 2R arm, 1 m links (Siciliano et al. 2009, §7.3.2)"
+    ),
+    toml_robot!(
+        "planar3r",
+        "planar3r.toml",
+        "Planar 3R arm, 0.5 m links (Siciliano et al. 2009, §3.7)"
+    ),
+];
+
+/// Looks up a built-in by name (`_` and `-` are interchangeable: `panda_mdh` works).
+pub fn find(name: &str) -> Option<&'static Builtin> {
+    let key = name.replace('_', "-");
+    BUILTINS.iter().find(|b| b.name == key)
+}
+
+/// A built-in robot, reduced to the chain that ends at its default end effector (joints off
+/// that chain, such as the Panda's fingers, locked at 0).
+///
+/// ```
+/// let ur5 = arkad::model::robots::builtin("ur5").unwrap();
+/// assert_eq!(ur5.nq(), 6);
+/// ```
 pub fn builtin(name: &str) -> Result<Model> {
-    Err(Error::UnknownName { kind: "robot", name: name.to_string(), candidates: vec![] })
+    let b = find(name).ok_or_else(|| unknown_robot(name))?;
+    let model = b.full_model()?;
+    match b.default_ee() {
+        Some(ee) => model.reduced_to_chain(ee, None),
+        None => Ok(model),
+    }
+}
+
+fn unknown_robot(name: &str) -> Error {
+    Error::UnknownName {
+        kind: "robot",
+        name: name.to_string(),
+        candidates: BUILTINS.iter().map(|b| b.name.to_string()).collect(),
+    }
+}
+
+/// How a robot argument was resolved.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    /// The model, reduced to the chosen chain.
+    pub model: Model,
+    /// The complete model before reduction (for listing frames).
+    pub full: Model,
+}
+
+/// Resolves what a user typed as a robot: a built-in name, a path to a `.urdf`, or a path to a
+/// `.toml`; then picks the end effector.
+///
+/// For tree models (URDF) the result is reduced to the chain from the root to `ee` (or to the
+/// built-in's default end effector, or to the last link when the links form one chain; a
+/// branching URDF without `ee` is an error listing the leaf links). DH models have their tool
+/// frame as end effector and reject `ee`.
+pub fn load(robot: &str, ee: Option<&str>) -> Result<Loaded> {
+    let path = Path::new(robot);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let (full, default_ee) = match ext.as_deref() {
+        Some("urdf") | Some("xml") => (super::urdf::from_urdf_file(path)?, None),
+        Some("toml") => (super::toml::from_toml_file(path)?, None),
+        _ => {
+            let b = find(robot).ok_or_else(|| unknown_robot(robot))?;
+            (b.full_model()?, b.default_ee())
+        }
+    };
+    if full.dh().is_some() {
+        if let Some(ee) = ee {
+            return Err(Error::invalid(
+                "--ee",
+                format!("'{}' is a DH model: its end effector is the tool frame, so --ee {ee} does not apply", full.name()),
+            ));
+        }
+        return Ok(Loaded {
+            model: full.clone(),
+            full,
+        });
+    }
+    let ee_name = match ee.or(default_ee) {
+        Some(e) => e.to_string(),
+        None => {
+            let leaves = full.leaf_frames();
+            if leaves.len() == 1 {
+                full.frames()[leaves[0]].name.clone()
+            } else if full.njoints() == 0 || !full.is_tree_branching() {
+                full.frames()[full.ee_frame()].name.clone()
+            } else {
+                return Err(Error::invalid(
+                    "--ee",
+                    format!(
+                        "'{}' branches: choose the end effector with --ee (leaf links: {})",
+                        full.name(),
+                        leaves
+                            .iter()
+                            .map(|&k| full.frames()[k].name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                ));
+            }
+        }
+    };
+    let model = full.reduced_to_chain(&ee_name, None)?;
+    Ok(Loaded { model, full })
 }

@@ -1,0 +1,112 @@
+//! Options shared by the commands: the robot and its variants, joint values, output format.
+
+use arkad::model::robots::{self, Loaded};
+use arkad::model::JointKind;
+use arkad::spatial::{Inertia, Transform, TransformExt};
+use arkad::Model;
+use nalgebra::{Matrix3, Vector3};
+
+use crate::CliError;
+
+/// The robot argument and the options that modify the model.
+#[derive(clap::Args, Debug, Clone)]
+pub struct RobotArgs {
+    /// A built-in robot name (see `arkad robots`), a .urdf file or a .toml file.
+    pub robot: String,
+    /// End-effector frame (URDF models): the chain from the root to it is the model.
+    #[arg(long)]
+    pub ee: Option<String>,
+    /// Tool transform after the end-effector frame: x,y,z,roll,pitch,yaw (m, rad; degrees
+    /// with --deg). Replaces the tool of a DH description.
+    #[arg(long, allow_hyphen_values = true)]
+    pub tool: Option<String>,
+    /// Point-mass payload at the tool frame: m,cx,cy,cz (kg, m in the tool frame).
+    #[arg(long, allow_hyphen_values = true)]
+    pub payload: Option<String>,
+    /// Gravity in the world frame: gx,gy,gz (m/s²).
+    #[arg(long, allow_hyphen_values = true)]
+    pub gravity: Option<String>,
+}
+
+/// Parses a comma-separated list of numbers.
+pub fn parse_list(what: &str, text: &str) -> Result<Vec<f64>, CliError> {
+    text.split(',')
+        .map(|s| {
+            let s = s.trim();
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| CliError::Input(format!("{what}: '{s}' is not a finite number")))
+        })
+        .collect()
+}
+
+fn parse_fixed<const N: usize>(what: &str, text: &str, names: &str) -> Result<[f64; N], CliError> {
+    let v = parse_list(what, text)?;
+    v.clone().try_into().map_err(|_| {
+        CliError::Input(format!(
+            "{what}: expected {N} values ({names}), got {}",
+            v.len()
+        ))
+    })
+}
+
+impl RobotArgs {
+    /// Loads the robot and applies --tool, --payload and --gravity.
+    pub fn load(&self, deg: bool) -> Result<Loaded, CliError> {
+        let Loaded { mut model, full } = robots::load(&self.robot, self.ee.as_deref())?;
+        if let Some(t) = &self.tool {
+            let [x, y, z, r, p, w] = parse_fixed::<6>("--tool", t, "x,y,z,roll,pitch,yaw")?;
+            let k = if deg {
+                std::f64::consts::PI / 180.0
+            } else {
+                1.0
+            };
+            model = model.with_tool(Transform::from_xyz_rpy([x, y, z], [r * k, p * k, w * k]));
+        }
+        if let Some(p) = &self.payload {
+            let [m, cx, cy, cz] = parse_fixed::<4>("--payload", p, "m,cx,cy,cz")?;
+            if m < 0.0 {
+                return Err(CliError::Input(format!("--payload: negative mass {m}")));
+            }
+            model =
+                model.with_payload(Inertia::new(m, Vector3::new(cx, cy, cz), Matrix3::zeros()))?;
+        }
+        if let Some(g) = &self.gravity {
+            model =
+                model.with_gravity(Vector3::from(parse_fixed::<3>("--gravity", g, "gx,gy,gz")?))?;
+        }
+        Ok(Loaded { model, full })
+    }
+}
+
+/// Parses a configuration for `model`, converting revolute joints from degrees with `deg`.
+pub fn parse_q(model: &Model, text: &str, deg: bool) -> Result<Vec<f64>, CliError> {
+    let mut q = parse_list("--q", text)?;
+    if q.len() != model.nq() {
+        return Err(CliError::Input(format!(
+            "--q: {} has {} joints ({}), got {} values",
+            model.name(),
+            model.nq(),
+            model.dof_names().join(", "),
+            q.len()
+        )));
+    }
+    if deg {
+        for (k, v) in q.iter_mut().enumerate() {
+            if model.dof_joint(k).kind == JointKind::Revolute {
+                *v = v.to_radians();
+            }
+        }
+    }
+    Ok(q)
+}
+
+/// Converts a joint value for display (degrees for revolute joints with `deg`).
+pub fn show_joint_value(model: &Model, k: usize, v: f64, deg: bool) -> f64 {
+    if deg && model.dof_joint(k).kind == JointKind::Revolute {
+        v.to_degrees()
+    } else {
+        v
+    }
+}

@@ -1,0 +1,54 @@
+//! `arkad fk`: the end-effector pose at a configuration.
+
+use arkad::kinematics::ee_pose;
+use serde_json::json;
+
+use crate::args::{parse_q, RobotArgs};
+use crate::output::{print_json, PoseSummary};
+use crate::CliResult;
+
+/// Options of `arkad fk`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Joint values, comma separated, root to tip (rad or m; degrees for revolute joints with --deg).
+    #[arg(long, allow_hyphen_values = true)]
+    q: String,
+    /// Read and print angles in degrees (prismatic joints stay in metres).
+    #[arg(long)]
+    deg: bool,
+    /// Machine-readable output.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Prints the end-effector pose.
+pub fn run(args: Args) -> CliResult {
+    let model = args.robot.load(args.deg)?.model;
+    let q = parse_q(&model, &args.q, args.deg)?;
+    let warnings = model.limit_violations(&q);
+    let mut data = model.data();
+    let pose = ee_pose(&model, &mut data, &q)?;
+    let summary = PoseSummary::new(&pose, args.deg);
+    if args.json {
+        let mut v = summary.to_json();
+        v["warnings"] = json!(warnings);
+        return print_json(&v);
+    }
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    let ee = &model.frames()[model.ee_frame()].name;
+    println!(
+        "{} end effector ({ee}{}):",
+        model.name(),
+        if model.tool() == &arkad::spatial::Transform::identity() {
+            ""
+        } else {
+            " · tool"
+        }
+    );
+    print!("{}", summary.to_text(args.deg));
+    Ok(())
+}

@@ -1,0 +1,274 @@
+//! `arkad info`: the model, its DH table or joint list, limits and masses; with `--q`, the
+//! pose of every joint frame; with `--export`, the model as TOML or URDF.
+
+use arkad::kinematics::{forward_kinematics, update_frames};
+use arkad::model::toml::to_toml_string;
+use arkad::model::urdf::to_urdf_string;
+use arkad::Model;
+use serde_json::{json, Value};
+
+use crate::args::{parse_q, show_joint_value, RobotArgs};
+use crate::output::{clean, opt, print_json, rows, PoseSummary};
+use crate::{CliError, CliResult};
+
+/// Export formats.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Format {
+    Toml,
+    Urdf,
+}
+
+/// Options of `arkad info`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Also compute the pose of every joint frame at this configuration.
+    #[arg(long, allow_hyphen_values = true)]
+    q: Option<String>,
+    /// Read and print angles in degrees.
+    #[arg(long)]
+    deg: bool,
+    /// Write the model as a description instead of printing the summary.
+    #[arg(long, value_enum)]
+    export: Option<Format>,
+    /// With --export: the file to write (standard output without it).
+    #[arg(long)]
+    out: Option<std::path::PathBuf>,
+    /// Machine-readable output.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Prints or exports the model.
+pub fn run(args: Args) -> CliResult {
+    let model = args.robot.load(args.deg)?.model;
+    if let Some(format) = args.export {
+        let text = match format {
+            Format::Toml => to_toml_string(&model),
+            Format::Urdf => to_urdf_string(&model),
+        };
+        return match &args.out {
+            Some(path) => std::fs::write(path, text)
+                .map_err(|e| CliError::Input(format!("{}: {e}", path.display()))),
+            None => {
+                print!("{text}");
+                Ok(())
+            }
+        };
+    }
+    let q = args
+        .q
+        .as_deref()
+        .map(|t| parse_q(&model, t, args.deg))
+        .transpose()?;
+    if args.json {
+        return print_json(&info_json(&model, q.as_deref()));
+    }
+    print_summary(&model, args.deg);
+    if let Some(q) = q {
+        print_poses(&model, &q, args.deg)?;
+    }
+    Ok(())
+}
+
+fn angle_unit(deg: bool) -> &'static str {
+    if deg {
+        "deg"
+    } else {
+        "rad"
+    }
+}
+
+fn print_summary(model: &Model, deg: bool) {
+    let k = |v: f64| if deg { v.to_degrees() } else { v };
+    println!("{}: {}", model.name(), model.description());
+    let ee = &model.frames()[model.ee_frame()].name;
+    let g = model.gravity();
+    println!(
+        "{} joints, end effector {ee}, gravity [{}, {}, {}] m/s², total mass {:.4} kg",
+        model.nq(),
+        g.x,
+        g.y,
+        g.z,
+        model.total_mass()
+    );
+    if let Some(dh) = model.dh() {
+        let formula = match dh.convention {
+            arkad::model::DhConvention::Standard => "A = Rz(θ)·Tz(d)·Tx(a)·Rx(α)",
+            arkad::model::DhConvention::Modified => "A = Rx(α)·Tx(a)·Rz(θ)·Tz(d)",
+        };
+        println!(
+            "\n{} DH table ({formula}; lengths in m, angles in {}):",
+            dh.convention.name(),
+            angle_unit(deg)
+        );
+        println!(
+            "{:>3} {:<9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>10}",
+            "j", "type", "a", "alpha", "d", "theta", "offset", "qmin", "qmax"
+        );
+        for (i, l) in dh.links.iter().enumerate() {
+            let (lo, hi) = (
+                show_joint_value(model, i, l.limits.lower, deg),
+                show_joint_value(model, i, l.limits.upper, deg),
+            );
+            println!(
+                "{:>3} {:<9} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>10.4} {:>10.4}{}",
+                i + 1,
+                l.kind.name(),
+                l.a,
+                k(l.alpha),
+                l.d,
+                k(l.theta),
+                show_joint_value(model, i, l.offset, deg),
+                lo,
+                hi,
+                if l.flip { "  (flipped)" } else { "" }
+            );
+        }
+    } else {
+        println!("\njoints (root to tip):");
+        println!(
+            "{:>3} {:<24} {:<9} {:<24} {:>10} {:>10} {:>8} {:>8}",
+            "j", "name", "type", "axis (joint frame)", "qmin", "qmax", "qd max", "effort"
+        );
+        for k_ in 0..model.nq() {
+            let j = model.dof_joint(k_);
+            let a = j.axis();
+            println!(
+                "{:>3} {:<24} {:<9} {:<24} {:>10.4} {:>10.4} {:>8} {:>8}",
+                k_ + 1,
+                j.name,
+                j.kind.name(),
+                format!("[{:.3}, {:.3}, {:.3}]", clean(a.x), clean(a.y), clean(a.z)),
+                show_joint_value(model, k_, j.limits.lower, deg),
+                show_joint_value(model, k_, j.limits.upper, deg),
+                opt(j.limits.velocity),
+                opt(j.limits.effort),
+            );
+        }
+    }
+    println!("\ndynamics (body inertias in the joint frames; drive parameters motor side):");
+    println!(
+        "{:>3} {:>9} {:>26} {:>10} {:>9} {:>10} {:>18}",
+        "j", "m (kg)", "centre of mass (m)", "Jm", "G", "B", "Tc"
+    );
+    let bodies = model.body_inertias();
+    for (i, j) in model.joints().iter().enumerate() {
+        let b = &bodies[i];
+        let d = &j.drive;
+        println!(
+            "{:>3} {:>9.4} {:>26} {:>10.3e} {:>9.4} {:>10.3e} {:>18}",
+            i + 1,
+            b.mass,
+            format!(
+                "[{:.4}, {:.4}, {:.4}]",
+                clean(b.com.x),
+                clean(b.com.y),
+                clean(b.com.z)
+            ),
+            d.motor_inertia,
+            d.gear_ratio,
+            d.viscous,
+            format!("[{}, {}]", d.coulomb[0], d.coulomb[1])
+        );
+    }
+}
+
+fn print_poses(model: &Model, q: &[f64], deg: bool) -> CliResult {
+    for w in model.limit_violations(q) {
+        eprintln!("warning: {w}");
+    }
+    let mut data = model.data();
+    forward_kinematics(model, &mut data, q)?;
+    update_frames(model, &mut data);
+    println!(
+        "\nat q = [{}] ({}):",
+        (0..q.len())
+            .map(|k| format!("{:.4}", show_joint_value(model, k, q[k], deg)))
+            .collect::<Vec<_>>()
+            .join(", "),
+        angle_unit(deg)
+    );
+    println!(
+        "{:<24} {:>10} {:>10} {:>10}",
+        "frame", "x (m)", "y (m)", "z (m)"
+    );
+    for (k, pose) in data.joint_poses(model).enumerate() {
+        let name = &model.frames()[model.link_frames()[k]].name;
+        let p = pose.translation.vector;
+        println!(
+            "{name:<24} {:>10.5} {:>10.5} {:>10.5}",
+            clean(p.x),
+            clean(p.y),
+            clean(p.z)
+        );
+    }
+    println!("\nend-effector pose:");
+    print!(
+        "{}",
+        PoseSummary::new(&data.world_from_ee, deg).to_text(deg)
+    );
+    Ok(())
+}
+
+fn info_json(model: &Model, q: Option<&[f64]>) -> Value {
+    let joints: Vec<Value> = (0..model.nq())
+        .map(|k| {
+            let j = model.dof_joint(k);
+            let l = &j.limits;
+            let lim = |v: f64| if v.is_finite() { json!(v) } else { Value::Null };
+            json!({
+                "name": j.name,
+                "type": j.kind.name(),
+                "axis": [j.axis().x, j.axis().y, j.axis().z],
+                "lower": lim(l.lower),
+                "upper": lim(l.upper),
+                "velocity": l.velocity,
+                "acceleration": l.acceleration,
+                "jerk": l.jerk,
+                "effort": l.effort,
+                "motor_inertia": j.drive.motor_inertia,
+                "gear_ratio": j.drive.gear_ratio,
+                "viscous": j.drive.viscous,
+                "coulomb": j.drive.coulomb,
+            })
+        })
+        .collect();
+    let bodies: Vec<Value> = model
+        .body_inertias()
+        .iter()
+        .map(|b| json!({"mass": b.mass, "com": [b.com.x, b.com.y, b.com.z]}))
+        .collect();
+    let mut v = json!({
+        "name": model.name(),
+        "description": model.description(),
+        "nq": model.nq(),
+        "ee_frame": model.frames()[model.ee_frame()].name,
+        "tool": rows(model.tool()),
+        "gravity": [model.gravity().x, model.gravity().y, model.gravity().z],
+        "total_mass": model.total_mass(),
+        "joints": joints,
+        "bodies": bodies,
+    });
+    if let Some(dh) = model.dh() {
+        let links: Vec<Value> = dh
+            .links
+            .iter()
+            .map(|l| json!({"joint": l.kind.name(), "a": l.a, "alpha": l.alpha, "d": l.d, "theta": l.theta, "offset": l.offset, "flip": l.flip}))
+            .collect();
+        v["dh"] =
+            json!({"convention": dh.convention.name(), "links": links, "base": rows(&dh.base)});
+    }
+    if let Some(q) = q {
+        let mut data = model.data();
+        if forward_kinematics(model, &mut data, q).is_ok() {
+            update_frames(model, &mut data);
+            v["q"] = json!(q);
+            v["joint_poses"] = json!(data.joint_poses(model).map(rows).collect::<Vec<_>>());
+            v["ee_pose"] = json!(rows(&data.world_from_ee));
+            v["warnings"] = json!(model.limit_violations(q));
+        }
+    }
+    v
+}
