@@ -11,3 +11,8 @@ pub mod spatial;
 
 pub use error::{Error, Result};
 pub use model::{Data, Model};
+
+/// The README's Rust example, compiled and run as a doctest.
+#[doc = include_str!("../../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
