@@ -11,8 +11,9 @@ pub struct Frame {
     pub parent: Option<usize>,
     /// Placement of the frame in that joint's frame (or in the world).
     pub joint_from_frame: Transform,
-    /// The frame this one hangs from in the description (a URDF link's parent link), used to
-    /// tell leaves of the tree; `None` for frames directly on a joint.
+    /// The frame this one hangs from in the description (a URDF link's parent link, DH frame
+    /// i − 1), used to tell the leaves of the tree; `None` for the root and for frames
+    /// hanging from nothing named.
     pub parent_frame: Option<usize>,
 }
 

@@ -330,23 +330,12 @@ impl Model {
         chain
     }
 
-    /// The frames at the tips of the tree: on a body no joint hangs from, and not the
-    /// `parent_frame` of another frame. These are the end effectors a user may pick.
+    /// The frames at the tips of the tree: those that no other frame hangs from (through
+    /// [`Frame::parent_frame`]). These are the end effectors a user may pick.
     pub fn leaf_frames(&self) -> Vec<usize> {
-        let has_child_joint = |j: usize| self.joints.iter().any(|o| o.parent == Some(j));
-        let mut leaves: Vec<usize> = Vec::new();
-        for (k, f) in self.frames.iter().enumerate().skip(1) {
-            let Some(j) = f.parent else { continue };
-            if has_child_joint(j) {
-                continue;
-            }
-            // Among the frames of a leaf body keep only those no other frame descends from.
-            if self.frames.iter().any(|o| o.parent_frame == Some(k)) {
-                continue;
-            }
-            leaves.push(k);
-        }
-        leaves
+        (1..self.frames.len())
+            .filter(|&k| !self.frames.iter().any(|o| o.parent_frame == Some(k)))
+            .collect()
     }
 
     /// Whether some joint has two children (the tree branches), so that the chain to the end
