@@ -241,3 +241,63 @@ fn wrong_joint_count_and_nan_are_errors() {
         forward_kinematics(&model, &mut data, &[0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0]).unwrap_err();
     assert!(e.to_string().contains("element 1 is NaN"), "{e}");
 }
+
+#[test]
+fn locking_a_joint_keeps_the_kinematics_at_its_value() {
+    let full = builtin("puma560").unwrap();
+    let q = [0.3, -0.2, 0.5, 1.1, -0.4, 0.9];
+    let locked = full.with_locked_joints(&[2], &q).unwrap();
+    assert_eq!(locked.nq(), 5);
+    assert_eq!(
+        locked.dof_names(),
+        ["joint1", "joint2", "joint4", "joint5", "joint6"]
+    );
+    let (mut d_full, mut d_locked) = (full.data(), locked.data());
+    let a = ee_pose(&full, &mut d_full, &q).unwrap();
+    let b = ee_pose(&locked, &mut d_locked, &[q[0], q[1], q[3], q[4], q[5]]).unwrap();
+    assert_matrix_close("locked joint 3", &b.to_matrix4(), &a.to_matrix4(), 1e-14);
+    // The locked body's mass now rides on body 2, and the total is unchanged.
+    assert!((locked.total_mass() - full.total_mass()).abs() < 1e-12);
+}
+
+#[test]
+fn malformed_toml_names_the_file_and_line() {
+    let text =
+        "name = \"x\"\nconvention = \"standard\"\n[[links]]\njoint = \"revolute\"\nlength = 1.0\n";
+    let e = from_toml_str(text, "arm.toml").unwrap_err().to_string();
+    // toml reports an unknown key at the table that holds it: the [[links]] entry on line 3.
+    assert!(e.starts_with("arm.toml:3:"), "{e}");
+    assert!(e.contains("length"), "{e}");
+    let e = from_toml_str(
+        "name = \"x\"\nconvention = \"sideways\"\n[[links]]\njoint = \"revolute\"\n",
+        "arm.toml",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.starts_with("arm.toml:2:"), "{e}");
+    let bad_tool = "name = \"x\"\nconvention = \"standard\"\ntool = [[1,0,0,0],[0,2,0,0],[0,0,1,0],[0,0,0,1]]\n[[links]]\njoint = \"revolute\"\n";
+    let e = from_toml_str(bad_tool, "arm.toml").unwrap_err().to_string();
+    assert!(e.contains("tool") && e.contains("not a rotation"), "{e}");
+}
+
+#[test]
+fn tool_and_payload_are_settable_on_every_model() {
+    let tool = Transform::from_xyz_rpy([0.0, 0.0, 0.1], [0.0, 0.0, 0.3]);
+    for name in ["puma560", "panda", "scara"] {
+        let model = builtin(name).unwrap();
+        let tooled = model.clone().with_tool(tool);
+        let q = model.neutral();
+        let (mut d1, mut d2) = (model.data(), tooled.data());
+        let a = ee_pose(&model, &mut d1, q.as_slice()).unwrap();
+        let b = ee_pose(&tooled, &mut d2, q.as_slice()).unwrap();
+        assert_matrix_close(name, &b.to_matrix4(), &(a * tool).to_matrix4(), 1e-14);
+        let loaded = tooled
+            .with_payload(Inertia::new(
+                2.0,
+                nalgebra::Vector3::new(0.0, 0.0, 0.05),
+                nalgebra::Matrix3::zeros(),
+            ))
+            .unwrap();
+        assert!((loaded.total_mass() - model.total_mass() - 2.0).abs() < 1e-12);
+    }
+}
