@@ -3,9 +3,10 @@
 //! Exit codes: 0 success, 1 an I/O failure on output, 2 bad input (unknown robot, malformed
 //! file, wrong joint count, …), 3 a solver found no solution.
 
+#[macro_use]
+mod output;
 mod args;
 mod commands;
-mod output;
 
 use std::process::ExitCode;
 

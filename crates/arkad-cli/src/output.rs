@@ -1,5 +1,22 @@
 //! Formatting shared by the commands: poses as matrix, position, RPY, quaternion, axis-angle.
 
+/// `println!` that reports a failed write (a closed pipe, a full disk) as a
+/// [`CliError::Output`](crate::CliError::Output) instead of panicking: `outln!(…)?`.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*).map_err(crate::CliError::from)
+    }};
+}
+
+/// `print!` counterpart of [`outln!`].
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout().lock(), $($arg)*).map_err(crate::CliError::from)
+    }};
+}
+
 use arkad::spatial::axis_angle::rotation_to_axis_angle;
 use arkad::spatial::euler::rotation_to_rpy;
 use arkad::spatial::quaternion::{quat_from_rotation, quat_to_wxyz};

@@ -97,16 +97,16 @@ pub fn run(args: Args) -> CliResult {
             .collect();
         return print_json(&json!({"robot": model.name(), "ns_per_call": ns}));
     }
-    println!(
+    outln!(
         "{} ({} joints): median of {} loops of {} calls",
         model.name(),
         model.nq(),
         args.reps,
         args.iters
-    );
-    println!("{:<10} {:>12}  what", "key", "ns/call");
+    )?;
+    outln!("{:<10} {:>12}  what", "key", "ns/call")?;
     for (k, what, v) in results {
-        println!("{k:<10} {v:>12.1}  {what}");
+        outln!("{k:<10} {v:>12.1}  {what}")?;
     }
     Ok(())
 }

@@ -40,7 +40,7 @@ pub fn run(args: Args) -> CliResult {
         eprintln!("warning: {w}");
     }
     let ee = &model.frames()[model.ee_frame()].name;
-    println!(
+    outln!(
         "{} end effector ({ee}{}):",
         model.name(),
         if model.tool() == &arkad::spatial::Transform::identity() {
@@ -48,7 +48,7 @@ pub fn run(args: Args) -> CliResult {
         } else {
             " · tool"
         }
-    );
-    print!("{}", summary.to_text(args.deg));
+    )?;
+    out!("{}", summary.to_text(args.deg))?;
     Ok(())
 }

@@ -52,7 +52,7 @@ pub fn run(args: Args) -> CliResult {
             Some(path) => std::fs::write(path, text)
                 .map_err(|e| CliError::Input(format!("{}: {e}", path.display()))),
             None => {
-                print!("{text}");
+                out!("{text}")?;
                 Ok(())
             }
         };
@@ -65,7 +65,7 @@ pub fn run(args: Args) -> CliResult {
     if args.json {
         return print_json(&info_json(&model, q.as_deref()));
     }
-    print_summary(&model, args.deg);
+    print_summary(&model, args.deg)?;
     if let Some(q) = q {
         print_poses(&model, &q, args.deg)?;
     }
@@ -80,39 +80,39 @@ fn angle_unit(deg: bool) -> &'static str {
     }
 }
 
-fn print_summary(model: &Model, deg: bool) {
+fn print_summary(model: &Model, deg: bool) -> CliResult {
     let k = |v: f64| if deg { v.to_degrees() } else { v };
-    println!("{}: {}", model.name(), model.description());
+    outln!("{}: {}", model.name(), model.description())?;
     let ee = &model.frames()[model.ee_frame()].name;
     let g = model.gravity();
-    println!(
+    outln!(
         "{} joints, end effector {ee}, gravity [{}, {}, {}] m/s², total mass {:.4} kg",
         model.nq(),
         g.x,
         g.y,
         g.z,
         model.total_mass()
-    );
+    )?;
     if let Some(dh) = model.dh() {
         let formula = match dh.convention {
             arkad::model::DhConvention::Standard => "A = Rz(θ)·Tz(d)·Tx(a)·Rx(α)",
             arkad::model::DhConvention::Modified => "A = Rx(α)·Tx(a)·Rz(θ)·Tz(d)",
         };
-        println!(
+        outln!(
             "\n{} DH table ({formula}; lengths in m, angles in {}):",
             dh.convention.name(),
             angle_unit(deg)
-        );
-        println!(
+        )?;
+        outln!(
             "{:>3} {:<9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>10}",
             "j", "type", "a", "alpha", "d", "theta", "offset", "qmin", "qmax"
-        );
+        )?;
         for (i, l) in dh.links.iter().enumerate() {
             let (lo, hi) = (
                 show_joint_value(model, i, l.limits.lower, deg),
                 show_joint_value(model, i, l.limits.upper, deg),
             );
-            println!(
+            outln!(
                 "{:>3} {:<9} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>10.4} {:>10.4}{}",
                 i + 1,
                 l.kind.name(),
@@ -124,18 +124,18 @@ fn print_summary(model: &Model, deg: bool) {
                 lo,
                 hi,
                 if l.flip { "  (flipped)" } else { "" }
-            );
+            )?;
         }
     } else {
-        println!("\njoints (root to tip):");
-        println!(
+        outln!("\njoints (root to tip):")?;
+        outln!(
             "{:>3} {:<24} {:<9} {:<24} {:>10} {:>10} {:>8} {:>8}",
             "j", "name", "type", "axis (joint frame)", "qmin", "qmax", "qd max", "effort"
-        );
+        )?;
         for k_ in 0..model.nq() {
             let j = model.dof_joint(k_);
             let a = j.axis();
-            println!(
+            outln!(
                 "{:>3} {:<24} {:<9} {:<24} {:>10.4} {:>10.4} {:>8} {:>8}",
                 k_ + 1,
                 j.name,
@@ -145,19 +145,19 @@ fn print_summary(model: &Model, deg: bool) {
                 show_joint_value(model, k_, j.limits.upper, deg),
                 opt(j.limits.velocity),
                 opt(j.limits.effort),
-            );
+            )?;
         }
     }
-    println!("\ndynamics (body inertias in the joint frames; drive parameters motor side):");
-    println!(
+    outln!("\ndynamics (body inertias in the joint frames; drive parameters motor side):")?;
+    outln!(
         "{:>3} {:>9} {:>26} {:>10} {:>9} {:>10} {:>18}",
         "j", "m (kg)", "centre of mass (m)", "Jm", "G", "B", "Tc"
-    );
+    )?;
     let bodies = model.body_inertias();
     for (i, j) in model.joints().iter().enumerate() {
         let b = &bodies[i];
         let d = &j.drive;
-        println!(
+        outln!(
             "{:>3} {:>9.4} {:>26} {:>10.3e} {:>9.4} {:>10.3e} {:>18}",
             i + 1,
             b.mass,
@@ -171,8 +171,9 @@ fn print_summary(model: &Model, deg: bool) {
             d.gear_ratio,
             d.viscous,
             format!("[{}, {}]", d.coulomb[0], d.coulomb[1])
-        );
+        )?;
     }
+    Ok(())
 }
 
 fn print_poses(model: &Model, q: &[f64], deg: bool) -> CliResult {
@@ -182,33 +183,33 @@ fn print_poses(model: &Model, q: &[f64], deg: bool) -> CliResult {
     let mut data = model.data();
     forward_kinematics(model, &mut data, q)?;
     update_frames(model, &mut data);
-    println!(
+    outln!(
         "\nat q = [{}] ({}):",
         (0..q.len())
             .map(|k| format!("{:.4}", show_joint_value(model, k, q[k], deg)))
             .collect::<Vec<_>>()
             .join(", "),
         angle_unit(deg)
-    );
-    println!(
+    )?;
+    outln!(
         "{:<24} {:>10} {:>10} {:>10}",
         "frame", "x (m)", "y (m)", "z (m)"
-    );
+    )?;
     for (k, pose) in data.joint_poses(model).enumerate() {
         let name = &model.frames()[model.link_frames()[k]].name;
         let p = pose.translation.vector;
-        println!(
+        outln!(
             "{name:<24} {:>10.5} {:>10.5} {:>10.5}",
             clean(p.x),
             clean(p.y),
             clean(p.z)
-        );
+        )?;
     }
-    println!("\nend-effector pose:");
-    print!(
+    outln!("\nend-effector pose:")?;
+    out!(
         "{}",
         PoseSummary::new(&data.world_from_ee, deg).to_text(deg)
-    );
+    )?;
     Ok(())
 }
 

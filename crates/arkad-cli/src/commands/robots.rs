@@ -29,12 +29,12 @@ pub fn run(args: Args) -> CliResult {
             .collect();
         return print_json(&json!({ "robots": list }));
     }
-    println!(
+    outln!(
         "{:<10} {:>2}  {:<16} description",
         "name", "n", "end effector"
-    );
+    )?;
     for (n, nq, ee, d) in rows {
-        println!("{n:<10} {nq:>2}  {ee:<16} {d}");
+        outln!("{n:<10} {nq:>2}  {ee:<16} {d}")?;
     }
     Ok(())
 }

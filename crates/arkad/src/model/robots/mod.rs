@@ -48,10 +48,11 @@ impl Builtin {
     /// [`builtin`] for the model reduced to the default chain.
     pub fn full_model(&self) -> Result<Model> {
         let source_name = format!("<built-in {}>", self.name);
-        match self.source {
+        let model = match self.source {
             Source::Toml(text) => super::toml::from_toml_str(text, &source_name),
             Source::Urdf(text, _) => super::urdf::from_urdf_str(text, &source_name),
-        }
+        }?;
+        Ok(model.with_name(self.name).with_description(self.description))
     }
 }
 
