@@ -391,6 +391,12 @@ impl Model {
         self
     }
 
+    /// The same model with its description changed.
+    pub fn with_description(mut self, description: impl Into<String>) -> Self {
+        self.description = description.into();
+        self
+    }
+
     /// Checks that `q` has `nq` finite values.
     pub fn check_q(&self, what: &str, q: &[f64]) -> Result<()> {
         check_len(what, q.len(), self.nq)?;
