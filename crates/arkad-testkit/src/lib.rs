@@ -47,6 +47,7 @@
 #![warn(missing_docs)]
 
 pub mod compare;
+pub mod models;
 pub mod paths;
 pub mod random;
 pub mod reference;
@@ -56,6 +57,7 @@ pub mod strategies;
 pub use compare::{
     assert_close, assert_matrix_close, assert_matrix_close_rel, max_abs_diff, max_abs_diff_at,
 };
+pub use models::dh_table;
 pub use paths::{reference_dir, shared_dir, urdf_path, SHARED_DIR_ENV};
 pub use random::{random_in_limits, random_vector, rng, sampling_interval};
 pub use reference::{

@@ -7,53 +7,13 @@
 use arkad::kinematics::{ee_pose, forward_kinematics};
 use arkad::model::robots::{builtin, BUILTINS};
 use arkad::model::toml::{from_toml_str, to_toml_string};
-use arkad::model::{DhConvention, DhLink, DhTable, Drive, JointKind, JointLimits};
+use arkad::model::{DhConvention, DhLink, DhTable};
 use arkad::spatial::{Inertia, Transform, TransformExt};
 use arkad::Model;
-use arkad_testkit::reference::{DhConvention as RefConvention, DhJointType, RtbRef};
-use arkad_testkit::{assert_matrix_close, load_rtb, random_in_limits, rng, RTB_ROBOTS};
+use arkad_testkit::reference::RtbRef;
+use arkad_testkit::{assert_matrix_close, dh_table, load_rtb, random_in_limits, rng, RTB_ROBOTS};
 
 const TOL: f64 = 1e-12;
-
-/// The DH table of a reference file, built field by field (independently of the TOML files).
-fn table_from_reference(r: &RtbRef) -> DhTable {
-    let convention = match r.dh_convention {
-        RefConvention::Standard => DhConvention::Standard,
-        RefConvention::Modified => DhConvention::Modified,
-    };
-    let links = r
-        .links
-        .iter()
-        .map(|l| DhLink {
-            kind: match l.joint_type {
-                DhJointType::Revolute => JointKind::Revolute,
-                DhJointType::Prismatic => JointKind::Prismatic,
-            },
-            a: l.a,
-            alpha: l.alpha,
-            d: l.d,
-            theta: l.theta,
-            offset: l.offset,
-            flip: l.flip,
-            limits: JointLimits {
-                lower: l.qlim[0],
-                upper: l.qlim[1],
-                ..JointLimits::default()
-            },
-            inertia: Inertia::new(l.m, l.r, l.I),
-            drive: Drive {
-                motor_inertia: l.Jm,
-                gear_ratio: l.G,
-                viscous: l.B,
-                coulomb: l.Tc,
-            },
-        })
-        .collect();
-    let mut t = DhTable::new(convention, links);
-    t.base = Transform::try_from_matrix4(&r.base).unwrap();
-    t.tool = Transform::try_from_matrix4(&r.tool).unwrap();
-    t
-}
 
 fn check_against_reference(model: &Model, r: &RtbRef, table: &DhTable) {
     let mut data = model.data();
@@ -87,7 +47,7 @@ fn check_against_reference(model: &Model, r: &RtbRef, table: &DhTable) {
 fn dh_models_match_robotics_toolbox_fkine() {
     for robot in RTB_ROBOTS {
         let r = load_rtb(robot);
-        let table = table_from_reference(&r);
+        let table = dh_table(&r);
         let model = Model::from_dh(robot, "", table.clone(), None).unwrap();
         assert_eq!(model.nq(), r.n_joints);
         check_against_reference(&model, &r, &table);
