@@ -105,7 +105,15 @@ fn print_summary(model: &Model, deg: bool) -> CliResult {
         )?;
         outln!(
             "{:>3} {:<9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>10}",
-            "j", "type", "a", "alpha", "d", "theta", "offset", "qmin", "qmax"
+            "j",
+            "type",
+            "a",
+            "alpha",
+            "d",
+            "theta",
+            "offset",
+            "qmin",
+            "qmax"
         )?;
         for (i, l) in dh.links.iter().enumerate() {
             let (lo, hi) = (
@@ -130,7 +138,14 @@ fn print_summary(model: &Model, deg: bool) -> CliResult {
         outln!("\njoints (root to tip):")?;
         outln!(
             "{:>3} {:<24} {:<9} {:<24} {:>10} {:>10} {:>8} {:>8}",
-            "j", "name", "type", "axis (joint frame)", "qmin", "qmax", "qd max", "effort"
+            "j",
+            "name",
+            "type",
+            "axis (joint frame)",
+            "qmin",
+            "qmax",
+            "qd max",
+            "effort"
         )?;
         for k_ in 0..model.nq() {
             let j = model.dof_joint(k_);
@@ -151,7 +166,13 @@ fn print_summary(model: &Model, deg: bool) -> CliResult {
     outln!("\ndynamics (body inertias in the joint frames; drive parameters motor side):")?;
     outln!(
         "{:>3} {:>9} {:>26} {:>10} {:>9} {:>10} {:>18}",
-        "j", "m (kg)", "centre of mass (m)", "Jm", "G", "B", "Tc"
+        "j",
+        "m (kg)",
+        "centre of mass (m)",
+        "Jm",
+        "G",
+        "B",
+        "Tc"
     )?;
     let bodies = model.body_inertias();
     for (i, j) in model.joints().iter().enumerate() {
@@ -193,7 +214,10 @@ fn print_poses(model: &Model, q: &[f64], deg: bool) -> CliResult {
     )?;
     outln!(
         "{:<24} {:>10} {:>10} {:>10}",
-        "frame", "x (m)", "y (m)", "z (m)"
+        "frame",
+        "x (m)",
+        "y (m)",
+        "z (m)"
     )?;
     for (k, pose) in data.joint_poses(model).enumerate() {
         let name = &model.frames()[model.link_frames()[k]].name;

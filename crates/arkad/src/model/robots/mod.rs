@@ -52,7 +52,9 @@ impl Builtin {
             Source::Toml(text) => super::toml::from_toml_str(text, &source_name),
             Source::Urdf(text, _) => super::urdf::from_urdf_str(text, &source_name),
         }?;
-        Ok(model.with_name(self.name).with_description(self.description))
+        Ok(model
+            .with_name(self.name)
+            .with_description(self.description))
     }
 }
 
