@@ -40,5 +40,35 @@ fn fk(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, fk);
+/// End-effector Jacobian (world-aligned) from q, forward kinematics included; and J with J̇
+/// from (q, q̇).
+fn jacobian(c: &mut Criterion) {
+    use arkad::kinematics::{compute_ee_jacobian, compute_ee_jacobian_dot};
+    for (name, with_dot) in [("jacobian", false), ("jacobian_dot", true)] {
+        let mut group = c.benchmark_group(name);
+        for robot in ROBOTS {
+            let model = builtin(robot).unwrap();
+            let mut data = model.data();
+            let qs = pool(&model);
+            let qd: Vec<f64> = (0..model.nq())
+                .map(|k| (0.7 * k as f64 + 0.3).sin())
+                .collect();
+            let mut i = 0;
+            group.bench_function(BenchmarkId::from_parameter(robot), |b| {
+                b.iter(|| {
+                    i = (i + 1) % qs.len();
+                    let q = black_box(&qs[i]);
+                    if with_dot {
+                        black_box(compute_ee_jacobian_dot(&model, &mut data, q, &qd).unwrap());
+                    } else {
+                        black_box(compute_ee_jacobian(&model, &mut data, q).unwrap());
+                    }
+                })
+            });
+        }
+        group.finish();
+    }
+}
+
+criterion_group!(benches, fk, jacobian);
 criterion_main!(benches);

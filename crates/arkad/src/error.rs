@@ -46,6 +46,15 @@ pub enum Error {
     /// The model is inconsistent (for instance a joint whose parent link does not exist).
     #[error("invalid model: {0}")]
     Model(String),
+    /// The input lies at a singularity of the requested operation: a representation
+    /// singularity of Euler angles, or a rank-deficient matrix that would have to be inverted.
+    #[error("singular {what}: {why}")]
+    Singular {
+        /// What is singular.
+        what: String,
+        /// Where, and by which measure.
+        why: String,
+    },
     /// A robot, frame or joint name that does not exist.
     #[error("unknown {kind} '{name}'{}", if candidates.is_empty() { String::new() } else { format!(" (candidates: {})", candidates.join(", ")) })]
     UnknownName {

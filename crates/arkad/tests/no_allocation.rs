@@ -48,5 +48,99 @@ fn hot_paths_do_not_allocate() {
             "{}: forward kinematics allocated",
             b.name
         );
+        differential_kinematics_does_not_allocate(&model, &mut data, q);
     }
+}
+
+/// Jacobians, J̇, the task SVD, pseudo-inverses, damped least squares, null-space motion,
+/// manipulability, gradients and statics, with every buffer allocated beforehand.
+///
+/// A regular configuration near `neutral`: error paths (singular inputs) allocate their messages.
+fn differential_kinematics_does_not_allocate(
+    model: &arkad::Model,
+    data: &mut arkad::Data,
+    neutral: &[f64],
+) {
+    use arkad::kinematics::*;
+    use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6xX, MatrixXx6, Vector3, Vector6};
+    let n = model.nq();
+    let q: Vec<f64> = (0..n)
+        .map(|k| {
+            let l = &model.dof_joint(k).limits;
+            (neutral[k] + 0.2 + 0.1 * k as f64).clamp(l.lower, l.upper)
+        })
+        .collect();
+    let q = q.as_slice();
+    let qd = vec![0.3; n];
+    let task = TaskSpace::from_structure(model);
+    let (mut jd, mut pinv) = (Matrix6xX::zeros(n), MatrixXx6::zeros(n));
+    let (mut jc, mut projector) = (Matrix3xX::zeros(n), DMatrix::zeros(n, n));
+    let (mut out, mut grad, qd0) = (
+        DVector::zeros(n),
+        DVector::zeros(n),
+        DVector::from_element(n, 0.1),
+    );
+    let weights = vec![2.0; n];
+    let (v, obstacle) = (
+        Vector6::new(0.1, 0.2, 0.3, 0.0, 0.1, 0.0),
+        Vector3::new(0.2, 0.1, 0.3),
+    );
+    let mut j = Matrix6xX::zeros(n);
+    forward_kinematics(model, data, q).unwrap();
+    let euler = match ee_analytic_jacobian(model, data, Orientation::Rpy, &mut j) {
+        Ok(_) => Orientation::Rpy,
+        Err(_) => Orientation::RotationVector,
+    };
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for _ in 0..3 {
+        compute_ee_jacobian(model, data, q).unwrap();
+        compute_ee_jacobian_dot(model, data, q, &qd).unwrap();
+        for reference in [
+            ReferenceFrame::LocalWorldAligned,
+            ReferenceFrame::Local,
+            ReferenceFrame::World,
+        ] {
+            ee_jacobian(model, data, reference, &mut j).unwrap();
+            frame_jacobian(model, data, model.frames().len() - 1, reference, &mut j).unwrap();
+            frame_jacobian_dot(
+                model,
+                data,
+                model.ee_frame(),
+                reference,
+                &qd,
+                &mut j,
+                &mut jd,
+            )
+            .unwrap();
+        }
+        link_com_jacobian(model, data, n - 1, &mut j);
+        com_jacobian(model, data, &mut jc).unwrap();
+        ee_analytic_jacobian(model, data, euler, &mut j).unwrap();
+        ee_manipulability(model, data, q, task).unwrap();
+        let svd = &data.jacobian.svd;
+        pseudo_inverse(svd, RANK_TOLERANCE, &mut pinv).unwrap();
+        damped_least_squares(svd, &v, &DampingSettings::default(), &mut out).unwrap();
+        null_space_motion(svd, &v, &qd0, RANK_TOLERANCE, &mut out).unwrap();
+        null_space_projector(svd, RANK_TOLERANCE, &mut projector).unwrap();
+        weighted_pseudo_inverse(&data.jacobian.ee, task, &weights, &mut pinv).unwrap();
+        sub_ellipsoids(
+            &data.jacobian.ee,
+            TaskSpace::POSITION,
+            &mut data.jacobian.svd,
+        )
+        .unwrap();
+        joint_velocities(model, data, q, &v, task, &mut out).unwrap();
+        manipulability_gradient(model, data, q, task, &mut grad).unwrap();
+        joint_limit_gradient(model, q, &mut grad).unwrap();
+        obstacle_gradient(model, data, q, &obstacle, &mut grad).unwrap();
+        ee_joint_torques(model, data, q, &v, &mut out).unwrap();
+        wrench_from_torques(model, data, q, &out, task).unwrap();
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert_eq!(
+        after - before,
+        0,
+        "{}: differential kinematics allocated",
+        model.name()
+    );
 }

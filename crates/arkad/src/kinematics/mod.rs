@@ -1,5 +1,38 @@
 //! Kinematics: where every frame is, and how fast it moves.
 
+pub mod analytic_jacobian;
 pub mod forward;
+pub mod jacobian;
+pub mod manipulability;
+pub mod redundancy;
+pub mod singularity;
+pub mod statics;
+pub mod task_space;
 
+pub use analytic_jacobian::{
+    analytic_jacobian, ee_analytic_jacobian, Orientation, REPRESENTATION_SINGULARITY_TOLERANCE,
+};
 pub use forward::{ee_pose, forward_kinematics, update_frames};
+pub use jacobian::{
+    body_velocities, com_jacobian, compute_ee_jacobian, compute_ee_jacobian_dot, ee_jacobian,
+    ee_jacobian_dot, frame_jacobian, frame_jacobian_dot, link_com_jacobian, point_jacobian,
+    point_jacobian_dot, JacobianData, JacobianExt, ReferenceFrame,
+};
+pub use manipulability::{
+    analyze_manipulability, condition_number, ee_manipulability, isotropy, manipulability,
+    plane_ellipses, sub_ellipsoids, Ellipsoid, EllipsoidPair, ManipulabilityReport, PlaneEllipse,
+};
+pub use redundancy::{
+    damped_least_squares, joint_limit_gradient, joint_velocities, manipulability_gradient,
+    null_space_motion, null_space_projector, obstacle_gradient, pseudo_inverse,
+    right_pseudo_inverse, weighted_pseudo_inverse, DampedSolution, DampingSettings,
+    ObstacleDistance, VelocitySolution,
+};
+pub use singularity::{
+    analyze_singularity, planar_determinant, planar_singular_configurations, task_determinant,
+    LostDirection, SingularityKind, SingularityReport, SingularitySettings, WristPartition,
+};
+pub use statics::{
+    ee_joint_torques, frame_joint_torques, joint_torques, wrench_from_torques, WrenchEstimate,
+};
+pub use task_space::{TaskSpace, TaskSvd, RANK_TOLERANCE};

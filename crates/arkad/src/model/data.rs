@@ -7,6 +7,8 @@
 //! |---|---|
 //! | `joint_values`, `parent_from_joint`, `world_from_joint` | [`forward_kinematics`](crate::kinematics::forward_kinematics) |
 //! | `world_from_frame`, `world_from_ee` | [`update_frames`](crate::kinematics::update_frames) |
+//! | `jacobian` | the Jacobian algorithms, see [`JacobianData`](crate::kinematics::JacobianData) |
+//! | `dynamics` | the dynamics algorithms, see [`DynamicsData`](crate::dynamics::DynamicsData) |
 
 use crate::spatial::Transform;
 
@@ -25,6 +27,10 @@ pub struct Data {
     pub world_from_frame: Vec<Transform>,
     /// World pose of the end effector: the end-effector frame times the tool.
     pub world_from_ee: Transform,
+    /// Jacobians, body velocities and the task-space SVD workspace.
+    pub jacobian: crate::kinematics::JacobianData,
+    /// Inverse and forward dynamics, their derivatives and results.
+    pub dynamics: crate::dynamics::DynamicsData,
 }
 
 impl Data {
@@ -37,6 +43,8 @@ impl Data {
             world_from_joint: vec![Transform::identity(); n],
             world_from_frame: vec![Transform::identity(); model.frames().len()],
             world_from_ee: Transform::identity(),
+            jacobian: crate::kinematics::JacobianData::new(model),
+            dynamics: crate::dynamics::DynamicsData::new(model),
         }
     }
 

@@ -1,0 +1,159 @@
+//! `arkad singularity`: whether a configuration is singular for the robot's task, the lost
+//! operational-space directions, the joint motions that move nothing, and the kind of
+//! singularity.
+
+use arkad::kinematics::{
+    analyze_singularity, SingularityReport, SingularitySettings, TaskSpace, RANK_TOLERANCE,
+};
+use arkad::Model;
+use serde_json::{json, Value};
+
+use crate::args::{parse_q, RobotArgs};
+use crate::output::{clean, print_json};
+use crate::CliResult;
+
+/// Options of `arkad singularity`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Joint values, comma separated, root to tip (rad or m; degrees for revolute joints with --deg).
+    #[arg(long, allow_hyphen_values = true)]
+    q: String,
+    /// Task rows, e.g. x,y,rz or position (default: chosen from the robot's structure).
+    #[arg(long)]
+    task: Option<String>,
+    /// Relative rank tolerance: singular values at or below tol·σ_max count as zero.
+    #[arg(long, default_value_t = RANK_TOLERANCE)]
+    tol: f64,
+    /// Read joint values in degrees for revolute joints.
+    #[arg(long)]
+    deg: bool,
+    /// Machine-readable output.
+    #[arg(long)]
+    json: bool,
+}
+
+fn list(v: impl IntoIterator<Item = f64>) -> String {
+    v.into_iter()
+        .map(|x| format!("{:.6}", clean(x)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn finite(x: f64) -> Value {
+    if x.is_finite() {
+        json!(x)
+    } else {
+        Value::Null
+    }
+}
+
+fn to_json(model: &Model, r: &SingularityReport) -> Value {
+    json!({
+        "robot": model.name(),
+        "singular": r.is_singular(),
+        "task": r.task.to_string(),
+        "rank": r.rank,
+        "full_rank": r.full_rank,
+        "tolerance": r.tolerance,
+        "singular_values": r.singular_values,
+        "condition_number": finite(r.condition_number),
+        "smallest_singular_value": r.smallest_singular_value,
+        "determinant": r.determinant,
+        "lost_directions": r.lost_directions.iter().map(|l| json!({
+            "direction": l.direction.as_slice(),
+            "singular_value": l.singular_value,
+            "kind": l.kind.name(),
+            "curvature": l.curvature,
+        })).collect::<Vec<_>>(),
+        "null_motions": r.null_motions.iter().map(|v| v.as_slice().to_vec()).collect::<Vec<_>>(),
+        "aligned_axes": r.aligned_axes,
+        "wrist_partition": r.wrist_partition.as_ref().map(|w| json!({
+            "wrist_centre": w.wrist_centre.as_slice(),
+            "arm_singular_values": w.arm_singular_values.as_slice(),
+            "wrist_singular_values": w.wrist_singular_values.as_slice(),
+            "singularities": w.names(),
+        })),
+    })
+}
+
+/// Prints the verdict and the lost directions.
+pub fn run(args: Args) -> CliResult {
+    let model = args.robot.load(args.deg)?.model;
+    let q = parse_q(&model, &args.q, args.deg)?;
+    let settings = SingularitySettings {
+        task: args
+            .task
+            .as_deref()
+            .map(str::parse::<TaskSpace>)
+            .transpose()?,
+        rank_tolerance: args.tol,
+    };
+    let mut data = model.data();
+    let r = analyze_singularity(&model, &mut data, &q, &settings)?;
+    if args.json {
+        return print_json(&to_json(&model, &r));
+    }
+    let verdict = if r.is_singular() {
+        "SINGULAR"
+    } else {
+        "regular"
+    };
+    outln!(
+        "{}: {verdict} (rank {} of {}; task rows {}; tolerance {:.3e})",
+        model.name(),
+        r.rank,
+        r.full_rank,
+        r.task,
+        r.tolerance
+    )?;
+    outln!(
+        "  singular values: {}",
+        list(r.singular_values.iter().copied())
+    )?;
+    outln!(
+        "  condition number {:.6e}, smallest singular value {:.6e}",
+        r.condition_number,
+        r.smallest_singular_value
+    )?;
+    if let Some(d) = r.determinant {
+        outln!("  determinant {:.6e}", d)?;
+    }
+    if let Some(w) = &r.wrist_partition {
+        let names = w.names();
+        let verdict = if names.is_empty() {
+            "none".to_string()
+        } else {
+            names.join(" and ")
+        };
+        outln!(
+            "  spherical wrist at [{}]: arm σ [{}], wrist σ [{}]; singularity: {verdict}",
+            list(w.wrist_centre.iter().copied()),
+            list(w.arm_singular_values.iter().copied()),
+            list(w.wrist_singular_values.iter().copied())
+        )?;
+    }
+    for (k, l) in r.lost_directions.iter().enumerate() {
+        outln!(
+            "  lost direction {} ({}, σ = {:.3e}): [vx, vy, vz, wx, wy, wz] = [{}]",
+            k + 1,
+            l.kind.name(),
+            l.singular_value,
+            list(l.direction.iter().copied())
+        )?;
+    }
+    let names = model.dof_names();
+    for (k, v) in r.null_motions.iter().enumerate() {
+        outln!(
+            "  null motion {} (joint rates that move nothing): [{}] over [{}]",
+            k + 1,
+            list(v.iter().copied()),
+            names.join(", ")
+        )?;
+    }
+    for (a, b) in &r.aligned_axes {
+        outln!("  aligned axes: {} and {}", names[*a], names[*b])?;
+    }
+    Ok(())
+}
