@@ -1,0 +1,332 @@
+//! `arkad dynamics`: inverse dynamics at a state, τ and its parts (inertial, Coriolis, gravity,
+//! friction), with M, C and g. Also the dynamics keys of `arkad eval` and `arkad bench`.
+
+use arkad::dynamics::{
+    aba, aba_derivatives, coriolis, crba, friction_torque, gravity, minv, nonlinear_effects, rnea,
+    rnea_derivatives, DynamicsOptions,
+};
+use arkad::{Data, Model};
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use serde_json::{json, Map, Value};
+
+use crate::args::{parse_list, parse_q, RobotArgs};
+use crate::output::{clean, print_json};
+use crate::{CliError, CliResult};
+
+/// Options of `arkad dynamics`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Joint positions, comma separated (rad or m).
+    #[arg(long, allow_hyphen_values = true)]
+    q: String,
+    /// Joint velocities (rad/s or m/s); zero when omitted.
+    #[arg(long, allow_hyphen_values = true)]
+    qd: Option<String>,
+    /// Joint accelerations (rad/s² or m/s²); zero when omitted.
+    #[arg(long, allow_hyphen_values = true)]
+    qdd: Option<String>,
+    /// Rigid bodies only: leave out motor inertia and friction.
+    #[arg(long)]
+    rigid: bool,
+    /// Machine-readable output.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The drive terms the `--rigid` switch selects.
+pub fn options(rigid: bool) -> DynamicsOptions {
+    if rigid {
+        DynamicsOptions::RIGID
+    } else {
+        DynamicsOptions::FULL
+    }
+}
+
+/// Parses an nq-vector option (`--qd`, `--tau`, …); zeros when absent.
+pub fn parse_vector(model: &Model, flag: &str, text: Option<&str>) -> Result<Vec<f64>, CliError> {
+    let Some(text) = text else {
+        return Ok(vec![0.0; model.nq()]);
+    };
+    let v = parse_list(flag, text)?;
+    if v.len() != model.nq() {
+        return Err(CliError::Input(format!(
+            "{flag}: {} has {} joints ({}), got {} values",
+            model.name(),
+            model.nq(),
+            model.dof_names().join(", "),
+            v.len()
+        )));
+    }
+    Ok(v)
+}
+
+/// A matrix as row-major nested lists.
+pub fn matrix_rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    m.row_iter().map(|r| r.iter().copied().collect()).collect()
+}
+
+/// Prints a matrix, one row per line.
+pub fn print_matrix(name: &str, m: &DMatrix<f64>) -> CliResult {
+    outln!("{name}")?;
+    for r in m.row_iter() {
+        outln!(
+            "  [{}]",
+            r.iter()
+                .map(|v| format!("{:>11.6}", clean(*v)))
+                .collect::<Vec<_>>()
+                .join(" ")
+        )?;
+    }
+    Ok(())
+}
+
+/// The parts of τ at one state.
+struct Parts {
+    tau: DVector<f64>,
+    inertial: DVector<f64>,
+    coriolis: DVector<f64>,
+    gravity: DVector<f64>,
+    friction: DVector<f64>,
+    m: DMatrix<f64>,
+    c: DMatrix<f64>,
+}
+
+fn parts(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    o: &DynamicsOptions,
+) -> Result<Parts, CliError> {
+    let (qd_v, qdd_v) = (
+        DVector::from_column_slice(qd),
+        DVector::from_column_slice(qdd),
+    );
+    let tau = rnea(model, data, q, qd, qdd, o)?.clone();
+    let m = crba(model, data, q, o)?.clone();
+    let c = coriolis(model, data, q, qd)?.clone();
+    Ok(Parts {
+        tau,
+        inertial: &m * qdd_v,
+        coriolis: &c * qd_v,
+        gravity: gravity(model, data, q)?.clone(),
+        friction: friction_torque(model, data, qd, o.friction)?.clone(),
+        m,
+        c,
+    })
+}
+
+/// Prints τ and its parts, M, C and g.
+pub fn run(args: Args) -> CliResult {
+    let model = args.robot.load(false)?.model;
+    let q = parse_q(&model, &args.q, false)?;
+    let qd = parse_vector(&model, "--qd", args.qd.as_deref())?;
+    let qdd = parse_vector(&model, "--qdd", args.qdd.as_deref())?;
+    let mut data = model.data();
+    let p = parts(&model, &mut data, &q, &qd, &qdd, &options(args.rigid))?;
+    let v = |x: &DVector<f64>| x.as_slice().to_vec();
+    if args.json {
+        return print_json(&json!({
+            "robot": model.name(),
+            "rigid": args.rigid,
+            "tau": v(&p.tau),
+            "inertial": v(&p.inertial),
+            "coriolis": v(&p.coriolis),
+            "gravity": v(&p.gravity),
+            "friction": v(&p.friction),
+            "M": matrix_rows(&p.m),
+            "C": matrix_rows(&p.c),
+            "g": v(&p.gravity),
+            "warnings": model.limit_violations(&q),
+        }));
+    }
+    for w in model.limit_violations(&q) {
+        eprintln!("warning: {w}");
+    }
+    let model_kind = if args.rigid {
+        "rigid bodies"
+    } else {
+        "with motor inertia and friction"
+    };
+    outln!(
+        "{} ({} joints, {model_kind}): τ = M·q̈ + C·q̇ + g + τ_f",
+        model.name(),
+        model.nq()
+    )?;
+    outln!(
+        "{:<12} {:>12} {:>12} {:>12} {:>12} {:>12}",
+        "joint",
+        "tau",
+        "inertial",
+        "coriolis",
+        "gravity",
+        "friction"
+    )?;
+    for (k, name) in model.dof_names().iter().enumerate() {
+        let row = [
+            p.tau[k],
+            p.inertial[k],
+            p.coriolis[k],
+            p.gravity[k],
+            p.friction[k],
+        ];
+        outln!(
+            "{name:<12} {}",
+            row.map(|x| format!("{:>12.6}", clean(x))).join(" ")
+        )?;
+    }
+    print_matrix("M (joint-space inertia)", &p.m)?;
+    print_matrix("C (Coriolis, Christoffel)", &p.c)?;
+    outln!(
+        "g  [{}]",
+        p.gravity
+            .iter()
+            .map(|x| format!("{:.6}", clean(*x)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
+
+/// The dynamics keys of one `arkad eval` request: `M`, `g`, `rnea` and `h`, `C`, `friction`
+/// (needs qd, qdd as listed), `aba` (needs qd, tau). `friction` is −τ_f, the torque friction
+/// exerts on the joints.
+#[allow(clippy::too_many_arguments)]
+pub fn eval_keys(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: Option<&[f64]>,
+    qdd: Option<&[f64]>,
+    tau: Option<&[f64]>,
+    rigid: bool,
+    reply: &mut Map<String, Value>,
+) -> Result<(), String> {
+    let o = options(rigid);
+    let e = |e: arkad::Error| e.to_string();
+    let v = |x: &DVector<f64>| json!(x.as_slice());
+    reply.insert(
+        "M".into(),
+        json!(matrix_rows(crba(model, data, q, &o).map_err(e)?)),
+    );
+    reply.insert("g".into(), v(gravity(model, data, q).map_err(e)?));
+    if let Some(qd) = qd {
+        reply.insert(
+            "h".into(),
+            v(nonlinear_effects(model, data, q, qd).map_err(e)?),
+        );
+        reply.insert(
+            "C".into(),
+            json!(matrix_rows(coriolis(model, data, q, qd).map_err(e)?)),
+        );
+        reply.insert(
+            "friction".into(),
+            v(&-friction_torque(model, data, qd, o.friction)
+                .map_err(e)?
+                .clone()),
+        );
+        if let Some(qdd) = qdd {
+            reply.insert(
+                "rnea".into(),
+                v(rnea(model, data, q, qd, qdd, &o).map_err(e)?),
+            );
+        }
+        if let Some(tau) = tau {
+            reply.insert(
+                "aba".into(),
+                v(aba(model, data, q, qd, tau, &o).map_err(e)?),
+            );
+        }
+    }
+    Ok(())
+}
+
+/// One pool entry of the dynamics benchmarks: `[q; qd; qdd; tau]`.
+pub fn bench_states(model: &Model, pool: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+    pool.iter()
+        .map(|q| {
+            q.iter()
+                .copied()
+                .chain((0..3 * model.nq()).map(|_| rng.random_range(-1.0..1.0)))
+                .collect()
+        })
+        .collect()
+}
+
+/// A benchmarked call on a `[q; qd; qdd; tau]` entry.
+pub type BenchCase = (&'static str, &'static str, fn(&Model, &mut Data, &[f64]));
+
+fn split<'a>(model: &Model, x: &'a [f64]) -> [&'a [f64]; 4] {
+    let n = model.nq();
+    [&x[..n], &x[n..2 * n], &x[2 * n..3 * n], &x[3 * n..]]
+}
+
+const OK: &str = "pool states are valid";
+
+/// The dynamics keys of `arkad bench`, on the rigid-body model (what Pinocchio computes).
+pub fn bench_cases() -> Vec<BenchCase> {
+    const R: DynamicsOptions = DynamicsOptions::RIGID;
+    vec![
+        (
+            "rnea",
+            "inverse dynamics, body-frame Newton-Euler",
+            |m, d, x| {
+                let [q, qd, qdd, _] = split(m, x);
+                std::hint::black_box(rnea(m, d, q, qd, qdd, &R).expect(OK));
+            },
+        ),
+        ("nle", "nonlinear effects h = C·qd + g", |m, d, x| {
+            let [q, qd, _, _] = split(m, x);
+            std::hint::black_box(nonlinear_effects(m, d, q, qd).expect(OK));
+        }),
+        ("gravity", "gravity torque g(q)", |m, d, x| {
+            std::hint::black_box(gravity(m, d, split(m, x)[0]).expect(OK));
+        }),
+        (
+            "crba",
+            "joint-space inertia M, full symmetric matrix",
+            |m, d, x| {
+                std::hint::black_box(crba(m, d, split(m, x)[0], &R).expect(OK));
+            },
+        ),
+        (
+            "coriolis",
+            "Coriolis matrix C(q, qd), recursive",
+            |m, d, x| {
+                let [q, qd, _, _] = split(m, x);
+                std::hint::black_box(coriolis(m, d, q, qd).expect(OK));
+            },
+        ),
+        ("aba", "forward dynamics, articulated bodies", |m, d, x| {
+            let [q, qd, _, tau] = split(m, x);
+            std::hint::black_box(aba(m, d, q, qd, tau, &R).expect(OK));
+        }),
+        (
+            "minv",
+            "inverse of M, articulated-body recursion",
+            |m, d, x| {
+                std::hint::black_box(minv(m, d, split(m, x)[0], &R).expect(OK));
+            },
+        ),
+        (
+            "rnea_derivatives",
+            "dtau/dq, dtau/dqd (and tau, M, C)",
+            |m, d, x| {
+                let [q, qd, qdd, _] = split(m, x);
+                std::hint::black_box(rnea_derivatives(m, d, q, qd, qdd, &R).expect(OK).dtau_dq);
+            },
+        ),
+        (
+            "aba_derivatives",
+            "dqdd/dq, dqdd/dqd, dqdd/dtau = M⁻¹ (and qdd)",
+            |m, d, x| {
+                let [q, qd, _, tau] = split(m, x);
+                std::hint::black_box(aba_derivatives(m, d, q, qd, tau, &R).expect(OK).dqdd_dq);
+            },
+        ),
+    ]
+}

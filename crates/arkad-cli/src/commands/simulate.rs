@@ -1,0 +1,457 @@
+//! `arkad simulate`: a robot under a torque law, integrated in time; one CSV row per `--dt`
+//! (`t,q1…,qd1…,qdd1…,tau1…,energy`), optionally plotted to SVG.
+
+use std::io::{IsTerminal, Write};
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+
+use arkad::dynamics::integrate::AdaptiveSettings;
+use arkad::dynamics::{
+    simulate, FrictionModel, Integrator, JointTrajectory, LimitPolicy, SimulationReport,
+    SimulationSettings, SimulationStatus, TorqueLaw,
+};
+use arkad::Model;
+use nalgebra::DVector;
+use rand::{Rng, SeedableRng};
+use serde_json::json;
+
+use crate::args::{parse_list, parse_q, RobotArgs};
+use crate::commands::dynamics::{options, parse_vector};
+use crate::output::print_json;
+use crate::{CliError, CliResult};
+
+/// Torque laws.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Control {
+    /// τ = 0 (free fall).
+    Zero,
+    /// A constant τ (`--tau`).
+    Const,
+    /// PD to a set point (`--target`, `--kp`, `--kd`; `--gravity-compensation` adds g(q)).
+    Pd,
+    /// Computed torque along a CSV reference (`--reference`, `--kp`, `--kd`).
+    Ctc,
+}
+
+/// Integrators.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Method {
+    /// Explicit Euler.
+    Euler,
+    /// Semi-implicit (symplectic) Euler, velocity first.
+    SemiImplicit,
+    /// Classical Runge-Kutta 4.
+    Rk4,
+    /// Adaptive Dormand-Prince 5(4), resampled at --dt.
+    Rk45,
+}
+
+/// Joint-limit handling.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Limits {
+    /// End the run when a joint leaves its limits.
+    Stop,
+    /// Go on and report each excursion.
+    Report,
+    /// Hold joints at their limits (inelastic stop) and report.
+    Clamp,
+}
+
+/// Options of `arkad simulate`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Initial joint positions (rad or m).
+    #[arg(long, allow_hyphen_values = true)]
+    q0: String,
+    /// Initial joint velocities; zero when omitted.
+    #[arg(long, allow_hyphen_values = true)]
+    qd0: Option<String>,
+    /// The torque law.
+    #[arg(long, value_enum, default_value = "zero")]
+    control: Control,
+    /// Constant torque of `--control const` (N·m or N).
+    #[arg(long, allow_hyphen_values = true)]
+    tau: Option<String>,
+    /// Set point of `--control pd`.
+    #[arg(long, allow_hyphen_values = true)]
+    target: Option<String>,
+    /// Position gains: one value for every joint, or one per joint.
+    #[arg(long, allow_hyphen_values = true)]
+    kp: Option<String>,
+    /// Velocity gains: one value for every joint, or one per joint.
+    #[arg(long, allow_hyphen_values = true)]
+    kd: Option<String>,
+    /// With `--control pd`: add the gravity torque g(q).
+    #[arg(long)]
+    gravity_compensation: bool,
+    /// Reference of `--control ctc`: CSV with header t,q1…,qd1…,qdd1… (other columns ignored).
+    #[arg(long)]
+    reference: Option<PathBuf>,
+    /// Simulated time (s).
+    #[arg(long, default_value_t = 2.0)]
+    duration: f64,
+    /// Output interval and fixed step (s).
+    #[arg(long, default_value_t = 1e-3)]
+    dt: f64,
+    /// Integration method.
+    #[arg(long, value_enum, default_value = "rk4")]
+    integrator: Method,
+    /// Relative tolerance of rk45.
+    #[arg(long, default_value_t = 1e-8)]
+    rtol: f64,
+    /// Absolute tolerance of rk45.
+    #[arg(long, default_value_t = 1e-10)]
+    atol: f64,
+    /// Rigid bodies only: no motor inertia, no friction.
+    #[arg(long)]
+    rigid: bool,
+    /// Smooth the Coulomb friction step with tanh(q̇/EPS) (rad/s or m/s).
+    #[arg(long)]
+    friction_smoothing: Option<f64>,
+    /// Joint limits: stop, report or clamp.
+    #[arg(long, value_enum, default_value = "report")]
+    limits: Limits,
+    /// Standard deviation of Gaussian noise added to the logged torques (N·m or N).
+    #[arg(long, default_value_t = 0.0)]
+    noise: f64,
+    /// Seed of the torque noise.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// The CSV file to write (standard output without it).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Also plot q, q̇, τ and the energy to this SVG file.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs with fewer samples than this get no progress bar.
+const PROGRESS_MIN_SAMPLES: usize = 5000;
+/// At most this many points per curve in the SVG.
+const SVG_POINTS: usize = 2000;
+
+fn gains(model: &Model, flag: &str, text: Option<&str>) -> Result<DVector<f64>, CliError> {
+    let text = text.ok_or_else(|| CliError::Input(format!("this control law needs {flag}")))?;
+    let v = parse_list(flag, text)?;
+    match v.len() {
+        1 => Ok(DVector::from_element(model.nq(), v[0])),
+        n if n == model.nq() => Ok(DVector::from_vec(v)),
+        n => Err(CliError::Input(format!(
+            "{flag}: one value or {} values, got {n}",
+            model.nq()
+        ))),
+    }
+}
+
+fn law(args: &Args, model: &Model) -> Result<TorqueLaw, CliError> {
+    let need = |flag: &str, v: &Option<String>| {
+        v.as_deref()
+            .map(Some)
+            .ok_or_else(|| CliError::Input(format!("this control law needs {flag}")))
+            .and_then(|t| parse_vector(model, flag, t).map(DVector::from_vec))
+    };
+    Ok(match args.control {
+        Control::Zero => TorqueLaw::Zero,
+        Control::Const => TorqueLaw::Constant(need("--tau", &args.tau)?),
+        Control::Pd => TorqueLaw::Pd {
+            target: need("--target", &args.target)?,
+            kp: gains(model, "--kp", args.kp.as_deref())?,
+            kd: gains(model, "--kd", args.kd.as_deref())?,
+            gravity_compensation: args.gravity_compensation,
+        },
+        Control::Ctc => {
+            let path = args
+                .reference
+                .as_ref()
+                .ok_or_else(|| CliError::Input("--control ctc needs --reference".into()))?;
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+            TorqueLaw::ComputedTorque {
+                reference: JointTrajectory::from_csv_str(
+                    &text,
+                    model.nq(),
+                    &path.display().to_string(),
+                )?,
+                kp: gains(model, "--kp", args.kp.as_deref())?,
+                kd: gains(model, "--kd", args.kd.as_deref())?,
+            }
+        }
+    })
+}
+
+fn settings(args: &Args) -> Result<SimulationSettings, CliError> {
+    let mut o = options(args.rigid);
+    if let Some(eps) = args.friction_smoothing {
+        if !args.rigid {
+            o.friction = FrictionModel::Smooth { epsilon: eps };
+        }
+    }
+    if !(args.noise >= 0.0 && args.noise.is_finite()) {
+        return Err(CliError::Input(format!(
+            "--noise: {} must be finite and non-negative",
+            args.noise
+        )));
+    }
+    let s = SimulationSettings {
+        duration: args.duration,
+        dt: args.dt,
+        integrator: match args.integrator {
+            Method::Euler => Integrator::Euler,
+            Method::SemiImplicit => Integrator::SemiImplicitEuler,
+            Method::Rk4 => Integrator::Rk4,
+            Method::Rk45 => Integrator::DormandPrince45,
+        },
+        adaptive: AdaptiveSettings {
+            rtol: args.rtol,
+            atol: args.atol,
+            ..AdaptiveSettings::default()
+        },
+        options: o,
+        limits: match args.limits {
+            Limits::Stop => LimitPolicy::Stop,
+            Limits::Report => LimitPolicy::Report,
+            Limits::Clamp => LimitPolicy::Clamp,
+        },
+    };
+    s.validate()?;
+    Ok(s)
+}
+
+/// The CSV header `t,q1,…,qn,qd1,…,qdd1,…,tau1,…,energy`.
+fn header(n: usize) -> String {
+    let mut cols = vec!["t".to_string()];
+    for prefix in ["q", "qd", "qdd", "tau"] {
+        cols.extend((1..=n).map(|k| format!("{prefix}{k}")));
+    }
+    cols.push("energy".into());
+    cols.join(",")
+}
+
+/// A standard normal deviate (Box-Muller).
+fn gaussian(rng: &mut impl Rng) -> f64 {
+    let u: f64 = 1.0 - rng.random::<f64>();
+    let v: f64 = rng.random();
+    (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+}
+
+/// Runs the simulation, writes the CSV (and SVG) and prints the summary.
+pub fn run(args: Args) -> CliResult {
+    let model = args.robot.load(false)?.model;
+    let q0 = parse_q(&model, &args.q0, false)?;
+    let qd0 = parse_vector(&model, "--qd0", args.qd0.as_deref())?;
+    let law = law(&args, &model)?;
+    let s = settings(&args)?;
+    law.validate(&model)?;
+    let n = model.nq();
+    let mut out: Box<dyn Write> = match &args.out {
+        Some(p) => Box::new(std::io::BufWriter::new(
+            std::fs::File::create(p)
+                .map_err(|e| CliError::Input(format!("{}: {e}", p.display())))?,
+        )),
+        None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
+    };
+    writeln!(out, "{}", header(n))?;
+    let total = s.intervals() + 1;
+    let bar = if std::io::stderr().is_terminal() && total >= PROGRESS_MIN_SAMPLES {
+        indicatif::ProgressBar::with_draw_target(
+            Some(total as u64),
+            indicatif::ProgressDrawTarget::stderr(),
+        )
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let (stride, mut count) = (total.div_ceil(SVG_POINTS), 0usize);
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(args.seed);
+    let (mut first, mut last) = (None, 0.0);
+    let mut io_error = None;
+    let mut data = model.data();
+    let mut line = String::new();
+    let report = simulate(&model, &mut data, &q0, &qd0, &law, &s, |x| {
+        let e = x.energy.total();
+        first.get_or_insert(e);
+        last = e;
+        let mut row = Vec::with_capacity(2 + 4 * n);
+        row.push(x.t);
+        row.extend(x.q.iter().chain(x.qd).chain(x.qdd));
+        row.extend(x.tau.iter().map(|t| {
+            if args.noise > 0.0 {
+                t + args.noise * gaussian(&mut rng)
+            } else {
+                *t
+            }
+        }));
+        row.push(e);
+        line.clear();
+        for (k, v) in row.iter().enumerate() {
+            if k > 0 {
+                line.push(',');
+            }
+            line.push_str(&v.to_string());
+        }
+        if let Err(err) = writeln!(out, "{line}") {
+            io_error = Some(err);
+            return ControlFlow::Break(());
+        }
+        bar.inc(1);
+        if args.svg.is_some() && count % stride == 0 {
+            rows.push(row);
+        }
+        count += 1;
+        ControlFlow::Continue(())
+    })?;
+    bar.finish_and_clear();
+    if let Some(e) = io_error {
+        return Err(e.into());
+    }
+    out.flush()?;
+    drop(out);
+    if let Some(path) = &args.svg {
+        plot(path, &model, &rows)
+            .map_err(|e| CliError::Output(format!("{}: {e}", path.display())))?;
+    }
+    summarize(&args, &model, &s, &report, first.unwrap_or(0.0), last)
+}
+
+fn status_text(status: &SimulationStatus, model: &Model) -> String {
+    match *status {
+        SimulationStatus::Completed => "completed".into(),
+        SimulationStatus::JointLimit { index, time } => format!(
+            "stopped: {} left its limits at t = {time} s",
+            model.dof_names()[index]
+        ),
+        SimulationStatus::StepSizeUnderflow { time } => {
+            format!("failed: the adaptive step fell below its minimum at t = {time} s")
+        }
+        SimulationStatus::Diverged { time } => {
+            format!("failed: the state diverged at t = {time} s")
+        }
+        SimulationStatus::Interrupted { time } => format!("interrupted at t = {time} s"),
+    }
+}
+
+fn summarize(
+    args: &Args,
+    model: &Model,
+    s: &SimulationSettings,
+    report: &SimulationReport,
+    e0: f64,
+    e1: f64,
+) -> CliResult {
+    let status = status_text(&report.status, model);
+    let events: Vec<String> = report
+        .limit_events
+        .iter()
+        .map(|e| {
+            let l = &model.dof_joint(e.index).limits;
+            format!(
+                "{} left [{}, {}] at t = {} s (value {})",
+                model.dof_names()[e.index],
+                l.lower,
+                l.upper,
+                e.time,
+                e.value
+            )
+        })
+        .collect();
+    if args.json {
+        print_json(&json!({
+            "robot": model.name(),
+            "integrator": s.integrator.name(),
+            "status": status,
+            "samples": report.samples,
+            "steps": report.steps,
+            "energy_start": e0,
+            "energy_end": e1,
+            "energy_drift": e1 - e0,
+            "limit_events": events,
+        }))?;
+    } else {
+        // With the CSV on standard output the summary goes to standard error.
+        let text = format!(
+            "{}: {} with dt = {} s over {} s: {status}; {} samples, {} integrator steps\nenergy: {e0:.9} J at the start, {e1:.9} J at the end (drift {:.3e} J)\n{}",
+            model.name(),
+            s.integrator,
+            s.dt,
+            s.duration,
+            report.samples,
+            report.steps,
+            e1 - e0,
+            events.iter().map(|e| format!("joint limit: {e}\n")).collect::<String>(),
+        );
+        if args.out.is_some() {
+            out!("{text}")?;
+        } else {
+            eprint!("{text}");
+        }
+    }
+    match report.status {
+        SimulationStatus::StepSizeUnderflow { .. } | SimulationStatus::Diverged { .. } => {
+            Err(CliError::NoSolution(status))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Four panels: q, q̇, τ and the total energy against time.
+fn plot(path: &Path, model: &Model, rows: &[Vec<f64>]) -> Result<(), Box<dyn std::error::Error>> {
+    use plotters::prelude::*;
+    let n = model.nq();
+    let root = SVGBackend::new(path, (960, 1200)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let t_end = rows.last().map_or(1.0, |r| r[0]).max(1e-9);
+    let panels = [
+        ("q (rad, m)", 1, n),
+        ("q̇ (rad/s, m/s)", 1 + n, n),
+        ("τ (N·m, N)", 1 + 3 * n, n),
+        ("energy (J)", 1 + 4 * n, 1),
+    ];
+    for (area, (title, first, count)) in root.split_evenly((4, 1)).iter().zip(panels) {
+        let values = rows
+            .iter()
+            .flat_map(|r| r[first..first + count].iter().copied());
+        let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+        let pad = ((hi - lo) * 0.05).max(1e-9);
+        let (lo, hi) = if lo.is_finite() {
+            (lo - pad, hi + pad)
+        } else {
+            (-1.0, 1.0)
+        };
+        let mut chart = ChartBuilder::on(area)
+            .caption(title, ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..t_end, lo..hi)?;
+        chart.configure_mesh().x_desc("t (s)").draw()?;
+        for k in 0..count {
+            let color = Palette99::pick(k).to_rgba();
+            let label = if count == 1 {
+                "E = T + U".to_string()
+            } else {
+                model.dof_names()[k].to_string()
+            };
+            chart
+                .draw_series(LineSeries::new(
+                    rows.iter().map(|r| (r[0], r[first + k])),
+                    color.stroke_width(2),
+                ))?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}

@@ -1,0 +1,104 @@
+//! Forward dynamics by the articulated-body algorithm (ABA).
+//!
+//! Featherstone 2008, RBDA Table 7.1 (Featherstone 1983), in the world frame, where the
+//! articulated inertias of the children add to their parent's without a transform:
+//!
+//! ```text
+//! pass 1, i = 1..n:  v_i = v_λ(i) + S_i·q̇_i,   c_i = v_i × S_i·q̇_i
+//!                    IA_i = I_i,   pA_i = v_i ×* I_i·v_i
+//! pass 2, i = n..1:  U_i = IA_i·S_i,   D_i = S_iᵀ·U_i + G_i²·Jm_i,   u_i = τ_i − τ_f,i − S_iᵀ·pA_i
+//!                    Ia = IA_i − U_i·U_iᵀ/D_i,   pa = pA_i + Ia·c_i + U_i·u_i/D_i
+//!                    IA_λ(i) += Ia,   pA_λ(i) += pa
+//! pass 3, i = 1..n:  a_i = a_λ(i) + c_i   (a_0 = [−g; 0]),
+//!                    q̈_i = (u_i − U_iᵀ·a_i)/D_i,   a_i += S_i·q̈_i
+//! ```
+//!
+//! The motor inertia `G²·Jm` is a scalar added to `D_i` (what Pinocchio calls armature).
+
+use nalgebra::DVector;
+
+use super::cholesky::forward_dynamics_cholesky;
+use super::crba::world_bodies_from_q;
+use super::friction::joint_friction;
+use super::{check_vector, singular_inertia, DynamicsOptions};
+use crate::error::Result;
+use crate::model::{Data, Model};
+use crate::spatial::{ArticulatedInertia, Motion};
+
+/// Forward dynamics `q̈ = M⁻¹·(τ − h(q, q̇) − τ_f(q̇))` by the ABA, into `data.dynamics.qdd`.
+///
+/// `tau` (N·m or N) has [`Model::nq`] values. A model with mimic joints is solved by
+/// [`forward_dynamics_cholesky`] instead (same result). An error if some joint moves no inertia
+/// (M singular). Also fills the kinematics blocks of `data`; allocates nothing.
+///
+/// ```
+/// use arkad::dynamics::{aba, rnea, DynamicsOptions};
+/// let model = arkad::model::robots::builtin("puma560").unwrap();
+/// let mut data = model.data();
+/// let (q, qd, qdd) = ([0.1, 0.2, -0.3, 0.4, 0.5, 0.6], [0.5, -0.4, 0.3, 0.2, -0.1, 0.7], [1.0; 6]);
+/// let o = DynamicsOptions::FULL;
+/// let tau = rnea(&model, &mut data, &q, &qd, &qdd, &o).unwrap().clone();
+/// let back = aba(&model, &mut data, &q, &qd, tau.as_slice(), &o).unwrap();
+/// assert!(back.iter().all(|a| (a - 1.0).abs() < 1e-9));
+/// ```
+pub fn aba<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    options: &DynamicsOptions,
+) -> Result<&'a DVector<f64>> {
+    model.check_q("q", q)?;
+    check_vector(model, "qd", qd)?;
+    check_vector(model, "tau", tau)?;
+    options.validate()?;
+    if data.dynamics.consts.has_mimic {
+        return forward_dynamics_cholesky(model, data, q, qd, tau, options);
+    }
+    world_bodies_from_q(model, data, q);
+    let d = &mut data.dynamics;
+    let (w, ab, c) = (&mut d.world, &mut d.articulated, &d.consts);
+    let joints = model.joints();
+    for (i, j) in joints.iter().enumerate() {
+        let vp = j.parent.map_or(Motion::zero(), |p| w.v[p]);
+        let vj = w.s[i] * qd[i];
+        let v = vp + vj;
+        let inertia = &w.inertia[i];
+        w.v[i] = v;
+        ab.c[i] = v.cross(&vj);
+        ab.ia[i] = ArticulatedInertia::from_rigid(inertia);
+        ab.pa[i] = v.cross_force(&inertia.mul_motion(&v));
+        ab.u[i] = tau[i] - joint_friction(&j.drive, qd[i], options.friction);
+    }
+    for (i, j) in joints.iter().enumerate().rev() {
+        let s = &w.s[i];
+        let u_force = ab.ia[i].mul_motion(s);
+        let dd = s.dot(&u_force)
+            + if options.motor_inertia {
+                c.armature[i]
+            } else {
+                0.0
+            };
+        if !(dd > 0.0) {
+            return Err(singular_inertia(model, i, true));
+        }
+        let u = ab.u[i] - s.dot(&ab.pa[i]);
+        (ab.u_force[i], ab.d[i], ab.u[i]) = (u_force, dd, u);
+        if let Some(p) = j.parent {
+            let mut ia = ab.ia[i];
+            ia.sub_outer(&u_force, 1.0 / dd);
+            let pa = ab.pa[i] + ia.mul_motion(&ab.c[i]) + u_force * (u / dd);
+            ab.ia[p] += ia;
+            ab.pa[p] += pa;
+        }
+    }
+    let a0 = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
+    for (i, j) in joints.iter().enumerate() {
+        let a = j.parent.map_or(a0, |p| w.a[p]) + ab.c[i];
+        let qdd = (ab.u[i] - a.dot(&ab.u_force[i])) / ab.d[i];
+        w.a[i] = a + w.s[i] * qdd;
+        d.qdd[i] = qdd;
+    }
+    Ok(&d.qdd)
+}

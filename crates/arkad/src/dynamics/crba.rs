@@ -1,0 +1,135 @@
+//! The joint-space inertia matrix by the composite rigid body algorithm (CRBA).
+//!
+//! Featherstone 2008, RBDA Table 6.2 (Walker & Orin 1982), in the world frame, where the
+//! composite inertias add without transforms:
+//!
+//! ```text
+//! (1) IC_i = I_i + Σ_{children c} IC_c          (tip to base; I_i the world inertia of body i)
+//! (2) α_i = IC_i·S_i
+//! (3) M_ij = M_ji = S_jᵀ·α_i   for every j on the path from i to the root (j ⪯ i)
+//! (4) M_ii += G_i²·Jm_i         (motor inertia, unless rigid)
+//! ```
+//!
+//! The full symmetric matrix is written (not a triangle). Mimic joints contract (3) into
+//! `M[k_i, k_j] += m_i·m_j·S_jᵀ·α_i`.
+
+use nalgebra::DMatrix;
+
+use super::{DynamicsData, DynamicsOptions};
+use crate::error::Result;
+use crate::model::{Data, Model};
+
+/// The joint-space inertia matrix `M(q)` (nq × nq, kg·m² / kg), into
+/// `data.dynamics.mass_matrix`; with [`DynamicsOptions::RIGID`] without motor inertia.
+/// Also fills the kinematics blocks of `data`. Allocates nothing.
+///
+/// ```
+/// use arkad::dynamics::{crba, DynamicsOptions};
+/// let model = arkad::model::robots::builtin("stanford").unwrap();
+/// let mut data = model.data();
+/// let m = crba(&model, &mut data, &[0.1, 0.2, 0.3, 0.4, 0.5, 0.6], &DynamicsOptions::FULL).unwrap();
+/// assert_eq!(m, &m.transpose());
+/// ```
+pub fn crba<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    options: &DynamicsOptions,
+) -> Result<&'a DMatrix<f64>> {
+    model.check_q("q", q)?;
+    options.validate()?;
+    world_bodies_from_q(model, data, q);
+    let d = &mut data.dynamics;
+    composite_pass(model, d);
+    fill_mass_matrix(model, d, options);
+    Ok(&d.mass_matrix)
+}
+
+/// Equations (1)–(2): `world.inertia` becomes the composite inertias, `world.alpha` the `α_i`.
+#[inline]
+pub(crate) fn composite_pass(model: &Model, d: &mut DynamicsData) {
+    let w = &mut d.world;
+    for (i, j) in model.joints().iter().enumerate().rev() {
+        w.alpha[i] = w.inertia[i].mul_motion(&w.s[i]);
+        if let Some(p) = j.parent {
+            let ic = w.inertia[i];
+            w.inertia[p] += ic;
+        }
+    }
+}
+
+/// The kinematics pass (it fills `joint_values`, `parent_from_joint`, `world_from_joint`, as
+/// [`forward_kinematics`](crate::kinematics::forward_kinematics) does) fused with the world
+/// motion subspaces `S_i` and world inertias `I_i` of every body.
+#[inline]
+pub(crate) fn world_bodies_from_q(model: &Model, data: &mut Data, q: &[f64]) {
+    let Data {
+        joint_values,
+        parent_from_joint,
+        world_from_joint,
+        dynamics: d,
+        ..
+    } = data;
+    let (w, c) = (&mut d.world, &d.consts);
+    for (i, j) in model.joints().iter().enumerate() {
+        let qi = j.value(q);
+        let x = j.parent_from_child(qi);
+        let world = match j.parent {
+            Some(p) => world_from_joint[p] * x,
+            None => x,
+        };
+        joint_values[i] = qi;
+        parent_from_joint[i] = x;
+        world_from_joint[i] = world;
+        w.s[i] = c.s[i].transform(&world);
+        w.inertia[i] = c.inertia[i].transform(&world);
+    }
+}
+
+/// Equations (3)–(4) from `world.alpha` and `world.s`.
+#[inline]
+pub(crate) fn fill_mass_matrix(model: &Model, d: &mut DynamicsData, options: &DynamicsOptions) {
+    let (w, c, m) = (&d.world, &d.consts, &mut d.mass_matrix);
+    let joints = model.joints();
+    if !c.has_mimic {
+        // One joint per column: write each entry once (zeros stay only between branches).
+        let n = joints.len();
+        let out = m.as_mut_slice();
+        out.fill(0.0);
+        for i in 0..n {
+            let alpha = &w.alpha[i];
+            out[i * n + i] = w.s[i].dot(alpha)
+                + if options.motor_inertia {
+                    c.armature[i]
+                } else {
+                    0.0
+                };
+            let mut j = joints[i].parent;
+            while let Some(k) = j {
+                let v = w.s[k].dot(alpha);
+                out[i * n + k] = v;
+                out[k * n + i] = v;
+                j = joints[k].parent;
+            }
+        }
+        return;
+    }
+    m.fill(0.0);
+    for i in 0..joints.len() {
+        let alpha = &w.alpha[i];
+        let diag = w.s[i].dot(alpha)
+            + if options.motor_inertia {
+                c.armature[i]
+            } else {
+                0.0
+            };
+        c.add(m, i, i, diag);
+        let mut j = joints[i].parent;
+        while let Some(k) = j {
+            let v = w.s[k].dot(alpha);
+            c.add(m, i, k, v);
+            c.add(m, k, i, v);
+            j = joints[k].parent;
+        }
+    }
+}

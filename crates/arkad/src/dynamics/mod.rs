@@ -1,0 +1,390 @@
+//! Dynamics: inverse and forward dynamics, their derivatives, energy and simulation.
+//!
+//! The joint-space model (Siciliano et al. 2009, §7.1–7.3; Corke 2017, §9.1 for the drive):
+//!
+//! ```text
+//! M(q)·q̈ + C(q, q̇)·q̇ + g(q) + τ_f(q̇) = τ − Jᵀ(q)·h_e
+//! ```
+//!
+//! `M` includes the reflected motor inertia `G²·Jm` on its diagonal and
+//! `τ_f = G²·B·q̇ + |G|·c(q̇)` is the torque each drive spends on friction ([`friction`]), unless
+//! [`DynamicsOptions`] leave them out ([`DynamicsOptions::RIGID`]); `h = C·q̇ + g` never
+//! includes friction; `h_e` is the wrench the robot exerts on its environment.
+//!
+//! | file | computes | source |
+//! |---|---|---|
+//! | [`rnea`] | `τ(q, q̇, q̈)`, `g(q)`, `h(q, q̇)`, in body frames | Featherstone 2008, RBDA Table 5.1 |
+//! | [`crba`] | `M(q)`, full and symmetric | RBDA Table 6.2 (composite rigid bodies) |
+//! | [`lagrange`] | `M(q)` and `g(q)` from link Jacobians | Siciliano et al. 2009, eq. 7.32, 7.39 |
+//! | [`coriolis`] | `∂M/∂q`, `C(q, q̇)` from Christoffel symbols and recursively | Siciliano eq. 7.44–7.45 |
+//! | [`aba`] | `q̈ = M⁻¹(τ − h − τ_f)` | RBDA Table 7.1 (articulated bodies) |
+//! | [`cholesky`] | the same by `M = L·Lᵀ` | Featherstone 2008, §6.3 |
+//! | [`minv`] | `M⁻¹(q)` directly | Carpentier 2018, *Analytical inverse of the JSIM* |
+//! | [`derivatives`] | `∂τ/∂q`, `∂τ/∂q̇`, `∂q̈/∂q`, `∂q̈/∂q̇`, `∂q̈/∂τ` | Carpentier & Mansard 2018 |
+//! | [`friction`] | `τ_f(q̇)` | Corke 2017, §9.1.1 (Robotics Toolbox) |
+//! | [`energy`] | kinetic and potential energy | Siciliano eq. 7.10, 7.24 |
+//! | [`integrate`] | Euler, semi-implicit Euler, RK4, Dormand-Prince 5(4) | Hairer et al. 1993, §II.1–II.6; Dormand & Prince 1980 |
+//! | [`simulate`] | a robot under a torque law | — |
+//!
+//! Symbols in the algorithm bodies follow Featherstone's Tables 5.1 and 7.1: `s` the motion
+//! subspace of a joint (constant in its body frame), `x` the transform parent ← child, `v`, `a`
+//! body velocities and accelerations, `f` body forces, `ia`, `pa` articulated inertias and
+//! bias forces, `u`, `d` the projections `IA·s` and `sᵀ·IA·s`. Spatial vectors are
+//! [`Motion`](crate::spatial::Motion) and [`Force`](crate::spatial::Force) (linear part first in
+//! every public 6-vector). Algorithms marked *world* work in the world frame (as Pinocchio's
+//! `WORLD` convention), where composite quantities add without transforms.
+//!
+//! **Mimic joints.** A joint with coupling `θ_i = m_i·q[k_i] + o_i` is handled exactly: joint
+//! rates are `m_i·q̇[k_i]`, torques are summed `τ[k] = Σ m_i·τ_i`, and matrices are contracted,
+//! `M = Gᵀ·M_θ·G`. The articulated-body recursions ([`aba`], [`minv`]) need one joint per
+//! configuration variable; for a model with mimic joints they fall back to the Cholesky route.
+
+pub mod aba;
+pub mod cholesky;
+pub mod coriolis;
+pub mod crba;
+pub mod derivatives;
+pub mod energy;
+pub mod friction;
+pub mod integrate;
+pub mod lagrange;
+pub mod minv;
+pub mod rnea;
+pub mod simulate;
+
+pub use aba::aba;
+pub use cholesky::forward_dynamics_cholesky;
+pub use coriolis::{coriolis, coriolis_christoffel, mass_matrix_derivatives};
+pub use crba::crba;
+pub use derivatives::{aba_derivatives, rnea_derivatives, AbaDerivatives, RneaDerivatives};
+pub use energy::{energy, kinetic_energy, potential_energy, Energy};
+pub use friction::{friction_torque, joint_friction, FrictionModel};
+pub use integrate::{AdaptiveSettings, Integrator};
+pub use lagrange::{gravity_lagrange, mass_matrix_lagrange};
+pub use minv::minv;
+pub use rnea::{gravity, nonlinear_effects, rnea, rnea_with_wrenches, ExternalWrench, WrenchSite};
+pub use simulate::{
+    simulate, JointTrajectory, LimitPolicy, Sample, SimulationReport, SimulationSettings,
+    SimulationStatus, TorqueLaw,
+};
+
+use nalgebra::{DMatrix, DVector, Matrix6xX};
+
+use crate::error::{check_finite, check_len, Error, Result};
+use crate::model::Model;
+use crate::spatial::{ArticulatedInertia, Force, Motion, SpatialInertia, Transform};
+
+/// Which parts of the drive model enter the dynamics.
+///
+/// The default, [`DynamicsOptions::FULL`], uses everything the model gives; [`DynamicsOptions::RIGID`]
+/// (the CLI's `--rigid`) leaves out motor inertia and friction, which is what Pinocchio computes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DynamicsOptions {
+    /// Add the reflected motor inertia `G²·Jm` to the diagonal of `M` (default true).
+    pub motor_inertia: bool,
+    /// The friction torque `τ_f(q̇)` (default [`FrictionModel::Exact`]).
+    pub friction: FrictionModel,
+}
+
+impl DynamicsOptions {
+    /// Motor inertia and exact (discontinuous) friction, as Robotics Toolbox models them.
+    pub const FULL: Self = Self {
+        motor_inertia: true,
+        friction: FrictionModel::Exact,
+    };
+    /// Rigid bodies only: no motor inertia, no friction.
+    pub const RIGID: Self = Self {
+        motor_inertia: false,
+        friction: FrictionModel::Off,
+    };
+
+    /// Checks the friction settings (a smoothing width must be positive and finite).
+    pub fn validate(&self) -> Result<()> {
+        self.friction.validate()
+    }
+}
+
+impl Default for DynamicsOptions {
+    fn default() -> Self {
+        Self::FULL
+    }
+}
+
+/// The workspace of the dynamics algorithms, one block per stage; a field of
+/// [`Data`](crate::Data), sized once by [`DynamicsData::new`] so no algorithm allocates.
+///
+/// | block | filled by |
+/// |---|---|
+/// | `joint` | every algorithm (joint rates gathered from q̇, q̈, joint torques) |
+/// | `body` | [`rnea`](rnea::rnea), [`gravity`](rnea::gravity), [`nonlinear_effects`](rnea::nonlinear_effects), [`kinetic_energy`](energy::kinetic_energy) |
+/// | `world` | [`crba`](crba::crba), [`coriolis`](coriolis::coriolis), [`rnea_derivatives`](derivatives::rnea_derivatives), [`aba`](aba::aba), [`minv`](minv::minv), [`mass_matrix_derivatives`](coriolis::mass_matrix_derivatives) |
+/// | `articulated` | [`aba`](aba::aba), [`minv`](minv::minv) |
+/// | results | the algorithm named in each field's documentation |
+#[derive(Debug, Clone)]
+pub struct DynamicsData {
+    pub(crate) consts: ModelConstants,
+    /// Joint-level rates and torques.
+    pub joint: JointBlock,
+    /// The body-frame Newton-Euler pass.
+    pub body: BodyBlock,
+    /// World-frame quantities and composites.
+    pub world: WorldBlock,
+    /// Articulated-body quantities.
+    pub articulated: ArticulatedBlock,
+    /// Joint torque τ ([`rnea`](rnea::rnea), [`rnea_derivatives`](derivatives::rnea_derivatives)).
+    pub tau: DVector<f64>,
+    /// Gravity torque g(q) ([`gravity`](rnea::gravity), [`gravity_lagrange`](lagrange::gravity_lagrange)).
+    pub gravity: DVector<f64>,
+    /// Nonlinear effects h = C·q̇ + g ([`nonlinear_effects`](rnea::nonlinear_effects)).
+    pub nle: DVector<f64>,
+    /// Friction torque τ_f ([`friction_torque`](friction::friction_torque)).
+    pub friction: DVector<f64>,
+    /// Joint acceleration q̈ ([`aba`](aba::aba), [`forward_dynamics_cholesky`](cholesky::forward_dynamics_cholesky)).
+    pub qdd: DVector<f64>,
+    /// Joint-space inertia M ([`crba`](crba::crba), [`mass_matrix_lagrange`](lagrange::mass_matrix_lagrange), [`rnea_derivatives`](derivatives::rnea_derivatives)).
+    pub mass_matrix: DMatrix<f64>,
+    /// M⁻¹ ([`minv`](minv::minv), [`aba_derivatives`](derivatives::aba_derivatives)).
+    pub minv: DMatrix<f64>,
+    /// Coriolis matrix C ([`coriolis`](coriolis::coriolis), [`coriolis_christoffel`](coriolis::coriolis_christoffel), [`rnea_derivatives`](derivatives::rnea_derivatives)).
+    pub coriolis: DMatrix<f64>,
+    /// ∂M/∂q_k for each k ([`mass_matrix_derivatives`](coriolis::mass_matrix_derivatives)).
+    pub mass_matrix_derivatives: Vec<DMatrix<f64>>,
+    /// ∂τ/∂q ([`rnea_derivatives`](derivatives::rnea_derivatives)).
+    pub dtau_dq: DMatrix<f64>,
+    /// ∂τ/∂q̇ ([`rnea_derivatives`](derivatives::rnea_derivatives)).
+    pub dtau_dqd: DMatrix<f64>,
+    /// ∂q̈/∂q ([`aba_derivatives`](derivatives::aba_derivatives)).
+    pub dqdd_dq: DMatrix<f64>,
+    /// ∂q̈/∂q̇ ([`aba_derivatives`](derivatives::aba_derivatives)).
+    pub dqdd_dqd: DMatrix<f64>,
+    /// The Cholesky factor L of M (lower triangle; [`forward_dynamics_cholesky`](cholesky::forward_dynamics_cholesky)).
+    pub cholesky: DMatrix<f64>,
+    /// A 6×nq Jacobian scratch ([`mass_matrix_lagrange`](lagrange::mass_matrix_lagrange), [`gravity_lagrange`](lagrange::gravity_lagrange)).
+    pub jacobian: Matrix6xX<f64>,
+}
+
+/// What the algorithms read from the model, laid out once.
+#[derive(Debug, Clone)]
+pub(crate) struct ModelConstants {
+    /// Motion subspace of each joint in its body frame.
+    pub s: Vec<Motion>,
+    /// Each body's spatial inertia in its body frame (payload included).
+    pub inertia: Vec<SpatialInertia>,
+    /// Reflected motor inertia `G²·Jm` of each joint.
+    pub armature: Vec<f64>,
+    /// Configuration index `k_i` of each joint.
+    pub index: Vec<usize>,
+    /// Coupling multiplier `m_i` of each joint.
+    pub multiplier: Vec<f64>,
+    /// Whether the coupling is not the identity (`k_i = i`, `m_i = 1`): a mimic joint.
+    pub has_mimic: bool,
+}
+
+/// Joint-level rates and torques (one entry per joint; with mimic joints there are more joints
+/// than configuration variables).
+#[derive(Debug, Clone)]
+pub struct JointBlock {
+    /// Joint velocities `m_i·q̇[k_i]`.
+    pub qd: Vec<f64>,
+    /// Joint accelerations `m_i·q̈[k_i]`.
+    pub qdd: Vec<f64>,
+    /// Rigid-body joint torques `sᵢ·fᵢ`.
+    pub tau: Vec<f64>,
+}
+
+/// The body-frame Newton-Euler pass (RBDA Table 5.1): every vector in its body's frame.
+#[derive(Debug, Clone)]
+pub struct BodyBlock {
+    /// `parent_from_child(q)` of each joint (Featherstone's `X_λ(i)←i`).
+    pub x: Vec<Transform>,
+    /// Body velocities.
+    pub v: Vec<Motion>,
+    /// Body accelerations, gravity entered as a base acceleration `−g`.
+    pub a: Vec<Motion>,
+    /// Body forces: `I·a + v ×* I·v`, then the whole subtree's after the backward pass.
+    pub f: Vec<Force>,
+}
+
+/// World-frame quantities (all spatial vectors at the world origin, in world axes).
+#[derive(Debug, Clone)]
+pub struct WorldBlock {
+    /// Motion subspace `S_i` of each joint.
+    pub s: Vec<Motion>,
+    /// Body velocities `v_i`.
+    pub v: Vec<Motion>,
+    /// Body accelerations `a_i` (gravity entered as a base acceleration).
+    pub a: Vec<Motion>,
+    /// Composite inertia `IC_i` of the subtree of body i.
+    pub inertia: Vec<SpatialInertia>,
+    /// Time derivative of the composite inertia, `Σ İ_j` over the subtree.
+    pub inertia_rate: Vec<SpatialInertia>,
+    /// Composite momentum `Σ I_j·v_j` over the subtree.
+    pub momentum: Vec<Force>,
+    /// Composite force `F_i = Σ (I_j·a_j + v_j ×* I_j·v_j)` over the subtree.
+    pub force: Vec<Force>,
+    /// `ψ_i = S_i × v_λ(i)` (so that `Ṡ_i = −ψ_i`).
+    pub psi: Vec<Motion>,
+    /// `φ_i = S_i × a_λ(i) − ψ_i × v_λ(i)`.
+    pub phi: Vec<Motion>,
+    /// `α_i = IC_i·S_i`.
+    pub alpha: Vec<Force>,
+    /// `β_i = BC_iᵀ·S_i`, `BC_i` the composite Coriolis matrix of Echeandia & Wensing (2021).
+    pub beta: Vec<Force>,
+    /// `γ_i = BC_i·S_i − IC_i·ψ_i`.
+    pub gamma: Vec<Force>,
+    /// `ρ_i = S_i ×* F_i − IC_i·φ_i − 2·BC_i·ψ_i`.
+    pub rho: Vec<Force>,
+}
+
+/// Articulated-body quantities (RBDA Table 7.1), in the world frame.
+#[derive(Debug, Clone)]
+pub struct ArticulatedBlock {
+    /// Articulated inertia `IA_i`.
+    pub ia: Vec<ArticulatedInertia>,
+    /// Bias force `pA_i`.
+    pub pa: Vec<Force>,
+    /// `U_i = IA_i·S_i`.
+    pub u_force: Vec<Force>,
+    /// `D_i = S_iᵀ·U_i` (+ motor inertia).
+    pub d: Vec<f64>,
+    /// `u_i = τ_i − S_iᵀ·pA_i`.
+    pub u: Vec<f64>,
+    /// Velocity-product acceleration `c_i = v_i × S_i·q̇_i`.
+    pub c: Vec<Motion>,
+    /// [`minv`](minv::minv): bias forces of unit torques, `njoints × njoints`, row-major by joint.
+    pub pa_cols: Vec<Force>,
+    /// [`minv`](minv::minv): accelerations of unit torques, `njoints × njoints`, row-major by joint.
+    pub a_cols: Vec<Motion>,
+}
+
+impl DynamicsData {
+    /// Buffers sized for `model`.
+    pub fn new(model: &Model) -> Self {
+        let (n, nq) = (model.njoints(), model.nq());
+        let joints = model.joints();
+        let s = joints
+            .iter()
+            .map(|j| {
+                let axis = j.axis().into_inner();
+                match j.kind {
+                    crate::model::JointKind::Revolute => {
+                        Motion::new(nalgebra::Vector3::zeros(), axis)
+                    }
+                    crate::model::JointKind::Prismatic => {
+                        Motion::new(axis, nalgebra::Vector3::zeros())
+                    }
+                }
+            })
+            .collect();
+        let consts = ModelConstants {
+            s,
+            inertia: model
+                .body_inertias()
+                .iter()
+                .map(SpatialInertia::from_inertia)
+                .collect(),
+            armature: joints.iter().map(|j| j.drive.reflected_inertia()).collect(),
+            index: joints.iter().map(|j| j.coupling.index).collect(),
+            multiplier: joints.iter().map(|j| j.coupling.multiplier).collect(),
+            has_mimic: n != nq
+                || joints
+                    .iter()
+                    .enumerate()
+                    .any(|(i, j)| j.coupling.index != i || j.coupling.multiplier != 1.0),
+        };
+        let motions = || vec![Motion::zero(); n];
+        let forces = || vec![Force::zero(); n];
+        let square = || DMatrix::zeros(nq, nq);
+        Self {
+            consts,
+            joint: JointBlock {
+                qd: vec![0.0; n],
+                qdd: vec![0.0; n],
+                tau: vec![0.0; n],
+            },
+            body: BodyBlock {
+                x: vec![Transform::identity(); n],
+                v: motions(),
+                a: motions(),
+                f: forces(),
+            },
+            world: WorldBlock {
+                s: motions(),
+                v: motions(),
+                a: motions(),
+                inertia: vec![SpatialInertia::zero(); n],
+                inertia_rate: vec![SpatialInertia::zero(); n],
+                momentum: forces(),
+                force: forces(),
+                psi: motions(),
+                phi: motions(),
+                alpha: forces(),
+                beta: forces(),
+                gamma: forces(),
+                rho: forces(),
+            },
+            articulated: ArticulatedBlock {
+                ia: vec![ArticulatedInertia::default(); n],
+                pa: forces(),
+                u_force: forces(),
+                d: vec![0.0; n],
+                u: vec![0.0; n],
+                c: motions(),
+                pa_cols: vec![Force::zero(); n * n],
+                a_cols: vec![Motion::zero(); n * n],
+            },
+            tau: DVector::zeros(nq),
+            gravity: DVector::zeros(nq),
+            nle: DVector::zeros(nq),
+            friction: DVector::zeros(nq),
+            qdd: DVector::zeros(nq),
+            mass_matrix: square(),
+            minv: square(),
+            coriolis: square(),
+            mass_matrix_derivatives: vec![square(); nq],
+            dtau_dq: square(),
+            dtau_dqd: square(),
+            dqdd_dq: square(),
+            dqdd_dqd: square(),
+            cholesky: square(),
+            jacobian: Matrix6xX::zeros(nq),
+        }
+    }
+}
+
+impl ModelConstants {
+    /// Gathers joint values of a configuration-space rate: `out_i = m_i·x[k_i]`.
+    #[inline]
+    pub(crate) fn gather(&self, x: &[f64], out: &mut [f64]) {
+        for ((o, &k), &m) in out.iter_mut().zip(&self.index).zip(&self.multiplier) {
+            *o = m * x[k];
+        }
+    }
+
+    /// Adds joint-level entry (i, j) of a matrix into the configuration-space matrix:
+    /// `out[k_i, k_j] += m_i·m_j·value` (the contraction `Gᵀ·A·G`).
+    #[inline]
+    pub(crate) fn add(&self, out: &mut DMatrix<f64>, i: usize, j: usize, value: f64) {
+        out[(self.index[i], self.index[j])] += self.multiplier[i] * self.multiplier[j] * value;
+    }
+}
+
+/// Checks a configuration-space vector argument: `nq` finite values.
+pub(crate) fn check_vector(model: &Model, what: &str, v: &[f64]) -> Result<()> {
+    check_len(what, v.len(), model.nq())?;
+    check_finite(what, v)
+}
+
+/// The error for a configuration variable (or joint, with `joint = true`) about whose axis
+/// nothing has inertia, which makes M singular.
+pub(crate) fn singular_inertia(model: &Model, index: usize, joint: bool) -> Error {
+    let name = if joint {
+        &model.joints()[index].name
+    } else {
+        &model.dof_joint(index).name
+    };
+    Error::Model(format!(
+        "{}: joint '{name}' moves no inertia about its axis, so the joint-space inertia matrix is singular",
+        model.name()
+    ))
+}
