@@ -1,0 +1,48 @@
+//! Dynamic parameter identification: from a log of joint positions and torques to identified
+//! parameters with uncertainties and a validation.
+//!
+//! The workflow (Swevers et al. 2007, *Dynamic model identification for industrial robots*,
+//! IEEE Control Systems 27(5); Khalil & Dombre 2002, *Modeling, Identification and Control of
+//! Robots*, ch. 12):
+//!
+//! 1. the dynamics are linear in the parameters, `τ = Y(q, q̇, q̈)·π` ([`regressor`], with π
+//!    ordered and referred as [`params`] states);
+//! 2. only some combinations of π are identifiable: the base parameters ([`base_params`]);
+//! 3. an excitation trajectory makes them well determined ([`excitation`]);
+//! 4. the measured log is filtered and differentiated ([`data`]);
+//! 5. least squares estimate them, with their standard deviations ([`estimate`]), optionally
+//!    under physical-consistency constraints ([`consistency`]);
+//! 6. the identified model predicts the torques of another log (validation).
+//!
+//! | file | computes | source |
+//! |---|---|---|
+//! | [`regressor`] | `Y(q, q̇, q̈)`, recursively in body frames | Atkeson, An & Hollerbach 1986; Featherstone 2008, Table 5.1 |
+//! | [`params`] | π ↔ model inertias and drives; pseudo-inertia | Wensing, Kim & Slotine 2017 |
+//! | [`base_params`] | base parameters by pivoted QR, regrouping, names | Gautier 1991 |
+//! | [`estimate`] | OLS, WLS, damped LS (GCV, L-curve), consistent; σ of each estimate | Gautier 1997; Hansen 1998 |
+//! | [`consistency`] | the semidefinite least-squares problem, log-barrier interior point | Boyd & Vandenberghe 2004, §11 |
+//! | [`excitation`] | optimised finite Fourier series | Swevers, Ganseman et al. 1997 |
+//! | [`data`] | CSV logs, zero-phase filtering, central differences, decimation | Gustafsson 1996 |
+
+pub mod base_params;
+pub mod consistency;
+pub mod data;
+pub mod estimate;
+pub mod excitation;
+pub mod params;
+pub mod regressor;
+mod rng;
+
+pub use base_params::{BaseParameterSettings, BaseParameters};
+pub use consistency::{
+    check_links, consistent_least_squares, ConsistencySettings, ConsistentFit, LinkConsistency,
+};
+pub use data::{prepare, read_log_file, read_log_str, JointLog, PreprocessSettings, Samples};
+pub use estimate::{
+    estimate, ConsistencyReport, Estimate, EstimationSettings, LambdaChoice, Method, Observations,
+};
+pub use excitation::{
+    optimize_excitation, ExcitationResult, ExcitationSettings, FourierTrajectory,
+};
+pub use params::{model_with_parameters, parameters, ParameterSet};
+pub use regressor::{regressor, Regressor};
