@@ -14,27 +14,43 @@ pub struct Args {
     json: bool,
 }
 
-/// Lists the built-ins with their joint count and end effector.
+/// Lists the built-ins with their kind (serial, stewart, delta), joint or actuator count and
+/// end effector.
 pub fn run(args: Args) -> CliResult {
     let mut rows = Vec::new();
     for b in BUILTINS {
         let m = builtin(b.name)?;
         let ee = &m.frames()[m.ee_frame()].name;
-        rows.push((b.name, m.nq(), ee.clone(), b.description));
+        rows.push((b.name, m.nq(), ee.clone(), b.description, "serial"));
+    }
+    // Parallel robots are models of their own (arkad::parallel); n counts their actuators.
+    for b in arkad::parallel::robots::PARALLEL_BUILTINS {
+        rows.push((
+            b.name,
+            b.kind.actuators(),
+            "platform".to_string(),
+            b.description,
+            b.kind.name(),
+        ));
     }
     if args.json {
         let list: Vec<_> = rows
             .iter()
-            .map(|(n, nq, ee, d)| json!({"name": n, "nq": nq, "ee": ee, "description": d}))
+            .map(|(n, nq, ee, d, k)| {
+                json!({"name": n, "kind": k, "nq": nq, "ee": ee, "description": d})
+            })
             .collect();
         return print_json(&json!({ "robots": list }));
     }
     outln!(
-        "{:<10} {:>2}  {:<16} description",
-        "name", "n", "end effector"
+        "{:<12} {:<8} {:>2}  {:<16} description",
+        "name",
+        "kind",
+        "n",
+        "end effector"
     )?;
-    for (n, nq, ee, d) in rows {
-        outln!("{n:<10} {nq:>2}  {ee:<16} {d}")?;
+    for (n, nq, ee, d, k) in rows {
+        outln!("{n:<12} {k:<8} {nq:>2}  {ee:<16} {d}")?;
     }
     Ok(())
 }

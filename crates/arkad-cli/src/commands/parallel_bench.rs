@@ -1,0 +1,159 @@
+//! `arkad bench stewart-6-6|stewart-6-3|delta`: ns per call of the parallel-robot algorithms.
+//!
+//! Same method as `bench.rs`: a seeded pool of 1,000 random inputs, a warm-up, then `reps`
+//! timed loops; the median loop's time per call. Stewart poses are drawn within ±2 cm and ±3°
+//! of the home pose and kept when their legs are within the limits; Newton starts from the
+//! true pose moved by ~3 mm and ~1°, as in a control loop. The all-solutions method runs
+//! `max(1, iters/10_000)` calls per loop.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use arkad::parallel::robots::{self, ParallelRobot};
+use arkad::parallel::{
+    delta_fk, delta_ik, delta_jacobian, pose_from_xyz_rpy, pose_to_xyz_rpy, stewart_fk_all,
+    stewart_fk_newton, stewart_ik, stewart_jacobian, AllSolutionsSettings, NewtonFkSettings,
+};
+use nalgebra::Vector3;
+use rand::{Rng, SeedableRng};
+use serde_json::{json, Map, Value};
+
+use crate::output::print_json;
+use crate::{CliError, CliResult};
+
+const POOL: usize = 1000;
+
+fn time<T>(iters: usize, reps: usize, pool: &[T], mut f: impl FnMut(&T)) -> f64 {
+    for x in pool.iter().cycle().take(iters.min(10_000)) {
+        f(black_box(x));
+    }
+    let mut loops: Vec<f64> = (0..reps.max(1))
+        .map(|_| {
+            let start = Instant::now();
+            for x in pool.iter().cycle().take(iters) {
+                f(black_box(x));
+            }
+            start.elapsed().as_nanos() as f64 / iters as f64
+        })
+        .collect();
+    loops.sort_by(f64::total_cmp);
+    loops[loops.len() / 2]
+}
+
+/// Times the algorithms of the built-in parallel robot `name`.
+pub fn run(name: &str, iters: usize, reps: usize, json_out: bool) -> CliResult {
+    if iters == 0 {
+        return Err(CliError::Input("--iters must be at least 1".into()));
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let mut results: Vec<(&str, &str, f64)> = Vec::new();
+    match robots::builtin(name)? {
+        ParallelRobot::Stewart(platform) => {
+            let home = pose_to_xyz_rpy(platform.home());
+            let mut poses = Vec::new();
+            while poses.len() < POOL {
+                let mut p = home;
+                for (k, v) in p.iter_mut().enumerate() {
+                    let r = if k < 3 { 0.02 } else { 3f64.to_radians() };
+                    *v += rng.random_range(-r..r);
+                }
+                let pose = pose_from_xyz_rpy(p);
+                let ik = stewart_ik(&platform, &pose)?;
+                if platform.length_violation(&ik.lengths).is_none() {
+                    let mut g = p;
+                    for (k, v) in g.iter_mut().enumerate() {
+                        let r = if k < 3 { 0.003 } else { 1f64.to_radians() };
+                        *v += rng.random_range(-r..r);
+                    }
+                    poses.push((pose, ik.lengths, pose_from_xyz_rpy(g)));
+                }
+            }
+            let settings = NewtonFkSettings::default();
+            results.push((
+                "stewart_ik",
+                "inverse kinematics, leg vectors and lengths",
+                time(iters, reps, &poses, |(pose, _, _)| {
+                    black_box(stewart_ik(&platform, pose).expect("valid pose"));
+                }),
+            ));
+            results.push((
+                "stewart_jacobian",
+                "6×6 Jacobian",
+                time(iters, reps, &poses, |(pose, _, _)| {
+                    black_box(stewart_jacobian(&platform, pose).expect("valid pose"));
+                }),
+            ));
+            results.push((
+                "stewart_fk_newton",
+                "Newton direct kinematics from a guess 3 mm / 1° away",
+                time(iters, reps, &poses, |(_, l, guess)| {
+                    black_box(stewart_fk_newton(&platform, l, guess, &settings).expect("valid"));
+                }),
+            ));
+            let all_settings = AllSolutionsSettings::default();
+            // The first call builds the continuation start system; keep it out of the timing.
+            stewart_fk_all(&platform, &poses[0].1, &all_settings)?;
+            results.push((
+                "stewart_fk_all",
+                if platform.shared_platform_points().is_some() {
+                    "all assemblies, elimination (6-3, degree 16)"
+                } else {
+                    "all assemblies, polynomial continuation (40 paths)"
+                },
+                time((iters / 10_000).max(1), reps, &poses[..10], |(_, l, _)| {
+                    black_box(stewart_fk_all(&platform, l, &all_settings).expect("valid"));
+                }),
+            ));
+        }
+        ParallelRobot::Delta(robot) => {
+            let home = *robot.home();
+            let mut cases = Vec::new();
+            while cases.len() < POOL {
+                let p = home
+                    + Vector3::new(
+                        rng.random_range(-0.3..0.3),
+                        rng.random_range(-0.3..0.3),
+                        rng.random_range(-0.2..0.2),
+                    );
+                let ik = delta_ik(&robot, &p)?;
+                if ik.reachable() {
+                    cases.push((p, ik.angles));
+                }
+            }
+            results.push((
+                "delta_ik",
+                "inverse kinematics, three arms",
+                time(iters, reps, &cases, |(p, _)| {
+                    black_box(delta_ik(&robot, p).expect("valid"));
+                }),
+            ));
+            results.push((
+                "delta_fk",
+                "direct kinematics, three spheres",
+                time(iters, reps, &cases, |(_, a)| {
+                    black_box(delta_fk(&robot, a).expect("valid"));
+                }),
+            ));
+            results.push((
+                "delta_jacobian",
+                "3×3 Jacobian and singularity distances",
+                time(iters, reps, &cases, |(p, a)| {
+                    black_box(delta_jacobian(&robot, a, p).expect("valid"));
+                }),
+            ));
+        }
+    }
+    if json_out {
+        let ns: Map<String, Value> = results
+            .iter()
+            .map(|(k, _, v)| (k.to_string(), json!(v)))
+            .collect();
+        return print_json(&json!({"robot": name, "ns_per_call": ns}));
+    }
+    outln!("{name}: median of {reps} loops of {iters} calls")?;
+    outln!("{:<18} {:>14}  what", "key", "ns/call")?;
+    for (k, what, v) in results {
+        outln!("{k:<18} {v:>14.1}  {what}")?;
+    }
+    Ok(())
+}

@@ -1,0 +1,100 @@
+//! Parallel robots: the Stewart-Gough platform (6-UPS) and the delta robot, as models in
+//! their own right — not serial chains — with inverse and direct kinematics, Jacobians,
+//! statics, singularities and workspaces.
+//!
+//! | file | what |
+//! |---|---|
+//! | [`stewart`] | the Stewart model: attachment points, leg and joint limits, TOML, semi-regular 6-6 / 6-3 builders |
+//! | [`stewart_ik`] | leg vectors and lengths, closed form |
+//! | [`stewart_fk_newton`] | direct kinematics by Newton-Raphson from a guess (real time) |
+//! | [`homotopy`] | polynomial continuation: predictor-corrector path tracking in ℂⁿ |
+//! | [`stewart_fk_homotopy`] | all 40 assemblies of a general platform by a parameter homotopy |
+//! | [`polynomial`] | univariate roots (Aberth), interpolation on the unit circle |
+//! | [`stewart_fk_elimination`] | all 16 assemblies of a 6-3 platform from a degree-16 polynomial |
+//! | [`stewart_assemblies`] | the all-solutions result, and the choice between the two methods |
+//! | [`stewart_jacobian`] | `L̇ = J·(v, ω)`, statics `w = Jᵀτ` |
+//! | [`stewart_singularity`] | `det J`, distance to singularity |
+//! | [`stewart_workspace`] | constant-orientation workspace |
+//! | [`delta`] | the delta model and its TOML |
+//! | [`delta_ik`], [`delta_fk`] | closed-form inverse and direct kinematics |
+//! | [`delta_jacobian`] | Jacobian, statics, parallel and serial singularities |
+//! | [`delta_workspace`] | reachable workspace and its volume |
+//! | [`workspace`] | the sampled-grid workspace shared by both |
+//! | [`robots`] | built-ins `stewart-6-6`, `stewart-6-3`, `delta`, and loading of TOML files |
+//!
+//! Solver outcomes — a pose whose legs are outside their limits, a position out of reach,
+//! Newton not converging — are statuses inside `Ok`; malformed input is an [`crate::Error`].
+//! The hot paths (both inverse kinematics, Newton's method, the delta's direct kinematics and
+//! the Jacobians) work on fixed-size arrays and never allocate.
+//!
+//! # Direct kinematics of the Stewart platform: the methods compared
+//!
+//! Measured on one core of the development machine (`cargo bench -p arkad --bench algorithms
+//! -- parallel`, `arkad bench stewart-6-6`); "complete" means every assembly is found.
+//!
+//! | method | here | time per solve | complete | certified | real-time use |
+//! |---|---|---|---|---|---|
+//! | Newton-Raphson | [`stewart_fk_newton`] | ≈ 1 µs (3–4 iterations from a guess a few mm and a degree away) | no: one assembly, the one whose basin holds the guess | no | yes: bounded cost, and the previous cycle's pose is a good guess |
+//! | elimination (6-3) | [`stewart_fk_elimination`] | ≈ 60 µs (32 determinant evaluations, 16 roots, back-substitution, Newton polish) | yes, 16 | no, but the degree is known | yes for special geometries; the eliminant must be derived per architecture |
+//! | continuation (6-6) | [`stewart_fk_homotopy`] | ≈ 5–10 ms (40 paths); the start system once, ≈ 0.1–0.3 s | yes, 40 with probability one | no (path jumping is guarded against, not excluded) | no; off-line analysis, design, all-solutions checks |
+//! | Gröbner bases | not implemented | seconds and up with exact arithmetic (Faugère & Lazard, "Combinatorial classes of parallel manipulators", *Mech. Mach. Theory* 30(6), 1995; Rouillier 1995) | yes | yes (exact) | no |
+//! | interval analysis | not implemented | milliseconds to seconds, real solutions only (Merlet, "Solving the forward kinematics of a Gough-type parallel manipulator with interval analysis", *IJRR* 23(3), 2004) | yes within a box | yes | with a bounded search region, close to it |
+//!
+//! Stability: Newton's method is quadratically convergent and fails only near singularities
+//! (the Jacobian loses rank) or from a far guess. Elimination reduces the problem to
+//! root-finding: well-conditioned roots come out to ~1e-10 and are polished to round-off,
+//! but near-double roots (two assemblies about to merge, i.e. near a singularity) lose
+//! half their digits, and the degree-16 polynomial's coefficients span many orders of
+//! magnitude for unbalanced geometries. Continuation is robust to geometry but
+//! probabilistic: a path may in principle jump to a neighbour, which the tracker detects when
+//! two paths end at the same point and re-tracks with smaller steps.
+//!
+//! # References
+//!
+//! J.-P. Merlet, *Parallel Robots*, 2nd ed., Springer 2006 (the standard text); D. Stewart,
+//! "A platform with six degrees of freedom", *Proc. IMechE* 180(1), 1965; R. Clavel, "DELTA, a
+//! fast robot with parallel geometry", 1988; M. Raghavan, "The Stewart platform of general
+//! geometry has 40 configurations", *ASME J. Mech. Des.* 115, 1993; P. Dietmaier, "The
+//! Stewart-Gough platform of general geometry can have 40 real postures", *Advances in Robot
+//! Kinematics: Analysis and Control*, Kluwer 1998, pp. 7–16.
+
+pub mod delta;
+pub mod delta_fk;
+pub mod delta_ik;
+pub mod delta_jacobian;
+pub mod delta_workspace;
+pub mod homotopy;
+pub mod polynomial;
+pub mod robots;
+pub mod stewart;
+pub mod stewart_assemblies;
+pub mod stewart_fk_elimination;
+pub mod stewart_fk_homotopy;
+pub mod stewart_fk_newton;
+pub mod stewart_ik;
+pub mod stewart_jacobian;
+pub mod stewart_singularity;
+pub mod stewart_workspace;
+pub mod workspace;
+
+pub use delta::DeltaRobot;
+pub use delta_fk::{delta_fk, DeltaFk, DeltaFkStatus};
+pub use delta_ik::{delta_ik, DeltaIk, DeltaIkStatus};
+pub use delta_jacobian::{delta_jacobian, delta_torques, DeltaJacobian};
+pub use delta_workspace::{delta_workspace, delta_workspace_bounds};
+pub use robots::{ParallelKind, ParallelRobot};
+pub use stewart::{
+    pose_from_xyz_rpy, pose_to_xyz_rpy, LegJoint, LimitViolation, SemiRegular, StewartJointLimits,
+    StewartPlatform,
+};
+pub use stewart_assemblies::{
+    stewart_fk_all, AllSolutionsMethod, AllSolutionsSettings, Assembly, StewartAssemblies,
+};
+pub use stewart_fk_elimination::{stewart_fk_elimination, EliminationSettings};
+pub use stewart_fk_homotopy::{stewart_fk_homotopy, HomotopySettings};
+pub use stewart_fk_newton::{stewart_fk_newton, NewtonFk, NewtonFkSettings, NewtonFkStatus};
+pub use stewart_ik::{stewart_ik, StewartIk, StewartIkStatus};
+pub use stewart_jacobian::{leg_forces, platform_wrench, stewart_jacobian};
+pub use stewart_singularity::{stewart_singularity, SingularityMeasure};
+pub use stewart_workspace::{stewart_workspace, stewart_workspace_bounds};
+pub use workspace::{Workspace, WorkspaceSettings};
