@@ -1,0 +1,311 @@
+//! `arkad ik`: inverse kinematics of a pose, or of JSON lines with `--batch`.
+//!
+//! ```text
+//! arkad ik ROBOT --pose x,y,z,roll,pitch,yaw | --matrix m11,…,m44 [--all]
+//!          [--method auto|analytic|newton|transpose|dls] [--seed q1,…] [--deg] [--json]
+//! arkad ik ROBOT [--ee FRAME] --batch [--all] [--method …]
+//! ```
+//!
+//! The pose's rotation is `Rz(yaw)·Ry(pitch)·Rx(roll)`; `--matrix` takes the 4 × 4 homogeneous
+//! matrix row by row. Exit status 0 when the solve converged, 3 when it did not (the result is
+//! printed all the same), 2 for bad input. In batch mode each line `{"pose": [[4×4]], "seed":
+//! [...]}` (seed optional, radians and metres) gets one line `{"status", "q", "residual_pos",
+//! "residual_rot", "iterations", "time_us"}` (with `--all` also `"solutions"`), a bad line
+//! `{"error": "…"}`; the exit status is 0 whenever standard input could be read.
+
+use std::io::{BufRead, Write};
+use std::time::Instant;
+
+use arkad::ik::{IkReport, IkSettings, IkSolution, IkSolver, LimitHandling, Method, OrientationError};
+use arkad::spatial::{EulerKind, EulerSequence, Transform, TransformExt};
+use arkad::Model;
+use nalgebra::Matrix4;
+use serde_json::{json, Value};
+
+use crate::args::{parse_list, parse_q, show_joint_value, RobotArgs};
+use crate::output::{clean, print_json};
+use crate::{CliError, CliResult};
+
+/// Options of `arkad ik`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Target pose x,y,z,roll,pitch,yaw (m, rad; degrees with --deg), R = Rz(yaw)·Ry(pitch)·Rx(roll).
+    #[arg(long, allow_hyphen_values = true, conflicts_with_all = ["matrix", "batch"])]
+    pose: Option<String>,
+    /// Target as the 16 entries m11,…,m44 of the homogeneous matrix, row by row.
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "batch")]
+    matrix: Option<String>,
+    /// Print every solution: all analytic ones, or the distinct converged ones of the restarts.
+    #[arg(long)]
+    all: bool,
+    /// auto (analytic when the structure allows, else dls), analytic, newton, transpose or dls.
+    #[arg(long, default_value = "auto")]
+    method: String,
+    /// Seed configuration (default: the middle of the joint limits).
+    #[arg(long, allow_hyphen_values = true)]
+    seed: Option<String>,
+    /// Angles of --pose, --seed and the printed q in degrees (revolute joints).
+    #[arg(long)]
+    deg: bool,
+    /// Machine-readable output (the object of a batch line).
+    #[arg(long)]
+    json: bool,
+    /// Read JSON lines {"pose": [[…]], "seed": […]} from standard input.
+    #[arg(long)]
+    batch: bool,
+    /// Orientation error of the numeric methods: log (rotation vector), quaternion, rpy or zyz.
+    #[arg(long, default_value = "log")]
+    error: String,
+    /// Let the numeric methods leave the joint limits.
+    #[arg(long)]
+    no_limits: bool,
+    /// Time budget per solve of the numeric methods (ms).
+    #[arg(long, default_value_t = 5.0)]
+    timeout_ms: f64,
+}
+
+fn settings(args: &Args) -> Result<IkSettings, CliError> {
+    let method: Method = args.method.parse()?;
+    let mut s = IkSettings::with_method(method);
+    s.numeric.orientation = match args.error.to_ascii_lowercase().as_str() {
+        "log" | "rotation-vector" => OrientationError::RotationVector,
+        "quaternion" => OrientationError::Quaternion,
+        "rpy" => OrientationError::Euler(EulerSequence::Xyz, EulerKind::Extrinsic),
+        "zyz" => OrientationError::Euler(EulerSequence::Zyz, EulerKind::Intrinsic),
+        other => {
+            return Err(CliError::Input(format!(
+                "--error: unknown orientation error '{other}' (expected log, quaternion, rpy or zyz)"
+            )))
+        }
+    };
+    if args.no_limits {
+        s.numeric.limits = LimitHandling::Ignore;
+    }
+    if !(args.timeout_ms.is_finite() && args.timeout_ms > 0.0) {
+        return Err(CliError::Input("--timeout-ms must be positive".into()));
+    }
+    s.budget.max_time = Some(std::time::Duration::from_secs_f64(args.timeout_ms * 1e-3));
+    Ok(s)
+}
+
+/// The target pose from --pose or --matrix.
+fn target(args: &Args) -> Result<Transform, CliError> {
+    match (&args.pose, &args.matrix) {
+        (Some(p), None) => {
+            let v = parse_list("--pose", p)?;
+            let [x, y, z, r, pi, w]: [f64; 6] = v.clone().try_into().map_err(|_| {
+                CliError::Input(format!("--pose: expected 6 values (x,y,z,roll,pitch,yaw), got {}", v.len()))
+            })?;
+            let k = if args.deg { std::f64::consts::PI / 180.0 } else { 1.0 };
+            Ok(Transform::from_xyz_rpy([x, y, z], [r * k, pi * k, w * k]))
+        }
+        (None, Some(m)) => {
+            let v = parse_list("--matrix", m)?;
+            if v.len() != 16 {
+                return Err(CliError::Input(format!(
+                    "--matrix: expected 16 values (the 4×4 matrix row by row), got {}",
+                    v.len()
+                )));
+            }
+            Ok(Transform::try_from_matrix4(&Matrix4::from_row_slice(&v))?)
+        }
+        _ => Err(CliError::Input("give the target with --pose x,y,z,roll,pitch,yaw or --matrix m11,…,m44 (or use --batch)".into())),
+    }
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> CliResult {
+    if args.batch && args.deg {
+        return Err(CliError::Input("--deg does not apply to --batch (its JSON is in radians and metres)".into()));
+    }
+    let model = args.robot.load(args.deg)?.model;
+    let settings = settings(&args)?;
+    let mut solver = IkSolver::new(&model, settings)?;
+    if args.batch {
+        return batch(&model, &mut solver, args.all);
+    }
+    let target = target(&args)?;
+    let seed = args.seed.as_deref().map(|s| parse_q(&model, s, args.deg)).transpose()?;
+    let started = Instant::now();
+    let (report, solutions) = if args.all {
+        let (r, s) = solver.solve_all(&target, seed.as_deref())?;
+        (r, s.to_vec())
+    } else {
+        (solver.solve(&target, seed.as_deref())?, Vec::new())
+    };
+    let time_us = started.elapsed().as_secs_f64() * 1e6;
+    let q = solver.q().to_vec();
+    if args.json {
+        let mut v = reply(&report, &q, time_us);
+        if args.all {
+            v["solutions"] = solutions_json(&solutions);
+        }
+        print_json(&v)?;
+    } else {
+        print_text(&model, &solver, &report, &q, &solutions, args.all, args.deg);
+    }
+    if report.status.is_converged() {
+        Ok(())
+    } else {
+        Err(CliError::NoSolution(format!(
+            "{} (residual {:.3e} m, {:.3e} rad)",
+            report.status, report.residual_pos, report.residual_rot
+        )))
+    }
+}
+
+/// The JSON object of one solve (a batch line).
+fn reply(report: &IkReport, q: &[f64], time_us: f64) -> Value {
+    json!({
+        "status": report.status.name(),
+        "q": q,
+        "residual_pos": report.residual_pos,
+        "residual_rot": report.residual_rot,
+        "iterations": report.iterations,
+        "time_us": time_us,
+    })
+}
+
+fn solutions_json(solutions: &[IkSolution]) -> Value {
+    Value::Array(
+        solutions
+            .iter()
+            .map(|s| {
+                json!({
+                    "q": s.q.as_slice(),
+                    "label": s.label,
+                    "within_limits": s.within_limits,
+                    "residual_pos": s.residual_pos,
+                    "residual_rot": s.residual_rot,
+                })
+            })
+            .collect(),
+    )
+}
+
+fn joints(model: &Model, q: &[f64], deg: bool) -> String {
+    q.iter()
+        .enumerate()
+        .map(|(k, &v)| format!("{:>10.6}", clean(show_joint_value(model, k, v, deg))))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn print_text(
+    model: &Model,
+    solver: &IkSolver<'_>,
+    report: &IkReport,
+    q: &[f64],
+    solutions: &[IkSolution],
+    all: bool,
+    deg: bool,
+) {
+    let method = match solver.analytic() {
+        Some(a) => format!("analytic ({})", a.kind()),
+        None => format!("{} ({} attempts, {} iterations)", report.method, report.attempts, report.iterations),
+    };
+    let unit = if deg { "deg" } else { "rad" };
+    println!("{}: {method}, {}", model.name(), report.status);
+    println!("  q ({unit}/m) {}", joints(model, q, deg));
+    println!(
+        "  residual    {:.3e} m  {:.3e} rad{}{}{}",
+        report.residual_pos,
+        report.residual_rot,
+        if report.label.is_empty() { String::new() } else { format!("  label {}", report.label) },
+        if report.within_limits { "  within limits" } else { "  OUTSIDE limits" },
+        if report.singular { "  singular (one of a continuum)" } else { "" }
+    );
+    if all {
+        println!("  {} solutions:", solutions.len());
+        println!("  {:>2}  {:<18} {:<7} {:>11} {:>11}  q ({unit}/m)", "#", "label", "limits", "res. m", "res. rad");
+        for (i, s) in solutions.iter().enumerate() {
+            println!(
+                "  {:>2}  {:<18} {:<7} {:>11.3e} {:>11.3e}  {}{}",
+                i + 1,
+                s.label,
+                if s.within_limits { "inside" } else { "outside" },
+                s.residual_pos,
+                s.residual_rot,
+                joints(model, s.q.as_slice(), deg),
+                if s.singular { "  (singular)" } else { "" }
+            );
+        }
+    }
+}
+
+/// Reads a pose and optional seed from a batch line.
+fn parse_line(model: &Model, line: &str) -> Result<(Transform, Option<Vec<f64>>), String> {
+    let req: Value = serde_json::from_str(line).map_err(|e| format!("not a JSON object: {e}"))?;
+    let req = req.as_object().ok_or("not a JSON object")?;
+    let rows = req
+        .get("pose")
+        .ok_or("missing \"pose\"")?
+        .as_array()
+        .ok_or("\"pose\" must be a 4×4 list of lists")?;
+    let mut m = Matrix4::zeros();
+    if rows.len() != 4 {
+        return Err(format!("\"pose\": expected 4 rows, got {}", rows.len()));
+    }
+    for (i, row) in rows.iter().enumerate() {
+        let row = row.as_array().ok_or("\"pose\" must be a 4×4 list of lists")?;
+        if row.len() != 4 {
+            return Err(format!("\"pose\": row {i} has {} entries, expected 4", row.len()));
+        }
+        for (j, v) in row.iter().enumerate() {
+            m[(i, j)] = v.as_f64().ok_or("\"pose\" entries must be numbers")?;
+        }
+    }
+    let pose = Transform::try_from_matrix4(&m).map_err(|e| e.to_string())?;
+    let seed = match req.get("seed") {
+        None | Some(Value::Null) => None,
+        Some(v) => {
+            let list = v.as_array().ok_or("\"seed\" must be a list of numbers")?;
+            let values: Option<Vec<f64>> = list.iter().map(Value::as_f64).collect();
+            let values = values.ok_or("\"seed\" must be a list of numbers")?;
+            if values.len() != model.nq() {
+                return Err(format!("\"seed\": expected {} values, got {}", model.nq(), values.len()));
+            }
+            Some(values)
+        }
+    };
+    Ok((pose, seed))
+}
+
+fn batch(model: &Model, solver: &mut IkSolver<'_>, all: bool) -> CliResult {
+    let stdin = std::io::stdin();
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    for line in stdin.lock().lines() {
+        let line = line.map_err(|e| CliError::Input(format!("reading standard input: {e}")))?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let value = match parse_line(model, &line) {
+            Err(e) => json!({ "error": e }),
+            Ok((pose, seed)) => {
+                let started = Instant::now();
+                let result = if all {
+                    solver.solve_all(&pose, seed.as_deref()).map(|(r, s)| (r, s.to_vec()))
+                } else {
+                    solver.solve(&pose, seed.as_deref()).map(|r| (r, Vec::new()))
+                };
+                let time_us = started.elapsed().as_secs_f64() * 1e6;
+                match result {
+                    Err(e) => json!({ "error": e.to_string() }),
+                    Ok((report, solutions)) => {
+                        let mut v = reply(&report, solver.q(), time_us);
+                        if all {
+                            v["solutions"] = solutions_json(&solutions);
+                        }
+                        v
+                    }
+                }
+            }
+        };
+        serde_json::to_writer(&mut out, &value).map_err(|e| CliError::Output(e.to_string()))?;
+        writeln!(out)?;
+    }
+    out.flush()?;
+    Ok(())
+}

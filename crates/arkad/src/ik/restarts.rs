@@ -1,0 +1,665 @@
+//! [`IkSolver`]: the front of the IK module. It uses the analytic solver when the model's
+//! structure has one (and the method asks for it), and otherwise runs numeric attempts —
+//! first from the seed, then from deterministic random restarts — until one converges or the
+//! [`Budget`] runs out, as TRAC-IK does (Beeson & Ames, "TRAC-IK: an open-source library for
+//! improved solving of generic inverse kinematics", Humanoids 2015: random restarts of a
+//! Jacobian solver within a time budget).
+//!
+//! # Statuses
+//!
+//! `Converged` is reported only after the residuals of the returned configuration were checked
+//! against the tolerances (and it lies inside the limits when they are enforced). Otherwise:
+//!
+//! - `Unreachable` — the analytic solver found no solution, or none inside the limits; or the
+//!   target position is farther from the first joint than the chain can reach (the sum of its
+//!   link lengths at q = 0 plus the prismatic strokes, checked before any iteration);
+//! - `MaxIterations` — the budget ran out; the configuration with the lowest cost found is
+//!   returned.
+//!
+//! # Restarts
+//!
+//! Restart configurations are uniform within the limits (±π for an unlimited revolute joint,
+//! ±1 m for an unlimited prismatic one), drawn from a SplitMix64 generator (Steele, Lea &
+//! Flood, "Fast splittable pseudorandom number generators", OOPSLA 2014) seeded with
+//! [`IkSettings::random_seed`] at the start of every solve: the same call gives the same answer
+//! unless the time budget cuts it at a different attempt.
+//!
+//! # Budget
+//!
+//! The default is at most 5 ms per solve (TRAC-IK's benchmark protocol), at most 100,000
+//! attempts and 1,000,000 iterations in total; each attempt has its own iteration limit
+//! ([`NumericSettings::max_iterations`]).
+
+use std::time::{Duration, Instant};
+
+use nalgebra::DVector;
+
+use super::analytic::{check_target, AnalyticSolutions, AnalyticSolver};
+use super::nullspace::{Refinement, SecondaryGoal};
+use super::numeric::{Attempt, LimitHandling, NumericMethod, NumericSettings, NumericSolver};
+use super::{IkStatus, Method};
+use crate::error::{check_finite, check_len, Error, Result};
+use crate::model::{Data, JointKind, Model};
+use crate::spatial::Transform;
+
+/// When a numeric solve gives up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Budget {
+    /// Wall-clock limit per solve (default 5 ms; `None` for none).
+    pub max_time: Option<Duration>,
+    /// Attempts per solve, the first from the seed (default 100,000).
+    pub max_attempts: usize,
+    /// Iterations per solve over all attempts (default 1,000,000).
+    pub max_iterations: usize,
+}
+
+impl Default for Budget {
+    fn default() -> Self {
+        Self {
+            max_time: Some(Duration::from_millis(5)),
+            max_attempts: 100_000,
+            max_iterations: 1_000_000,
+        }
+    }
+}
+
+/// Settings of [`IkSolver`]. `Default`: automatic method, damped least squares, default
+/// budget, random seed 0x5EED.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IkSettings {
+    /// Which method (default [`Method::Auto`]).
+    pub method: Method,
+    /// Settings of the numeric attempts (its `method` is overridden by `method` when that is
+    /// numeric).
+    pub numeric: NumericSettings,
+    /// The budget of a numeric solve.
+    pub budget: Budget,
+    /// Seed of the restart generator.
+    pub random_seed: u64,
+    /// A secondary goal for redundant arms (numeric methods; default none).
+    pub secondary: Option<SecondaryGoal>,
+    /// Attempts of [`IkSolver::solve_all`] with a numeric method (default 64; the budget's time
+    /// limit also applies).
+    pub all_attempts: usize,
+    /// Two numeric solutions are the same when no joint differs by more than this (rad or m,
+    /// revolute differences taken modulo 2π; default 1e-6).
+    pub distinct_tolerance: f64,
+}
+
+impl Default for IkSettings {
+    fn default() -> Self {
+        Self {
+            method: Method::Auto,
+            numeric: NumericSettings::default(),
+            budget: Budget::default(),
+            random_seed: 0x5EED,
+            secondary: None,
+            all_attempts: 64,
+            distinct_tolerance: 1e-6,
+        }
+    }
+}
+
+impl IkSettings {
+    /// The defaults with `method` (numeric methods get [`NumericSettings::for_method`]).
+    pub fn with_method(method: Method) -> Self {
+        let numeric = method
+            .numeric()
+            .map(NumericSettings::for_method)
+            .unwrap_or_default();
+        Self {
+            method,
+            numeric,
+            ..Self::default()
+        }
+    }
+
+    /// Checks every value.
+    pub fn validate(&self) -> Result<()> {
+        self.numeric.validate()?;
+        if self.budget.max_attempts == 0 || self.budget.max_iterations == 0 {
+            return Err(Error::invalid(
+                "budget",
+                "needs at least one attempt and one iteration",
+            ));
+        }
+        if self.all_attempts == 0 {
+            return Err(Error::invalid("all_attempts", "must be at least 1"));
+        }
+        if !(self.distinct_tolerance.is_finite() && self.distinct_tolerance > 0.0) {
+            return Err(Error::invalid("distinct_tolerance", "must be positive"));
+        }
+        Ok(())
+    }
+}
+
+/// The outcome of a solve; the configuration is [`IkSolver::q`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkReport {
+    /// Converged, MaxIterations or Unreachable.
+    pub status: IkStatus,
+    /// The method that produced q ([`Method::Analytic`] or a numeric one).
+    pub method: Method,
+    /// Position residual of q (m).
+    pub residual_pos: f64,
+    /// Orientation residual of q (rad).
+    pub residual_rot: f64,
+    /// Numeric iterations over all attempts (0 for the analytic solver).
+    pub iterations: usize,
+    /// Numeric attempts (1 for the analytic solver).
+    pub attempts: usize,
+    /// Whether q lies inside the joint limits.
+    pub within_limits: bool,
+    /// The analytic solution is a representative of a continuum (singular configuration).
+    pub singular: bool,
+    /// The configuration label of an analytic solution (empty for numeric ones).
+    pub label: &'static str,
+}
+
+/// One solution of [`IkSolver::solve_all`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct IkSolution {
+    /// Joint values.
+    pub q: DVector<f64>,
+    /// Configuration label (analytic), or `seed` / `restart N` (numeric: the attempt that found
+    /// it).
+    pub label: String,
+    /// Whether q lies inside the joint limits.
+    pub within_limits: bool,
+    /// Position residual (m).
+    pub residual_pos: f64,
+    /// Orientation residual (rad).
+    pub residual_rot: f64,
+    /// A representative of a continuum of solutions.
+    pub singular: bool,
+}
+
+/// SplitMix64 (module docs).
+#[derive(Debug, Clone)]
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// An upper bound on the distance of the end effector from the first joint's origin.
+#[derive(Debug, Clone, Copy)]
+struct Reach {
+    origin: nalgebra::Vector3<f64>,
+    radius: f64,
+}
+
+impl Reach {
+    /// Sum of the distances between consecutive joint origins on the chain at q = 0 and from
+    /// the last to the end effector, plus the prismatic strokes; `None` when a prismatic joint
+    /// is unlimited or the chain is empty.
+    fn of(model: &Model) -> Option<Reach> {
+        let chain = model.chain_to_frame(model.ee_frame());
+        let first = *chain.first()?;
+        let mut data = model.data();
+        let zero = vec![0.0; model.nq()];
+        crate::kinematics::forward::forward_pass(model, &mut data, &zero);
+        let ee = super::numeric::ee_pose_from_joints(model, &data)
+            .translation
+            .vector;
+        let points: Vec<_> = chain
+            .iter()
+            .map(|&j| data.world_from_joint[j].translation.vector)
+            .collect();
+        let mut radius = 0.0;
+        for (k, &j) in chain.iter().enumerate() {
+            let next = points.get(k + 1).copied().unwrap_or(ee);
+            radius += (next - points[k]).norm();
+            let joint = &model.joints()[j];
+            if joint.kind == JointKind::Prismatic {
+                let l = &joint.limits;
+                let m = joint.coupling.multiplier.abs();
+                let stroke = l.lower.abs().max(l.upper.abs()) * m + joint.coupling.offset.abs();
+                if !stroke.is_finite() {
+                    return None;
+                }
+                radius += stroke;
+            }
+        }
+        Some(Reach {
+            origin: data.world_from_joint[first].translation.vector,
+            radius: radius * (1.0 + 1e-9) + 1e-12,
+        })
+    }
+}
+
+/// The IK front end for one model (see the module docs). Holds every buffer: a solve allocates
+/// nothing (except [`IkSolver::solve_all`], which returns owned solutions).
+#[derive(Debug, Clone)]
+pub struct IkSolver<'m> {
+    model: &'m Model,
+    data: Data,
+    settings: IkSettings,
+    analytic: Option<AnalyticSolver>,
+    analytic_out: AnalyticSolutions,
+    numeric: NumericSolver,
+    refinement: Refinement,
+    reach: Option<Reach>,
+    rng: SplitMix64,
+    q: DVector<f64>,
+    best: DVector<f64>,
+    seed: DVector<f64>,
+    start: DVector<f64>,
+    neutral: DVector<f64>,
+    lower: DVector<f64>,
+    upper: DVector<f64>,
+    solutions: Vec<IkSolution>,
+}
+
+impl<'m> IkSolver<'m> {
+    /// A solver for `model`. With [`Method::Auto`] or [`Method::Analytic`] the model's
+    /// structure is detected ([`AnalyticSolver::detect`]); [`Method::Analytic`] on a model
+    /// without one is an error.
+    pub fn new(model: &'m Model, settings: IkSettings) -> Result<Self> {
+        settings.validate()?;
+        if let Some(goal) = &settings.secondary {
+            goal.validate(model)?;
+        }
+        let mut numeric_settings = settings.numeric.clone();
+        if let Some(m) = settings.method.numeric() {
+            numeric_settings.method = m;
+        }
+        let settings = IkSettings {
+            numeric: numeric_settings,
+            ..settings
+        };
+        let analytic = match settings.method {
+            Method::Auto | Method::Analytic => AnalyticSolver::detect(model),
+            _ => None,
+        };
+        if settings.method == Method::Analytic && analytic.is_none() {
+            return Err(Error::invalid(
+                "method",
+                format!(
+                    "no analytic solver matches the structure of '{}' (use newton, transpose or dls)",
+                    model.name()
+                ),
+            ));
+        }
+        let n = model.nq();
+        let numeric = NumericSolver::new(model, &settings.numeric)?;
+        let (lower, upper) = model.position_limits();
+        Ok(Self {
+            neutral: model.neutral(),
+            lower,
+            upper,
+            data: model.data(),
+            analytic_out: AnalyticSolutions::new(n.min(super::analytic::MAX_ANALYTIC_DOF)),
+            refinement: Refinement::new(n),
+            reach: Reach::of(model),
+            rng: SplitMix64(settings.random_seed),
+            q: DVector::zeros(n),
+            best: DVector::zeros(n),
+            seed: DVector::zeros(n),
+            start: DVector::zeros(n),
+            solutions: Vec::new(),
+            numeric,
+            analytic,
+            settings,
+            model,
+        })
+    }
+
+    /// The settings (with the numeric method resolved).
+    pub fn settings(&self) -> &IkSettings {
+        &self.settings
+    }
+
+    /// The analytic solver in use, if any.
+    pub fn analytic(&self) -> Option<&AnalyticSolver> {
+        self.analytic.as_ref()
+    }
+
+    /// The method [`IkSolver::solve`] uses: [`Method::Analytic`] or the numeric one.
+    pub fn method(&self) -> Method {
+        if self.analytic.is_some() {
+            Method::Analytic
+        } else {
+            match self.settings.numeric.method {
+                NumericMethod::Newton => Method::Newton,
+                NumericMethod::Transpose => Method::Transpose,
+                NumericMethod::Dls => Method::Dls,
+            }
+        }
+    }
+
+    /// The configuration of the last solve (inside the limits when they are enforced).
+    pub fn q(&self) -> &[f64] {
+        self.q.as_slice()
+    }
+
+    /// The analytic solutions of the last analytic solve (empty otherwise).
+    pub fn analytic_solutions(&self) -> &AnalyticSolutions {
+        &self.analytic_out
+    }
+
+    fn prepare(&mut self, target: &Transform, seed: Option<&[f64]>) -> Result<()> {
+        check_target(target)?;
+        match seed {
+            Some(s) => {
+                check_len("seed", s.len(), self.model.nq())?;
+                check_finite("seed", s)?;
+                self.seed.copy_from_slice(s);
+            }
+            None => self.seed.copy_from(&self.neutral),
+        }
+        self.rng = SplitMix64(self.settings.random_seed);
+        Ok(())
+    }
+
+    /// One solution for `target` (`world_from_ee`) from `seed` (length nq; `None` for the
+    /// middle of the limits): the analytic solution inside the limits nearest the seed, or the
+    /// first numeric attempt that converges. The configuration is then [`IkSolver::q`].
+    pub fn solve(&mut self, target: &Transform, seed: Option<&[f64]>) -> Result<IkReport> {
+        self.prepare(target, seed)?;
+        if self.analytic.is_some() {
+            return self.solve_analytic(target);
+        }
+        self.solve_numeric(target, false)
+    }
+
+    /// Every solution: all analytic ones (inside the limits or not, each with its residual and
+    /// label), or the distinct converged ones found from the seed and up to
+    /// [`IkSettings::all_attempts`] restarts. The report and [`IkSolver::q`] describe the best
+    /// (as [`IkSolver::solve`] would choose it).
+    pub fn solve_all(
+        &mut self,
+        target: &Transform,
+        seed: Option<&[f64]>,
+    ) -> Result<(IkReport, &[IkSolution])> {
+        self.prepare(target, seed)?;
+        self.solutions.clear();
+        let report = if self.analytic.is_some() {
+            let r = self.solve_analytic(target)?;
+            for s in self.analytic_out.iter() {
+                self.solutions.push(IkSolution {
+                    q: DVector::from_column_slice(s.q()),
+                    label: s.label.to_string(),
+                    within_limits: s.within_limits,
+                    residual_pos: s.residual_pos,
+                    residual_rot: s.residual_rot,
+                    singular: s.singular,
+                });
+            }
+            r
+        } else {
+            self.solve_numeric(target, true)?
+        };
+        Ok((report, &self.solutions))
+    }
+
+    fn tolerances_met(&self, p: f64, r: f64) -> bool {
+        p <= self.settings.numeric.position_tolerance
+            && r <= self.settings.numeric.rotation_tolerance
+    }
+
+    fn solve_analytic(&mut self, target: &Transform) -> Result<IkReport> {
+        let solver = self.analytic.as_ref().expect("checked by the caller");
+        let n = solver.nq();
+        solver.solve(
+            self.model,
+            &mut self.data,
+            target,
+            &self.seed.as_slice()[..n],
+            &mut self.analytic_out,
+        )?;
+        let enforce = self.settings.numeric.limits == LimitHandling::Enforce;
+        let mut best: Option<usize> = None;
+        let mut best_d = f64::INFINITY;
+        for (i, s) in self.analytic_out.iter().enumerate() {
+            if !self.tolerances_met(s.residual_pos, s.residual_rot) || (enforce && !s.within_limits)
+            {
+                continue;
+            }
+            let d: f64 = s
+                .q()
+                .iter()
+                .zip(self.seed.iter())
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum();
+            if d < best_d {
+                best_d = d;
+                best = Some(i);
+            }
+        }
+        let mut report = IkReport {
+            status: IkStatus::Unreachable,
+            method: Method::Analytic,
+            residual_pos: f64::INFINITY,
+            residual_rot: f64::INFINITY,
+            iterations: 0,
+            attempts: 1,
+            within_limits: true,
+            singular: false,
+            label: "",
+        };
+        match best {
+            Some(i) => {
+                let s = self.analytic_out.as_slice()[i];
+                self.q.copy_from_slice(s.q());
+                report.status = IkStatus::Converged;
+                report.residual_pos = s.residual_pos;
+                report.residual_rot = s.residual_rot;
+                report.within_limits = s.within_limits;
+                report.singular = s.singular;
+                report.label = s.label;
+            }
+            None => {
+                // No solution to return: the seed, inside the limits, with its residual.
+                self.q.copy_from(&self.seed);
+                if enforce {
+                    for k in 0..self.q.len() {
+                        self.q[k] = self.q[k].clamp(self.lower[k], self.upper[k]);
+                    }
+                }
+                let pose =
+                    crate::kinematics::ee_pose(self.model, &mut self.data, self.q.as_slice())?;
+                let (p, r) = solver.task().residuals(&pose, target);
+                report.residual_pos = p;
+                report.residual_rot = r;
+                report.within_limits = self.within_limits();
+            }
+        }
+        Ok(report)
+    }
+
+    fn random_start(&mut self) {
+        let model = self.model;
+        for k in 0..model.nq() {
+            let j = model.dof_joint(k);
+            let l = &j.limits;
+            let (lo, hi) = if l.is_bounded() {
+                (l.lower, l.upper)
+            } else if j.kind == JointKind::Revolute {
+                (-std::f64::consts::PI, std::f64::consts::PI)
+            } else {
+                (-1.0, 1.0)
+            };
+            self.start[k] = lo + (hi - lo) * self.rng.next_f64();
+        }
+    }
+
+    fn unreachable_by_reach(&self, target: &Transform) -> bool {
+        let Some(reach) = self.reach else {
+            return false;
+        };
+        let ts = self.numeric.task().task_space();
+        if !(0..3).all(|r| ts.contains(r)) {
+            return false;
+        }
+        let d = (target.translation.vector - reach.origin).norm();
+        d > reach.radius + self.settings.numeric.position_tolerance
+    }
+
+    fn solve_numeric(&mut self, target: &Transform, all: bool) -> Result<IkReport> {
+        let started = Instant::now();
+        let budget = self.settings.budget;
+        let mut report = IkReport {
+            status: IkStatus::MaxIterations,
+            method: self.method(),
+            residual_pos: f64::INFINITY,
+            residual_rot: f64::INFINITY,
+            iterations: 0,
+            attempts: 0,
+            within_limits: true,
+            singular: false,
+            label: "",
+        };
+        let max_attempts = if all {
+            budget.max_attempts.min(self.settings.all_attempts)
+        } else {
+            budget.max_attempts
+        };
+        let mut best_cost = f64::INFINITY;
+        let mut found = false;
+        if self.unreachable_by_reach(target) {
+            // Out of reach: no iteration; the seed (inside the limits) with its residual.
+            self.q.copy_from(&self.seed);
+            if self.settings.numeric.limits == LimitHandling::Enforce {
+                for k in 0..self.q.len() {
+                    self.q[k] = self.q[k].clamp(self.lower[k], self.upper[k]);
+                }
+            }
+            let pose = crate::kinematics::ee_pose(self.model, &mut self.data, self.q.as_slice())?;
+            let (p, r) = self.numeric.task().residuals(&pose, target);
+            report.residual_pos = p;
+            report.residual_rot = r;
+            report.status = IkStatus::Unreachable;
+            report.within_limits = self.within_limits();
+            return Ok(report);
+        }
+        for attempt in 0..max_attempts {
+            if attempt == 0 {
+                self.start.copy_from(&self.seed);
+            } else {
+                self.random_start();
+            }
+            let settings = &self.settings.numeric;
+            let a = self.numeric.run(
+                self.model,
+                &mut self.data,
+                settings,
+                target,
+                self.start.as_slice(),
+            );
+            report.attempts += 1;
+            report.iterations += a.iterations;
+            if a.converged {
+                if !found || !all {
+                    self.record(&a, &mut report, &mut best_cost);
+                    found = true;
+                }
+                if all {
+                    self.push_distinct(&a, attempt);
+                } else {
+                    break;
+                }
+            } else if !found {
+                self.record(&a, &mut report, &mut best_cost);
+            }
+            let out_of_time = budget.max_time.is_some_and(|t| started.elapsed() >= t);
+            if out_of_time || report.iterations >= budget.max_iterations {
+                break;
+            }
+        }
+        self.q.copy_from(&self.best);
+        if found {
+            if let Some(goal) = self.settings.secondary.clone() {
+                self.numeric.run(
+                    self.model,
+                    &mut self.data,
+                    &self.settings.numeric,
+                    target,
+                    self.best.as_slice(),
+                );
+                report.iterations += self.refinement.run(
+                    &mut self.numeric,
+                    self.model,
+                    &mut self.data,
+                    &self.settings.numeric,
+                    target,
+                    &goal,
+                )?;
+                self.q.copy_from(self.numeric.q());
+                let pose =
+                    crate::kinematics::ee_pose(self.model, &mut self.data, self.q.as_slice())?;
+                let (p, r) = self.numeric.task().residuals(&pose, target);
+                report.residual_pos = p;
+                report.residual_rot = r;
+            }
+        }
+        // The final check: success only with the residuals of the returned q within tolerance.
+        report.within_limits = self.within_limits();
+        let enforce = self.settings.numeric.limits == LimitHandling::Enforce;
+        report.status = if found
+            && self.tolerances_met(report.residual_pos, report.residual_rot)
+            && (report.within_limits || !enforce)
+        {
+            IkStatus::Converged
+        } else {
+            IkStatus::MaxIterations
+        };
+        Ok(report)
+    }
+
+    fn within_limits(&self) -> bool {
+        self.q
+            .iter()
+            .enumerate()
+            .all(|(k, &v)| v >= self.lower[k] && v <= self.upper[k])
+    }
+
+    fn record(&mut self, a: &Attempt, report: &mut IkReport, best_cost: &mut f64) {
+        if a.cost < *best_cost || a.converged {
+            *best_cost = a.cost;
+            self.best.copy_from(self.numeric.q());
+            report.residual_pos = a.residual_pos;
+            report.residual_rot = a.residual_rot;
+        }
+    }
+
+    fn push_distinct(&mut self, a: &Attempt, attempt: usize) {
+        let q = self.numeric.q();
+        let model = self.model;
+        let tol = self.settings.distinct_tolerance;
+        let same = |other: &DVector<f64>| {
+            (0..q.len()).all(|k| {
+                let d = q[k] - other[k];
+                let d = if model.dof_joint(k).kind == JointKind::Revolute {
+                    super::wrap_angle(d)
+                } else {
+                    d
+                };
+                d.abs() <= tol
+            })
+        };
+        if self.solutions.iter().any(|s| same(&s.q)) {
+            return;
+        }
+        let within = model.limit_violations(q.as_slice()).is_empty();
+        self.solutions.push(IkSolution {
+            q: q.clone(),
+            label: if attempt == 0 {
+                "seed".to_string()
+            } else {
+                format!("restart {attempt}")
+            },
+            within_limits: within,
+            residual_pos: a.residual_pos,
+            residual_rot: a.residual_rot,
+            singular: false,
+        });
+    }
+}
