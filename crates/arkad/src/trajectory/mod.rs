@@ -1,0 +1,171 @@
+//! Trajectory planning: timing laws, multi-point joint trajectories, operational-space paths
+//! and time-optimal jerk-limited motion.
+//!
+//! A trajectory is a path and a timing law (Siciliano et al. 2009, *Robotics: Modelling,
+//! Planning and Control*, ch. 4; Biagiotti & Melchiorri 2008, *Trajectory Planning for
+//! Automatic Machines and Robots*, "B&M" below). Every type here can be evaluated at any time
+//! `t` — position, velocity, acceleration and jerk — sampled at a step `Δt`.
+//!
+//! | module | what |
+//! |---|---|
+//! | [`polynomial`] | cubic, quintic and 7th-order point-to-point laws |
+//! | [`otg`] | time-optimal state-to-state jerk-limited motion of n joints (the Ruckig problem) |
+//!
+//! Conventions: time in s; joint values in rad or m; outside `[0, T]` a law holds its boundary
+//! state (positions continue with the boundary velocity only where a type says so).
+
+pub mod otg;
+pub mod polynomial;
+
+/// Position, velocity, acceleration and jerk of one coordinate at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Point {
+    /// Position (rad or m).
+    pub q: f64,
+    /// Velocity.
+    pub qd: f64,
+    /// Acceleration.
+    pub qdd: f64,
+    /// Jerk.
+    pub qddd: f64,
+}
+
+impl Point {
+    /// A point at rest at `q`.
+    pub fn at_rest(q: f64) -> Self {
+        Self {
+            q,
+            ..Self::default()
+        }
+    }
+}
+
+/// A timing law of one coordinate: `q(t)` on `[0, T]`.
+pub trait TimingLaw {
+    /// The duration `T` (s).
+    fn duration(&self) -> f64;
+    /// The point at time `t`, clamped to `[0, T]`.
+    fn eval(&self, t: f64) -> Point;
+}
+
+/// A multi-joint trajectory: one [`Point`] per joint at any time.
+pub trait Trajectory {
+    /// Number of joints.
+    fn dofs(&self) -> usize;
+    /// Duration (s).
+    fn duration(&self) -> f64;
+    /// Writes the point of every joint at time `t` into `out` (length [`Self::dofs`]).
+    fn eval_into(&self, t: f64, out: &mut [Point]);
+}
+
+/// n joints, each following its own timing law (after synchronisation all of one duration).
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointLaws<L> {
+    /// One law per joint.
+    pub laws: Vec<L>,
+}
+
+impl<L: TimingLaw> Trajectory for JointLaws<L> {
+    fn dofs(&self) -> usize {
+        self.laws.len()
+    }
+
+    fn duration(&self) -> f64 {
+        self.laws
+            .iter()
+            .map(TimingLaw::duration)
+            .fold(0.0, f64::max)
+    }
+
+    fn eval_into(&self, t: f64, out: &mut [Point]) {
+        for (o, l) in out.iter_mut().zip(&self.laws) {
+            *o = l.eval(t);
+        }
+    }
+}
+
+impl Trajectory for otg::OtgTrajectory {
+    fn dofs(&self) -> usize {
+        self.profiles.len()
+    }
+
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    fn eval_into(&self, t: f64, out: &mut [Point]) {
+        let t = t.clamp(0.0, self.duration);
+        for (o, p) in out.iter_mut().zip(&self.profiles) {
+            let [q, qd, qdd, qddd] = p.eval(t);
+            *o = Point { q, qd, qdd, qddd };
+        }
+    }
+}
+
+/// Checks that a value is finite and positive.
+pub(crate) fn check_positive(what: &str, v: f64) -> crate::Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(crate::Error::invalid(
+            what,
+            format!("{v} (must be finite and > 0)"),
+        ))
+    }
+}
+
+/// Checks that a value is finite.
+pub(crate) fn check_finite1(what: &str, v: f64) -> crate::Result<()> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(crate::Error::invalid(what, format!("{v} (must be finite)")))
+    }
+}
+
+/// Kinematic limits of one coordinate; `f64::INFINITY` means "no limit".
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limits {
+    /// `|q̇| ≤ velocity`.
+    pub velocity: f64,
+    /// `|q̈| ≤ acceleration`.
+    pub acceleration: f64,
+    /// `|q⃛| ≤ jerk`.
+    pub jerk: f64,
+}
+
+impl Default for Limits {
+    /// No limit at all.
+    fn default() -> Self {
+        Self {
+            velocity: f64::INFINITY,
+            acceleration: f64::INFINITY,
+            jerk: f64::INFINITY,
+        }
+    }
+}
+
+impl Limits {
+    /// Limits on velocity, acceleration and jerk.
+    pub fn new(velocity: f64, acceleration: f64, jerk: f64) -> Self {
+        Self {
+            velocity,
+            acceleration,
+            jerk,
+        }
+    }
+
+    /// Checks that every limit is positive (infinite means none).
+    pub fn validate(&self) -> crate::Result<()> {
+        for (name, v) in [
+            ("velocity limit", self.velocity),
+            ("acceleration limit", self.acceleration),
+            ("jerk limit", self.jerk),
+        ] {
+            if v.is_nan() || v <= 0.0 {
+                return Err(crate::Error::invalid(name, format!("{v} (must be > 0)")));
+            }
+        }
+        Ok(())
+    }
+}

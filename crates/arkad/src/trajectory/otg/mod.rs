@@ -1,0 +1,456 @@
+//! Time-optimal, jerk-limited, state-to-state motion of n joints, time-synchronised: the
+//! problem Ruckig solves (Berscheid & Kröger 2021, "Jerk-limited real-time trajectory
+//! generation with arbitrary target states", RSS).
+//!
+//! From a current state (position, velocity, acceleration per joint) to a target state, under
+//! per-joint limits `|q̇| ≤ v_max`, `|q̈| ≤ a_max`, `|q⃛| ≤ j_max`, every joint arrives at the
+//! same time, the smallest time that every joint can meet **exactly**.
+//!
+//! # Method (arkad's own, see [`extremal`])
+//!
+//! 1. **Brake** ([`brake`]): a joint whose current state will inevitably break a limit first
+//!    brakes with the full jerk, as Ruckig does; the reported duration includes it.
+//! 2. **Feasible durations per joint**: for a fixed duration `T` the reachable displacements
+//!    form an interval `[D_min(T), D_max(T)]` (the constraint set is convex), so the durations a
+//!    joint can take are `{T : D_min(T) ≤ Δp ≤ D_max(T)}`: a minimum time and up to two gaps
+//!    (blocked intervals). `D_max(T)` is a seven-segment bang-bang profile computed in closed
+//!    form; its crossings with `Δp` are found by a bracketing root finder to `1e-15` relative.
+//! 3. **Synchronisation**: the smallest candidate (a joint's minimum time or the end of a gap)
+//!    that no joint blocks.
+//! 4. **Profiles at that duration**: each joint's motion is `λ·(D_max profile) + (1−λ)·(D_min
+//!    profile)` with `λ` chosen for the exact displacement. Both profiles meet the boundary
+//!    velocity and acceleration and every limit, so their convex combination does too.
+//!
+//! Calculation allocates nothing once the [`Otg`] and the [`OtgTrajectory`] are built for the
+//! joint count.
+
+pub mod brake;
+pub mod extremal;
+pub mod profile;
+
+use crate::error::{check_len, Error, Result};
+use brake::Brake;
+use extremal::{Edge, Uddu, PATTERN};
+pub use profile::{JerkProfile, MAX_SEGMENTS};
+
+/// Position, velocity and acceleration of every joint.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct KinematicState {
+    /// Positions (rad or m).
+    pub position: Vec<f64>,
+    /// Velocities (rad/s or m/s).
+    pub velocity: Vec<f64>,
+    /// Accelerations (rad/s² or m/s²).
+    pub acceleration: Vec<f64>,
+}
+
+impl KinematicState {
+    /// The state at rest at `position`.
+    pub fn at_rest(position: Vec<f64>) -> Self {
+        let n = position.len();
+        Self {
+            position,
+            velocity: vec![0.0; n],
+            acceleration: vec![0.0; n],
+        }
+    }
+}
+
+/// The input of one OTG calculation.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct OtgInput {
+    /// Where the joints are now. Its velocity and acceleration may violate the limits (then a
+    /// brake phase comes first).
+    pub current: KinematicState,
+    /// Where they must arrive; must be within the limits, including the velocity the target
+    /// acceleration implies (`v_f ∓ a_f|a_f|/(2 j_max)` within `±v_max`).
+    pub target: KinematicState,
+    /// Velocity limit per joint (> 0).
+    pub max_velocity: Vec<f64>,
+    /// Acceleration limit per joint (> 0).
+    pub max_acceleration: Vec<f64>,
+    /// Jerk limit per joint (> 0).
+    pub max_jerk: Vec<f64>,
+}
+
+impl OtgInput {
+    /// Number of joints (the length of `current.position`).
+    pub fn dofs(&self) -> usize {
+        self.current.position.len()
+    }
+
+    /// Checks sizes, finiteness, positive limits and a target within the limits. Errors name
+    /// the joint (1-based) and the limit.
+    pub fn validate(&self) -> Result<()> {
+        let n = self.dofs();
+        check_len("current.velocity", self.current.velocity.len(), n)?;
+        check_len("current.acceleration", self.current.acceleration.len(), n)?;
+        check_len("target.position", self.target.position.len(), n)?;
+        check_len("target.velocity", self.target.velocity.len(), n)?;
+        check_len("target.acceleration", self.target.acceleration.len(), n)?;
+        check_len("max_velocity", self.max_velocity.len(), n)?;
+        check_len("max_acceleration", self.max_acceleration.len(), n)?;
+        check_len("max_jerk", self.max_jerk.len(), n)?;
+        for k in 0..n {
+            let joint = || format!("joint {}", k + 1);
+            for (name, v) in [
+                ("max_velocity", self.max_velocity[k]),
+                ("max_acceleration", self.max_acceleration[k]),
+                ("max_jerk", self.max_jerk[k]),
+            ] {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(Error::invalid(
+                        joint(),
+                        format!("{name} is {v} (must be finite and > 0)"),
+                    ));
+                }
+            }
+            for (name, v) in [
+                ("current position", self.current.position[k]),
+                ("current velocity", self.current.velocity[k]),
+                ("current acceleration", self.current.acceleration[k]),
+                ("target position", self.target.position[k]),
+                ("target velocity", self.target.velocity[k]),
+                ("target acceleration", self.target.acceleration[k]),
+            ] {
+                if !v.is_finite() {
+                    return Err(Error::invalid(
+                        joint(),
+                        format!("{name} is {v} (must be finite)"),
+                    ));
+                }
+            }
+            let (vm, am, jm) = (
+                self.max_velocity[k],
+                self.max_acceleration[k],
+                self.max_jerk[k],
+            );
+            let (vf, af) = (self.target.velocity[k], self.target.acceleration[k]);
+            if vf.abs() > vm {
+                return Err(Error::invalid(
+                    joint(),
+                    format!("target velocity {vf} exceeds max_velocity {vm}"),
+                ));
+            }
+            if af.abs() > am {
+                return Err(Error::invalid(
+                    joint(),
+                    format!("target acceleration {af} exceeds max_acceleration {am}"),
+                ));
+            }
+            // Arriving with acceleration a_f, the velocity was v_f − a_f|a_f|/(2j) when the
+            // acceleration was zero.
+            let before = vf - af * af.abs() / (2.0 * jm);
+            if before.abs() > vm {
+                return Err(Error::invalid(
+                    joint(),
+                    format!(
+                        "target state (velocity {vf}, acceleration {af}) needs a velocity {before} \
+                         beyond max_velocity {vm} just before arrival (with max_jerk {jm})"
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The outcome of a calculation on valid input.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OtgStatus {
+    /// A synchronised trajectory was found.
+    Solved,
+    /// The numerics failed for this joint (0-based); the trajectory is not usable. Not expected
+    /// for valid input; reported rather than hidden.
+    Failed {
+        /// The joint.
+        joint: usize,
+    },
+}
+
+/// The most gaps one joint's feasible durations can show here.
+pub const MAX_GAPS: usize = extremal::MAX_INTERVALS - 1;
+
+/// The durations a joint cannot take (total time, brake included): `[0, t_min)` and open
+/// gaps (Ruckig finds at most two; the search here keeps up to [`MAX_GAPS`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Blocked {
+    /// The joint's own minimum duration.
+    pub t_min: f64,
+    /// Blocked open intervals `(left, right)` above `t_min`.
+    pub gaps: [(f64, f64); MAX_GAPS],
+    /// How many of `gaps` are used.
+    pub n_gaps: usize,
+}
+
+impl Blocked {
+    /// Whether the joint cannot take the duration `t`.
+    pub fn blocks(&self, t: f64) -> bool {
+        t < self.t_min
+            || self.gaps[..self.n_gaps]
+                .iter()
+                .any(|&(l, r)| t > l && t < r)
+    }
+}
+
+/// A synchronised multi-joint trajectory: one [`JerkProfile`] per joint, all of the same
+/// duration.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct OtgTrajectory {
+    /// Total duration (s), brake phases included.
+    pub duration: f64,
+    /// Each joint's motion.
+    pub profiles: Vec<JerkProfile>,
+    /// Each joint's own minimum duration (what it would need alone).
+    pub independent_min_durations: Vec<f64>,
+    /// Each joint's brake duration (0 when none).
+    pub brake_durations: Vec<f64>,
+}
+
+impl OtgTrajectory {
+    /// A trajectory for `n` joints (buffers sized once).
+    pub fn new(n: usize) -> Self {
+        Self {
+            duration: 0.0,
+            profiles: vec![JerkProfile::default(); n],
+            independent_min_durations: vec![0.0; n],
+            brake_durations: vec![0.0; n],
+        }
+    }
+
+    /// Number of joints.
+    pub fn dofs(&self) -> usize {
+        self.profiles.len()
+    }
+
+    /// Position, velocity, acceleration and jerk of every joint at time `t` (slices of length
+    /// [`Self::dofs`]); after the end the joints continue with their final acceleration.
+    pub fn eval_into(
+        &self,
+        t: f64,
+        q: &mut [f64],
+        qd: &mut [f64],
+        qdd: &mut [f64],
+        qddd: &mut [f64],
+    ) {
+        for (k, p) in self.profiles.iter().enumerate() {
+            let [a, b, c, d] = p.eval(t);
+            q[k] = a;
+            qd[k] = b;
+            qdd[k] = c;
+            qddd[k] = d;
+        }
+    }
+}
+
+/// Per-joint scratch of the calculation.
+#[derive(Clone, Copy, Debug, Default)]
+struct Joint {
+    brake: Brake,
+    /// State after the brake.
+    start: [f64; 3],
+    /// Displacement after the brake.
+    dp: f64,
+    edge: Option<Edge>,
+    fastest: Uddu,
+    blocked: Blocked,
+}
+
+/// The time-optimal trajectory generator with its workspace for a fixed joint count.
+#[derive(Clone, Debug)]
+pub struct Otg {
+    joints: Vec<Joint>,
+}
+
+impl Otg {
+    /// A generator for `n` joints.
+    pub fn new(n: usize) -> Self {
+        Self {
+            joints: vec![Joint::default(); n],
+        }
+    }
+
+    /// Number of joints.
+    pub fn dofs(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Solves `input` into `out` (sized by [`OtgTrajectory::new`] for the same joint count).
+    /// Bad input is an `Err`; `Ok(OtgStatus::Failed)` reports a numerical failure.
+    pub fn calculate(&mut self, input: &OtgInput, out: &mut OtgTrajectory) -> Result<OtgStatus> {
+        let n = self.joints.len();
+        check_len("current.position", input.dofs(), n)?;
+        check_len("trajectory joints", out.profiles.len(), n)?;
+        input.validate()?;
+        for k in 0..n {
+            let (vm, am, jm) = (
+                input.max_velocity[k],
+                input.max_acceleration[k],
+                input.max_jerk[k],
+            );
+            let (p0, v0, a0) = (
+                input.current.position[k],
+                input.current.velocity[k],
+                input.current.acceleration[k],
+            );
+            let b = brake::brake(v0, a0, vm, am, jm);
+            let (mut p, mut v, mut a) = (p0, v0, a0);
+            for &(tau, jerk) in &b.segments {
+                if tau > 0.0 {
+                    (p, v, a) = profile::integrate(tau, p, v, a, jerk);
+                }
+            }
+            let edge = Edge {
+                v0: v,
+                a0: a,
+                vf: input.target.velocity[k],
+                af: input.target.acceleration[k],
+                v: vm,
+                a: am,
+                j: jm,
+            };
+            let dp = input.target.position[k] - p;
+            let joint = &mut self.joints[k];
+            joint.brake = b;
+            joint.start = [p, v, a];
+            joint.dp = dp;
+            joint.edge = Some(edge);
+            match feasible_durations(&edge, dp) {
+                Some((fastest, mut blocked)) => {
+                    let tb = b.duration();
+                    blocked.t_min += tb;
+                    for g in blocked.gaps.iter_mut() {
+                        g.0 += tb;
+                        g.1 += tb;
+                    }
+                    joint.fastest = fastest;
+                    joint.blocked = blocked;
+                }
+                None => return Ok(OtgStatus::Failed { joint: k }),
+            }
+            out.independent_min_durations[k] = joint.blocked.t_min;
+            out.brake_durations[k] = b.duration();
+        }
+        // Synchronisation: the smallest candidate duration that no joint blocks.
+        let mut best = f64::INFINITY;
+        for c in 0..n {
+            let bl = self.joints[c].blocked;
+            for i in 0..=bl.n_gaps {
+                let t = if i == 0 { bl.t_min } else { bl.gaps[i - 1].1 };
+                if t >= best {
+                    continue;
+                }
+                if self.joints.iter().all(|jt| !jt.blocked.blocks(t)) {
+                    best = t;
+                }
+            }
+        }
+        if !best.is_finite() {
+            return Ok(OtgStatus::Failed { joint: 0 });
+        }
+        out.duration = best;
+        for k in 0..n {
+            let joint = &self.joints[k];
+            let edge = joint.edge.expect("set above");
+            let [p, v, a] = joint.start;
+            let mut prof = JerkProfile::new(
+                input.current.position[k],
+                input.current.velocity[k],
+                input.current.acceleration[k],
+            );
+            for &(tau, jerk) in &joint.brake.segments {
+                prof.push(tau, jerk);
+            }
+            debug_assert!((prof.end_state()[0] - p).abs() <= 1e-12 * (1.0 + p.abs()));
+            let _ = (v, a);
+            let t_main = best - joint.brake.duration();
+            match profile_for_duration(&edge, joint.dp, t_main, &joint.fastest) {
+                Some((up, lo, lambda)) => blend(&mut prof, &edge, &up, &lo, lambda),
+                None => return Ok(OtgStatus::Failed { joint: k }),
+            }
+            out.profiles[k] = prof;
+        }
+        Ok(OtgStatus::Solved)
+    }
+}
+
+/// The fastest velocity change and the blocked durations (brake excluded) of one joint.
+fn feasible_durations(edge: &Edge, dp: f64) -> Option<(Uddu, Blocked)> {
+    let fastest = extremal::fastest_velocity_change(edge)?;
+    let set = extremal::feasible_set(edge, dp, &fastest)?;
+    if set.len == 0 {
+        return None;
+    }
+    let mut blocked = Blocked {
+        t_min: set.intervals[0].0,
+        ..Blocked::default()
+    };
+    for k in 1..set.len {
+        blocked.gaps[blocked.n_gaps] = (set.intervals[k - 1].1, set.intervals[k].0);
+        blocked.n_gaps += 1;
+    }
+    Some((fastest, blocked))
+}
+
+/// The two extremal profiles of duration `t` and the weight `λ` of the upper one that gives
+/// the displacement `dp`.
+fn profile_for_duration(edge: &Edge, dp: f64, t: f64, fastest: &Uddu) -> Option<(Uddu, Uddu, f64)> {
+    let tv = fastest.duration();
+    if t <= tv * (1.0 + 1e-12) + 1e-15 {
+        return Some((*fastest, *fastest, 1.0));
+    }
+    // At the end of a velocity gap the profile is unique and round-off can put `t` a hair
+    // outside every case: retry a few ulps inside.
+    let mirror = edge.mirrored();
+    let pair = |t: f64| {
+        Some((
+            extremal::max_displacement(edge, t)?,
+            extremal::max_displacement(&mirror, t)?,
+        ))
+    };
+    let (up, lo) = pair(t)
+        .or_else(|| pair(t * (1.0 + 1e-13)))
+        .or_else(|| pair(t * (1.0 - 1e-13)))?;
+    let (d_up, d_lo) = (up.d, -lo.d);
+    let span = d_up - d_lo;
+    let lambda = if span > 0.0 {
+        ((dp - d_lo) / span).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
+    Some((up, lo, lambda))
+}
+
+/// Appends `λ·up + (1−λ)·lo` (lo is the mirrored problem's profile, jerks negated) to `prof`:
+/// on the union of both profiles' switching times the jerk is the weighted sum.
+fn blend(prof: &mut JerkProfile, edge: &Edge, up: &Uddu, lo: &Uddu, lambda: f64) {
+    let j = edge.j;
+    if lambda >= 1.0 || lambda <= 0.0 {
+        let (u, sign) = if lambda >= 1.0 { (up, 1.0) } else { (lo, -1.0) };
+        for k in 0..7 {
+            prof.push(u.t[k], sign * PATTERN[k] * j);
+        }
+        return;
+    }
+    let (mut iu, mut il) = (0usize, 0usize);
+    let (mut end_u, mut end_l) = (up.t[0], lo.t[0]);
+    let mut now = 0.0;
+    while iu < 7 && il < 7 {
+        let next = end_u.min(end_l);
+        let jerk = lambda * PATTERN[iu] * j - (1.0 - lambda) * PATTERN[il] * j;
+        prof.push(next - now, jerk);
+        now = next;
+        if end_u <= next {
+            iu += 1;
+            if iu < 7 {
+                end_u += up.t[iu];
+            }
+        }
+        if end_l <= next {
+            il += 1;
+            if il < 7 {
+                end_l += lo.t[il];
+            }
+        }
+    }
+}

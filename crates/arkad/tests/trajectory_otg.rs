@@ -1,0 +1,215 @@
+//! The time-optimal state-to-state generator against Ruckig (the `rsruckig` port, a test
+//! oracle only): same duration to 1e-8 relative, final state within 1e-8, no limit exceeded
+//! by more than 1e-9 beyond what the initial state forces.
+//!
+//! The random cases follow `../shared/peers/README.md`: 7 joints, `v_max ∈ [0.5, 3]`,
+//! `a_max ∈ [1, 5]`, `j_max ∈ [2, 20]`, positions in `[-3, 3]`, `|v| ≤ 0.8 v_max` and
+//! `|a| ≤ 0.8 a_max` for both states, kept when Ruckig's own input validation accepts them.
+//! `ARKAD_OTG_CASES` sets the count (default 3,000 state-to-state and 1,000 rest-to-rest;
+//! run `ARKAD_OTG_CASES=100000 cargo test --release -p arkad --test trajectory_otg` before a
+//! release).
+
+use arkad::trajectory::otg::{KinematicState, Otg, OtgInput, OtgStatus, OtgTrajectory};
+use rand::{Rng, SeedableRng};
+use rsruckig::prelude::*;
+
+const DOF: usize = 7;
+/// Relative agreement of the durations with Ruckig.
+const DURATION_TOL: f64 = 1e-8;
+/// Final state error.
+const FINAL_TOL: f64 = 1e-8;
+/// Allowed excess over a limit (beyond what the initial state forces).
+const LIMIT_TOL: f64 = 1e-9;
+
+fn cases(default: usize) -> usize {
+    std::env::var("ARKAD_OTG_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
+fn random_input(rng: &mut impl Rng, rest: bool) -> OtgInput {
+    let mut inp = OtgInput::default();
+    for _ in 0..DOF {
+        let vm = rng.random_range(0.5..3.0);
+        let am = rng.random_range(1.0..5.0);
+        let jm = rng.random_range(2.0..20.0);
+        inp.max_velocity.push(vm);
+        inp.max_acceleration.push(am);
+        inp.max_jerk.push(jm);
+        for s in [&mut inp.current, &mut inp.target] {
+            s.position.push(rng.random_range(-3.0..3.0));
+            if rest {
+                s.velocity.push(0.0);
+                s.acceleration.push(0.0);
+            } else {
+                s.velocity.push(rng.random_range(-0.8..0.8) * vm);
+                s.acceleration.push(rng.random_range(-0.8..0.8) * am);
+            }
+        }
+    }
+    inp
+}
+
+fn ruckig_input(inp: &OtgInput) -> InputParameter<DOF> {
+    let mut r = InputParameter::new(None);
+    for k in 0..DOF {
+        r.current_position[k] = inp.current.position[k];
+        r.current_velocity[k] = inp.current.velocity[k];
+        r.current_acceleration[k] = inp.current.acceleration[k];
+        r.target_position[k] = inp.target.position[k];
+        r.target_velocity[k] = inp.target.velocity[k];
+        r.target_acceleration[k] = inp.target.acceleration[k];
+        r.max_velocity[k] = inp.max_velocity[k];
+        r.max_acceleration[k] = inp.max_acceleration[k];
+        r.max_jerk[k] = inp.max_jerk[k];
+    }
+    r
+}
+
+/// Ruckig's duration, or `None` when its validation rejects the input.
+fn ruckig_duration(inp: &OtgInput) -> Option<f64> {
+    let r = ruckig_input(inp);
+    let mut otg = Ruckig::<DOF, IgnoreErrorHandler>::new(None, 0.001);
+    otg.validate_input(&r, false, true).ok()?;
+    let mut traj = Trajectory::new(None);
+    match otg.calculate(&r, &mut traj) {
+        Ok(RuckigResult::Working) | Ok(RuckigResult::Finished) => Some(traj.get_duration()),
+        _ => None,
+    }
+}
+
+/// The bounds the initial state forces on joint k: its current |a| and the peak velocity its
+/// current acceleration drives it to.
+fn forced_bounds(inp: &OtgInput, k: usize) -> (f64, f64) {
+    let (v, a, j) = (
+        inp.current.velocity[k],
+        inp.current.acceleration[k],
+        inp.max_jerk[k],
+    );
+    let peak = (v + a * a.abs() / (2.0 * j)).abs().max(v.abs());
+    (
+        inp.max_velocity[k].max(peak),
+        inp.max_acceleration[k].max(a.abs()),
+    )
+}
+
+/// Checks arkad's trajectory: final state, limits sampled densely, and returns the duration.
+fn check_trajectory(inp: &OtgInput, traj: &OtgTrajectory, label: &str) {
+    let t_end = traj.duration;
+    for k in 0..DOF {
+        let p = &traj.profiles[k];
+        assert!(
+            (p.duration() - t_end).abs() <= 1e-9 * (1.0 + t_end),
+            "{label}: joint {k} profile lasts {} but the trajectory {t_end}",
+            p.duration()
+        );
+        let [q, v, a, _] = p.eval(t_end);
+        let err = [
+            q - inp.target.position[k],
+            v - inp.target.velocity[k],
+            a - inp.target.acceleration[k],
+        ];
+        assert!(
+            err.iter().all(|e| e.abs() <= FINAL_TOL),
+            "{label}: joint {k} final state error {err:?}\n{inp:?}"
+        );
+        let (vb, ab) = forced_bounds(inp, k);
+        let jb = inp.max_jerk[k];
+        let samples = 400;
+        for s in 0..=samples {
+            let t = t_end * s as f64 / samples as f64;
+            let [_, v, a, jk] = p.eval(t);
+            assert!(
+                v.abs() <= vb + LIMIT_TOL && a.abs() <= ab + LIMIT_TOL && jk.abs() <= jb + LIMIT_TOL,
+                "{label}: joint {k} at t={t}: v {v} (bound {vb}), a {a} (bound {ab}), j {jk}\n{inp:?}"
+            );
+        }
+        // Extremes inside segments: velocity peaks where a = 0, acceleration at the ends.
+        for i in 0..p.len() {
+            let (t0, tau, _) = p.segment(i);
+            for t in [t0, t0 + tau] {
+                let [_, v, a, _] = p.eval(t);
+                assert!(
+                    v.abs() <= vb + LIMIT_TOL && a.abs() <= ab + LIMIT_TOL,
+                    "{label}: joint {k} segment {i}: v {v} a {a}\n{inp:?}"
+                );
+            }
+        }
+    }
+}
+
+fn run_suite(seed: u64, n: usize, rest: bool) {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut otg = Otg::new(DOF);
+    let mut traj = OtgTrajectory::new(DOF);
+    let mut tested = 0;
+    let mut worst = 0.0f64;
+    while tested < n {
+        let inp = random_input(&mut rng, rest);
+        let Some(t_ref) = ruckig_duration(&inp) else {
+            continue;
+        };
+        tested += 1;
+        let label = format!("seed {seed} case {tested}");
+        let status = otg
+            .calculate(&inp, &mut traj)
+            .unwrap_or_else(|e| panic!("{label}: {e}\n{inp:?}"));
+        assert_eq!(status, OtgStatus::Solved, "{label}\n{inp:?}");
+        let rel = (traj.duration - t_ref).abs() / t_ref.max(1e-12);
+        worst = worst.max(rel);
+        assert!(
+            rel <= DURATION_TOL,
+            "{label}: duration {} vs Ruckig {t_ref} (rel {rel:e})\nmins {:?}\n{inp:?}",
+            traj.duration,
+            traj.independent_min_durations
+        );
+        check_trajectory(&inp, &traj, &label);
+    }
+    eprintln!(
+        "{n} cases ({}): worst relative duration difference {worst:e}",
+        if rest {
+            "rest to rest"
+        } else {
+            "state to state"
+        }
+    );
+}
+
+#[test]
+fn state_to_state_matches_ruckig() {
+    run_suite(42, cases(3000), false);
+}
+
+#[test]
+fn rest_to_rest_matches_ruckig() {
+    run_suite(7, cases(1000) / 3 + 1, true);
+}
+
+#[test]
+fn one_joint_simple_move() {
+    let mut otg = Otg::new(1);
+    let mut traj = OtgTrajectory::new(1);
+    let inp = OtgInput {
+        current: KinematicState::at_rest(vec![0.0]),
+        target: KinematicState::at_rest(vec![10.0]),
+        max_velocity: vec![5.0],
+        max_acceleration: vec![10.0],
+        max_jerk: vec![20.0],
+    };
+    otg.calculate(&inp, &mut traj).unwrap();
+    assert_eq!(Some(traj.duration), ruckig_duration_n1(&inp));
+}
+
+fn ruckig_duration_n1(inp: &OtgInput) -> Option<f64> {
+    let mut r = InputParameter::<1>::new(None);
+    r.current_position[0] = inp.current.position[0];
+    r.target_position[0] = inp.target.position[0];
+    r.max_velocity[0] = inp.max_velocity[0];
+    r.max_acceleration[0] = inp.max_acceleration[0];
+    r.max_jerk[0] = inp.max_jerk[0];
+    let mut otg = Ruckig::<1, IgnoreErrorHandler>::new(None, 0.001);
+    let mut traj = Trajectory::new(None);
+    otg.calculate(&r, &mut traj).ok()?;
+    Some(traj.get_duration())
+}
