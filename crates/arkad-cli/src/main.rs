@@ -49,6 +49,8 @@ struct Cli {
     command: Command,
 }
 
+/// Parsed once per run, so the size difference between the variants does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand)]
 enum Command {
     /// List the built-in robots.
@@ -61,6 +63,22 @@ enum Command {
     Eval(commands::eval::Args),
     /// Time the library's hot paths on this machine (ns per call).
     Bench(commands::bench::Args),
+    /// The end-effector Jacobian: geometric (aligned, local or world frame) or analytical.
+    Jacobian(commands::jacobian::Args),
+    /// Singularity analysis: rank, lost directions, null motions, boundary or internal.
+    Singularity(commands::singularity::Args),
+    /// Statics: the joint torques that hold an end-effector wrench, or the wrench of torques.
+    Statics(commands::statics::Args),
+    /// Manipulability measure and velocity/force ellipsoids; --svg draws the ellipses.
+    Manipulability(commands::manipulability::Args),
+    /// Inverse dynamics at a state: τ and its parts (inertial, Coriolis, gravity, friction), M, C, g.
+    Dynamics(commands::dynamics::Args),
+    /// Forward dynamics: the joint accelerations a torque produces (ABA), optionally their derivatives.
+    Fd(commands::fd::Args),
+    /// Simulate a robot under a torque law; CSV out, optional SVG plot.
+    Simulate(commands::simulate::Args),
+    /// Parallel robots: Stewart-Gough platform (ik, fk, jacobian, workspace) and delta robot.
+    Parallel(commands::parallel::Args),
 }
 
 fn main() -> ExitCode {
@@ -78,6 +96,14 @@ fn main() -> ExitCode {
         Command::Fk(a) => commands::fk::run(a),
         Command::Eval(a) => commands::eval::run(a),
         Command::Bench(a) => commands::bench::run(a),
+        Command::Jacobian(a) => commands::jacobian::run(a),
+        Command::Singularity(a) => commands::singularity::run(a),
+        Command::Statics(a) => commands::statics::run(a),
+        Command::Manipulability(a) => commands::manipulability::run(a),
+        Command::Dynamics(a) => commands::dynamics::run(a),
+        Command::Fd(a) => commands::fd::run(a),
+        Command::Simulate(a) => commands::simulate::run(a),
+        Command::Parallel(a) => commands::parallel::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -4,10 +4,15 @@
 //! [`kinematics`] (where its frames are).
 #![warn(missing_docs)]
 
+pub mod dynamics;
 pub mod error;
+pub mod identification;
+pub mod ik;
 pub mod kinematics;
 pub mod model;
+pub mod parallel;
 pub mod spatial;
+pub mod trajectory;
 
 pub use error::{Error, Result};
 pub use model::{Data, Model};

@@ -8,6 +8,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use arkad::kinematics::forward_kinematics;
+use arkad::kinematics::{compute_ee_jacobian, compute_ee_jacobian_dot};
 use arkad::Model;
 use rand::{Rng, SeedableRng};
 use serde_json::{json, Map, Value};
@@ -45,7 +46,7 @@ fn pool(model: &Model) -> Vec<Vec<f64>> {
                     let (a, b) = if lo[k].is_finite() && hi[k].is_finite() {
                         (lo[k], hi[k])
                     } else {
-                        (-3.14159, 3.14159)
+                        (-std::f64::consts::PI, std::f64::consts::PI)
                     };
                     if a < b {
                         rng.random_range(a..b)
@@ -81,6 +82,9 @@ pub fn run(args: Args) -> CliResult {
     if args.iters == 0 {
         return Err(CliError::Input("--iters must be at least 1".into()));
     }
+    if let Some(b) = arkad::parallel::robots::find(&args.robot.robot) {
+        return super::parallel_bench::run(b.name, args.iters, args.reps, args.json);
+    }
     let model = args.robot.load(false)?.model;
     let pool = pool(&model);
     let mut data = model.data();
@@ -90,12 +94,51 @@ pub fn run(args: Args) -> CliResult {
         black_box(&data.world_from_joint);
     });
     results.push(("fk", "forward kinematics, all joint frames", fk));
+    let jacobian = time(args.iters, args.reps, &pool, |q| {
+        black_box(
+            compute_ee_jacobian(&model, &mut data, q).expect("pool configurations are valid"),
+        );
+    });
+    results.push((
+        "jacobian",
+        "end-effector Jacobian, world-aligned, from q (FK included)",
+        jacobian,
+    ));
+    let qd: Vec<f64> = (0..model.nq())
+        .map(|k| (0.7 * k as f64 + 0.3).sin())
+        .collect();
+    let jacobian_dot = time(args.iters, args.reps, &pool, |q| {
+        black_box(
+            compute_ee_jacobian_dot(&model, &mut data, q, &qd)
+                .expect("pool configurations are valid"),
+        );
+    });
+    results.push((
+        "jacobian_dot",
+        "end-effector J and dJ/dt from q, qd (FK included)",
+        jacobian_dot,
+    ));
+    let states = crate::commands::dynamics::bench_states(&model, &pool);
+    for (key, what, f) in crate::commands::dynamics::bench_cases() {
+        results.push((
+            key,
+            what,
+            time(args.iters, args.reps, &states, |x| f(&model, &mut data, x)),
+        ));
+    }
     if args.json {
         let ns: Map<String, Value> = results
             .iter()
             .map(|(k, _, v)| (k.to_string(), json!(v)))
             .collect();
-        return print_json(&json!({"robot": model.name(), "ns_per_call": ns}));
+        let peer: Map<String, Value> = results
+            .iter()
+            .filter_map(|(k, _, v)| {
+                pinocchio_ns(model.name(), k)
+                    .map(|p| (k.to_string(), json!({"ns_per_call": p, "ratio": v / p})))
+            })
+            .collect();
+        return print_json(&json!({"robot": model.name(), "ns_per_call": ns, "pinocchio": peer}));
     }
     outln!(
         "{} ({} joints): median of {} loops of {} calls",
@@ -104,9 +147,39 @@ pub fn run(args: Args) -> CliResult {
         args.reps,
         args.iters
     )?;
-    outln!("{:<10} {:>12}  what", "key", "ns/call")?;
+    outln!(
+        "{:<16} {:>10} {:>10} {:>7}  what",
+        "key",
+        "ns/call",
+        "pinocchio",
+        "ratio"
+    )?;
     for (k, what, v) in results {
-        outln!("{k:<10} {v:>12.1}  {what}")?;
+        let (peer, ratio) = match pinocchio_ns(model.name(), k) {
+            Some(p) => (format!("{p:.0}"), format!("{:.2}", v / p)),
+            None => ("-".into(), "-".into()),
+        };
+        outln!("{k:<16} {v:>10.1} {peer:>10} {ratio:>7}  {what}")?;
     }
     Ok(())
+}
+
+/// Pinocchio 4.1.0's ns per call for the same work on this machine kind
+/// (`../shared/peers/README.md`: panda, ur5, iiwa; the Jacobian is `computeFrameJacobian`,
+/// LOCAL_WORLD_ALIGNED, from q with FK included). Compare only figures from the same run.
+fn pinocchio_ns(robot: &str, key: &str) -> Option<f64> {
+    let row: [f64; 3] = match key {
+        "fk" => [270.0, 244.0, 267.0],
+        "jacobian" => [419.0, 376.0, 410.0],
+        "rnea" => [1091.0, 966.0, 1063.0],
+        "nle" => [911.0, 883.0, 910.0],
+        "gravity" => [557.0, 486.0, 560.0],
+        "aba" => [1957.0, 1634.0, 1966.0],
+        "minv" => [1410.0, 1158.0, 1412.0],
+        _ => return None,
+    };
+    ["panda", "ur5", "iiwa"]
+        .iter()
+        .position(|r| *r == robot)
+        .map(|i| row[i])
 }

@@ -18,6 +18,9 @@ use crate::{CliError, CliResult};
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
+    /// Rigid bodies only: leave out motor inertia and friction in the dynamics keys.
+    #[arg(long)]
+    rigid: bool,
 }
 
 /// Runs the loop over standard input.
@@ -28,7 +31,7 @@ pub fn run(args: Args) -> CliResult {
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     for line in stdin.lock().lines() {
         let line = line.map_err(|e| CliError::Input(format!("reading standard input: {e}")))?;
-        let reply = match evaluate(&model, &mut data, &line) {
+        let reply = match evaluate(&model, &mut data, &line, args.rigid) {
             Ok(v) => v,
             Err(e) => json!({ "error": e }),
         };
@@ -59,19 +62,32 @@ fn vector(req: &Map<String, Value>, key: &str, n: usize) -> Result<Option<Vec<f6
 }
 
 /// Evaluates one request line.
-fn evaluate(model: &Model, data: &mut Data, line: &str) -> Result<Value, String> {
+fn evaluate(model: &Model, data: &mut Data, line: &str, rigid: bool) -> Result<Value, String> {
     let req: Value = serde_json::from_str(line).map_err(|e| format!("not a JSON object: {e}"))?;
     let req = req.as_object().ok_or("not a JSON object")?;
     let n = model.nq();
     let q = vector(req, "q", n)?.ok_or("missing \"q\"")?;
-    for key in ["qd", "qdd", "tau"] {
-        vector(req, key, n)?;
-    }
+    let qd = vector(req, "qd", n)?;
+    let qdd = vector(req, "qdd", n)?;
+    let tau = vector(req, "tau", n)?;
     forward_kinematics(model, data, &q).map_err(|e| e.to_string())?;
     update_frames(model, data);
     let joint_poses: Vec<_> = data.joint_poses(model).map(rows).collect();
-    Ok(json!({
+    let mut reply = json!({
         "ee_pose": rows(&data.world_from_ee),
         "joint_poses": joint_poses,
-    }))
+    });
+    let fields = reply.as_object_mut().expect("a JSON object");
+    super::jacobian::eval_keys(model, data, &q, qd.as_deref(), qdd.as_deref(), fields)?;
+    super::dynamics::eval_keys(
+        model,
+        data,
+        &q,
+        qd.as_deref(),
+        qdd.as_deref(),
+        tau.as_deref(),
+        rigid,
+        fields,
+    )?;
+    Ok(reply)
 }
