@@ -49,7 +49,11 @@ pub fn update_frames(model: &Model, data: &mut Data) {
 /// let model = robots::builtin("puma560").unwrap();
 /// let mut data = model.data();
 /// let pose = arkad::kinematics::ee_pose(&model, &mut data, &[0.0; 6]).unwrap();
-/// assert!((pose.translation.z - 0.67183 - 0.4318 - 0.0203 * 0.0).abs() < 1.0);
+/// // Standard DH at q = 0: x = a2 + a3, y = −d3, z = d1 + d4, the tool aligned with the world.
+/// let (a2, a3, d1, d3, d4) = (0.4318, 0.0203, 0.67183, 0.15005, 0.4318);
+/// let expected = nalgebra::Vector3::new(a2 + a3, -d3, d1 + d4);
+/// assert!((pose.translation.vector - expected).norm() < 1e-12);
+/// assert!((pose.rotation.matrix() - nalgebra::Matrix3::identity()).norm() < 1e-12);
 /// ```
 pub fn ee_pose(model: &Model, data: &mut Data, q: &[f64]) -> Result<Transform> {
     forward_kinematics(model, data, q)?;
