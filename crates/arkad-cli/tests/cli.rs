@@ -268,6 +268,21 @@ fn robots_and_info_list_the_models() {
 }
 
 #[test]
+fn info_reports_the_redundancy_class_for_a_task() {
+    let panda = json(&arkad(&["info", "panda", "--json"]));
+    assert_eq!(panda["redundancy"]["class"], "kinematically-redundant");
+    assert_eq!(panda["redundancy"]["task_space"], "x,y,z,rx,ry,rz");
+    let welding = json(&arkad(&["info", "ur5", "--task-dof", "5", "--json"]));
+    assert_eq!(welding["redundancy"]["class"], "functionally-redundant");
+    assert_eq!(welding["redundancy"]["degree"], 1);
+    let planar = json(&arkad(&["info", "planar3r", "--json"]));
+    assert_eq!(planar["redundancy"]["class"], "non-redundant");
+    let out = arkad(&["info", "ur5", "--task-dof", "7"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr_line(&out).contains("task DOF"));
+}
+
+#[test]
 fn bench_json_has_the_project_keys() {
     let v = json(&arkad(&[
         "bench", "planar2r", "--iters", "200", "--reps", "3", "--json",

@@ -1,6 +1,7 @@
 //! `arkad info`: the model, its DH table or joint list, limits and masses; with `--q`, the
 //! pose of every joint frame; with `--export`, the model as TOML or URDF.
 
+use arkad::kinematics::redundancy_class;
 use arkad::kinematics::{forward_kinematics, update_frames};
 use arkad::model::toml::to_toml_string;
 use arkad::model::urdf::to_urdf_string;
@@ -35,6 +36,10 @@ pub struct Args {
     /// With --export: the file to write (standard output without it).
     #[arg(long)]
     out: Option<std::path::PathBuf>,
+    /// The task's degrees of freedom for the redundancy class (default: the whole operational
+    /// space of the structure, e.g. 6 for a spatial arm).
+    #[arg(long)]
+    task_dof: Option<usize>,
     /// Machine-readable output.
     #[arg(long)]
     json: bool,
@@ -62,10 +67,27 @@ pub fn run(args: Args) -> CliResult {
         .as_deref()
         .map(|t| parse_q(&model, t, args.deg))
         .transpose()?;
+    let redundancy = redundancy_class(&model, args.task_dof)?;
     if args.json {
-        return print_json(&info_json(&model, q.as_deref()));
+        let mut v = info_json(&model, q.as_deref());
+        v["redundancy"] = json!({
+            "class": redundancy.class.name(),
+            "joints": redundancy.joints,
+            "task_space": redundancy.task_space.to_string(),
+            "task_dof": redundancy.task_dof,
+            "degree": redundancy.degree,
+        });
+        return print_json(&v);
     }
     print_summary(&model, args.deg)?;
+    outln!(
+        "redundancy: {} for a {}-DOF task ({} joints, operational space {}; degree {})",
+        redundancy.class,
+        redundancy.task_dof,
+        redundancy.joints,
+        redundancy.task_space,
+        redundancy.degree
+    )?;
     if let Some(q) = q {
         print_poses(&model, &q, args.deg)?;
     }

@@ -5,6 +5,7 @@ pub mod forward;
 pub mod jacobian;
 pub mod manipulability;
 pub mod redundancy;
+pub mod redundancy_class;
 pub mod singularity;
 pub mod statics;
 pub mod task_space;
@@ -28,6 +29,7 @@ pub use redundancy::{
     right_pseudo_inverse, weighted_pseudo_inverse, DampedSolution, DampingSettings,
     ObstacleDistance, VelocitySolution,
 };
+pub use redundancy_class::{redundancy_class, redundancy_in, Redundancy, RedundancyClass};
 pub use singularity::{
     analyze_singularity, planar_determinant, planar_singular_configurations, task_determinant,
     LostDirection, SingularityKind, SingularityReport, SingularitySettings, WristPartition,
