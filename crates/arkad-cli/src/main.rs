@@ -79,6 +79,8 @@ enum Command {
     Simulate(commands::simulate::Args),
     /// Parallel robots: Stewart-Gough platform (ik, fk, jacobian, workspace) and delta robot.
     Parallel(commands::parallel::Args),
+    /// Degrees of freedom of a robot or mechanism: Grübler-Kutzbach and constraint rank.
+    Mobility(commands::mobility::Args),
 }
 
 fn main() -> ExitCode {
@@ -104,6 +106,7 @@ fn main() -> ExitCode {
         Command::Fd(a) => commands::fd::run(a),
         Command::Simulate(a) => commands::simulate::run(a),
         Command::Parallel(a) => commands::parallel::run(a),
+        Command::Mobility(a) => commands::mobility::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -283,6 +283,36 @@ fn info_reports_the_redundancy_class_for_a_task() {
 }
 
 #[test]
+fn mobility_counts_serial_parallel_and_described_mechanisms() {
+    let dof = |args: &[&str]| json(&arkad(args))["dof"].as_u64().unwrap();
+    assert_eq!(dof(&["mobility", "stewart-6-6", "--json"]), 6);
+    assert_eq!(
+        dof(&["mobility", "stewart-6-6", "--legs", "sps", "--json"]),
+        6
+    );
+    assert_eq!(dof(&["mobility", "panda", "--json"]), 7);
+    assert_eq!(dof(&["mobility", "four-bar", "--json"]), 1);
+    let delta = json(&arkad(&["mobility", "delta", "--json"]));
+    assert_eq!(delta["dof"], 3);
+    assert_eq!(delta["gruebler"]["dof"], -9);
+    assert_eq!(delta["count_fails"], true);
+    let dir = std::env::temp_dir().join(format!("arkad-mobility-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("pendulum.toml");
+    std::fs::write(
+        &file,
+        "kind = \"mechanism\"\nname = \"pendulum\"\nbodies = [\"ground\", \"bob\"]\n\
+         [[joints]]\ntype = \"spherical\"\nbodies = [\"ground\", \"bob\"]\n",
+    )
+    .unwrap();
+    assert_eq!(dof(&["mobility", file.to_str().unwrap(), "--json"]), 3);
+    let out = arkad(&["mobility", "delta", "--legs", "sps"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr_line(&out).contains("--legs sps"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn bench_json_has_the_project_keys() {
     let v = json(&arkad(&[
         "bench", "planar2r", "--iters", "200", "--reps", "3", "--json",

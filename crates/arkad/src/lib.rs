@@ -1,7 +1,10 @@
 //! # arkad — robot manipulator kinematics and dynamics
 //!
 //! The modules follow the data flow: [`spatial`] maths → [`model`] (what the robot is) →
-//! [`kinematics`] (where its frames are).
+//! [`kinematics`] (where its frames are, how fast they move, singularities, redundancy) →
+//! [`ik`] (joint values for a pose) and [`dynamics`] (torques and motion) →
+//! [`identification`] (dynamic parameters from data), [`trajectory`] (timing laws and paths),
+//! [`parallel`] (Stewart platform, delta robot) and [`mechanism`] (mobility of any linkage).
 #![warn(missing_docs)]
 
 pub mod dynamics;
@@ -9,6 +12,7 @@ pub mod error;
 pub mod identification;
 pub mod ik;
 pub mod kinematics;
+pub mod mechanism;
 pub mod model;
 pub mod parallel;
 pub mod spatial;

@@ -8,6 +8,7 @@ pub mod fk;
 pub mod info;
 pub mod jacobian;
 pub mod manipulability;
+pub mod mobility;
 pub mod parallel;
 pub mod parallel_bench;
 pub mod parallel_delta;
