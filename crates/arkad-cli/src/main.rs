@@ -59,6 +59,8 @@ enum Command {
     Info(commands::info::Args),
     /// Direct kinematics: the end-effector pose at a configuration.
     Fk(commands::fk::Args),
+    /// Inverse kinematics: every analytic solution, or a numeric one within the joint limits.
+    Ik(commands::ik::Args),
     /// Batch interface: JSON lines in on standard input, one JSON line out per line.
     Eval(commands::eval::Args),
     /// Time the library's hot paths on this machine (ns per call).
@@ -94,6 +96,7 @@ fn main() -> ExitCode {
         Command::Robots(a) => commands::robots::run(a),
         Command::Info(a) => commands::info::run(a),
         Command::Fk(a) => commands::fk::run(a),
+        Command::Ik(a) => commands::ik::run(a),
         Command::Eval(a) => commands::eval::run(a),
         Command::Bench(a) => commands::bench::run(a),
         Command::Jacobian(a) => commands::jacobian::run(a),

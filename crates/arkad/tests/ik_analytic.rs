@@ -110,7 +110,13 @@ fn closed_forms_agree_with_each_other_on_the_puma_and_kr5() {
                     let mut out = AnalyticSolutions::new(6);
                     s.solve(&model, &mut data, &target, &[0.0; 6], &mut out)
                         .unwrap();
-                    assert_eq!(out.len(), 8, "{name} {}", s.kind());
+                    // The Puma (a1 = 0) always has all eight; the KR5's shoulder offset a1
+                    // leaves the back-arm branch out of reach for some poses (four solutions).
+                    if name == "puma560" {
+                        assert_eq!(out.len(), 8, "{name} {}", s.kind());
+                    } else {
+                        assert!(out.len() == 4 || out.len() == 8, "{name} {}", s.kind());
+                    }
                     for sol in out.iter() {
                         assert!(
                             sol.residual_pos < POSE_TOL && sol.residual_rot < POSE_TOL,
@@ -123,6 +129,7 @@ fn closed_forms_agree_with_each_other_on_the_puma_and_kr5() {
                 })
                 .collect();
             for other in &sets[1..] {
+                assert_eq!(other.len(), sets[0].len(), "{name}: solution counts");
                 for q in other {
                     assert!(
                         sets[0].iter().any(|p| wrapped_equal(p, q, 1e-7)),
@@ -136,8 +143,8 @@ fn closed_forms_agree_with_each_other_on_the_puma_and_kr5() {
 }
 
 /// FK∘IK over random configurations: one solution equals q modulo 2π, every solution has a
-/// residual at round-off level.
-fn round_trip(name: &str, kind: AnalyticKind, cases: usize, expected_solutions: usize) {
+/// residual at round-off level, and the number of solutions is one of `counts`.
+fn round_trip(name: &str, kind: AnalyticKind, cases: usize, counts: &[usize]) {
     let model = builtin(name).unwrap();
     let solver =
         AnalyticSolver::detect(&model).unwrap_or_else(|| panic!("{name}: no analytic solver"));
@@ -153,7 +160,11 @@ fn round_trip(name: &str, kind: AnalyticKind, cases: usize, expected_solutions: 
         solver
             .solve(&model, &mut data, &target, &seed, &mut out)
             .unwrap();
-        assert_eq!(out.len(), expected_solutions, "{name} at {q:?}");
+        assert!(
+            counts.contains(&out.len()),
+            "{name} at {q:?}: {} solutions, expected one of {counts:?}",
+            out.len()
+        );
         for s in out.iter() {
             assert!(
                 s.residual_pos < POSE_TOL && s.residual_rot < POSE_TOL,
@@ -186,14 +197,67 @@ fn round_trip(name: &str, kind: AnalyticKind, cases: usize, expected_solutions: 
 #[test]
 fn round_trips_of_every_closed_form() {
     let n = arkad_testkit::cases() as usize;
-    round_trip("puma560", AnalyticKind::Puma, n, 8);
-    round_trip("kr5", AnalyticKind::Opw, n, 8);
-    round_trip("ur5", AnalyticKind::Ur, n, 8);
-    round_trip("stanford", AnalyticKind::Pieper, n, 4);
-    round_trip("scara", AnalyticKind::Scara, n, 2);
-    round_trip("planar2r", AnalyticKind::Planar, n, 2);
-    round_trip("planar3r", AnalyticKind::Planar, n, 2);
-    round_trip("gantry", AnalyticKind::Gantry, n, 1);
+    round_trip("puma560", AnalyticKind::Puma, n, &[8]);
+    // The KR5's shoulder offset puts the back-arm branch out of reach near full stretch (OPW
+    // and Pieper agree on the count, see closed_forms_agree_with_each_other_on_the_puma_and_kr5).
+    round_trip("kr5", AnalyticKind::Opw, n, &[4, 8]);
+    // UR5: for some poses the planar subchain of a shoulder/wrist branch cannot reach (six or
+    // four solutions; DLS restarts confirm the counts, see
+    // analytic_solution_sets_are_complete).
+    round_trip("ur5", AnalyticKind::Ur, n, &[2, 4, 6, 8]);
+    // Stanford: d3 = ±√(…) gives a second arm with the prismatic joint negative (outside its
+    // limits, but a solution of the equations).
+    round_trip("stanford", AnalyticKind::Pieper, n, &[4, 8]);
+    round_trip("scara", AnalyticKind::Scara, n, &[2]);
+    round_trip("planar2r", AnalyticKind::Planar, n, &[2]);
+    round_trip("planar3r", AnalyticKind::Planar, n, &[2]);
+    round_trip("gantry", AnalyticKind::Gantry, n, &[1]);
+}
+
+/// No solution is missed: damped least squares from 1,000 deterministic restarts, limits
+/// ignored, finds exactly the analytic solution set (modulo 2π, to 1e-5 rad: the numeric
+/// solutions converge to 1e-9 in the pose, which near a wrist singularity leaves ~1e-6 in q).
+#[test]
+fn analytic_solution_sets_are_complete() {
+    use arkad::ik::LimitHandling;
+    let cases = (arkad_testkit::cases() as usize / 16).max(2);
+    for name in ["puma560", "kr5", "ur5", "stanford"] {
+        let model = builtin(name).unwrap();
+        let analytic = AnalyticSolver::detect(&model).unwrap();
+        let mut settings = IkSettings::with_method(Method::Dls);
+        settings.numeric.limits = LimitHandling::Ignore;
+        settings.all_attempts = 1000;
+        settings.budget.max_time = None;
+        let mut numeric = IkSolver::new(&model, settings).unwrap();
+        let (lo, hi) = limits(&model);
+        let mut r = rng(29);
+        let mut data = model.data();
+        let mut out = AnalyticSolutions::new(6);
+        for _ in 0..cases {
+            let q = random_in_limits(&mut r, &lo, &hi);
+            let target = ee_pose(&model, &mut data, q.as_slice()).unwrap();
+            analytic
+                .solve(&model, &mut data, &target, &[0.0; 6], &mut out)
+                .unwrap();
+            let (_, found) = numeric.solve_all(&target, None).unwrap();
+            let mut distinct: Vec<&[f64]> = Vec::new();
+            for s in found {
+                if !distinct
+                    .iter()
+                    .any(|d| wrapped_equal(d, s.q.as_slice(), 1e-5))
+                {
+                    distinct.push(s.q.as_slice());
+                }
+            }
+            for d in &distinct {
+                assert!(
+                    out.iter().any(|a| wrapped_equal(a.q(), d, 1e-5)),
+                    "{name} at {q:?}: numeric solution {d:?} missing from the analytic set"
+                );
+            }
+            assert_eq!(distinct.len(), out.len(), "{name} at {q:?}");
+        }
+    }
 }
 
 #[test]
@@ -340,10 +404,13 @@ fn unreachable_targets_are_reported_unreachable() {
         let report = solver.solve(&far, None).unwrap();
         assert_eq!(report.status, IkStatus::Unreachable, "{name}");
         assert!(!report.status.is_converged());
+        // Every solution listed either misses the target or is flagged outside the limits
+        // (the Stanford arm reaches it exactly with its prismatic joint at 7 m, far beyond
+        // its 1.27 m stroke).
         let (_, all) = solver.solve_all(&far, None).unwrap();
         assert!(
             all.iter()
-                .all(|s| s.residual_pos > 1e-6 || s.residual_rot > 1e-6),
+                .all(|s| !s.within_limits || s.residual_pos > 1e-6 || s.residual_rot > 1e-6),
             "{name}: no false success"
         );
     }
@@ -351,16 +418,31 @@ fn unreachable_targets_are_reported_unreachable() {
 
 #[test]
 fn solutions_are_wrapped_near_the_seed_within_wide_limits() {
-    // UR5 joints span ±2π: two equivalents of each angle are inside; the one nearest the seed
-    // is returned.
+    // UR5 joints span ±2π (the elbow ±π): two equivalents of most angles are inside; the one
+    // nearest the seed is returned. The shifted seed moves each angle by −2π where that stays
+    // inside the limits (joints 1, 5, 6), so the generating q wrapped near it is the seed.
     let model = builtin("ur5").unwrap();
     let solver = AnalyticSolver::detect(&model).unwrap();
     let mut data = model.data();
     let q = [0.5, -1.0, 1.2, -0.3, 0.8, 2.0];
+    let (lo, _) = limits(&model);
     let target = ee_pose(&model, &mut data, &q).unwrap();
     let mut out = AnalyticSolutions::new(6);
     for seed_shift in [0.0, TAU] {
-        let seed: Vec<f64> = q.iter().map(|v| v - seed_shift).collect();
+        let seed: Vec<f64> = q
+            .iter()
+            .zip(&lo)
+            .map(|(v, l)| {
+                if v - seed_shift >= *l {
+                    v - seed_shift
+                } else {
+                    *v
+                }
+            })
+            .collect();
+        if seed_shift > 0.0 {
+            assert_eq!(seed.iter().zip(&q).filter(|(s, v)| s != v).count(), 3);
+        }
         solver
             .solve(&model, &mut data, &target, &seed, &mut out)
             .unwrap();

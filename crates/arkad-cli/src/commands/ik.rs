@@ -16,7 +16,9 @@
 use std::io::{BufRead, Write};
 use std::time::Instant;
 
-use arkad::ik::{IkReport, IkSettings, IkSolution, IkSolver, LimitHandling, Method, OrientationError};
+use arkad::ik::{
+    IkReport, IkSettings, IkSolution, IkSolver, LimitHandling, Method, OrientationError,
+};
 use arkad::spatial::{EulerKind, EulerSequence, Transform, TransformExt};
 use arkad::Model;
 use nalgebra::Matrix4;
@@ -74,11 +76,9 @@ fn settings(args: &Args) -> Result<IkSettings, CliError> {
         "quaternion" => OrientationError::Quaternion,
         "rpy" => OrientationError::Euler(EulerSequence::Xyz, EulerKind::Extrinsic),
         "zyz" => OrientationError::Euler(EulerSequence::Zyz, EulerKind::Intrinsic),
-        other => {
-            return Err(CliError::Input(format!(
-                "--error: unknown orientation error '{other}' (expected log, quaternion, rpy or zyz)"
-            )))
-        }
+        other => return Err(CliError::Input(format!(
+            "--error: unknown orientation error '{other}' (expected log, quaternion, rpy or zyz)"
+        ))),
     };
     if args.no_limits {
         s.numeric.limits = LimitHandling::Ignore;
@@ -118,7 +118,9 @@ fn target(args: &Args) -> Result<Transform, CliError> {
 /// Runs the command.
 pub fn run(args: Args) -> CliResult {
     if args.batch && args.deg {
-        return Err(CliError::Input("--deg does not apply to --batch (its JSON is in radians and metres)".into()));
+        return Err(CliError::Input(
+            "--deg does not apply to --batch (its JSON is in radians and metres)".into(),
+        ));
     }
     let model = args.robot.load(args.deg)?.model;
     let settings = settings(&args)?;
@@ -127,7 +129,11 @@ pub fn run(args: Args) -> CliResult {
         return batch(&model, &mut solver, args.all);
     }
     let target = target(&args)?;
-    let seed = args.seed.as_deref().map(|s| parse_q(&model, s, args.deg)).transpose()?;
+    let seed = args
+        .seed
+        .as_deref()
+        .map(|s| parse_q(&model, s, args.deg))
+        .transpose()?;
     let started = Instant::now();
     let (report, solutions) = if args.all {
         let (r, s) = solver.solve_all(&target, seed.as_deref())?;
@@ -144,7 +150,7 @@ pub fn run(args: Args) -> CliResult {
         }
         print_json(&v)?;
     } else {
-        print_text(&model, &solver, &report, &q, &solutions, args.all, args.deg);
+        print_text(&model, &solver, &report, &q, &solutions, args.all, args.deg)?;
     }
     if report.status.is_converged() {
         Ok(())
@@ -201,27 +207,49 @@ fn print_text(
     solutions: &[IkSolution],
     all: bool,
     deg: bool,
-) {
+) -> CliResult {
     let method = match solver.analytic() {
         Some(a) => format!("analytic ({})", a.kind()),
-        None => format!("{} ({} attempts, {} iterations)", report.method, report.attempts, report.iterations),
+        None => format!(
+            "{} ({} attempts, {} iterations)",
+            report.method, report.attempts, report.iterations
+        ),
     };
     let unit = if deg { "deg" } else { "rad" };
-    println!("{}: {method}, {}", model.name(), report.status);
-    println!("  q ({unit}/m) {}", joints(model, q, deg));
-    println!(
+    outln!("{}: {method}, {}", model.name(), report.status)?;
+    outln!("  q ({unit}/m) {}", joints(model, q, deg))?;
+    outln!(
         "  residual    {:.3e} m  {:.3e} rad{}{}{}",
         report.residual_pos,
         report.residual_rot,
-        if report.label.is_empty() { String::new() } else { format!("  label {}", report.label) },
-        if report.within_limits { "  within limits" } else { "  OUTSIDE limits" },
-        if report.singular { "  singular (one of a continuum)" } else { "" }
-    );
+        if report.label.is_empty() {
+            String::new()
+        } else {
+            format!("  label {}", report.label)
+        },
+        if report.within_limits {
+            "  within limits"
+        } else {
+            "  OUTSIDE limits"
+        },
+        if report.singular {
+            "  singular (one of a continuum)"
+        } else {
+            ""
+        }
+    )?;
     if all {
-        println!("  {} solutions:", solutions.len());
-        println!("  {:>2}  {:<18} {:<7} {:>11} {:>11}  q ({unit}/m)", "#", "label", "limits", "res. m", "res. rad");
+        outln!("  {} solutions:", solutions.len())?;
+        outln!(
+            "  {:>2}  {:<18} {:<7} {:>11} {:>11}  q ({unit}/m)",
+            "#",
+            "label",
+            "limits",
+            "res. m",
+            "res. rad"
+        )?;
         for (i, s) in solutions.iter().enumerate() {
-            println!(
+            outln!(
                 "  {:>2}  {:<18} {:<7} {:>11.3e} {:>11.3e}  {}{}",
                 i + 1,
                 s.label,
@@ -230,9 +258,10 @@ fn print_text(
                 s.residual_rot,
                 joints(model, s.q.as_slice(), deg),
                 if s.singular { "  (singular)" } else { "" }
-            );
+            )?;
         }
     }
+    Ok(())
 }
 
 /// Reads a pose and optional seed from a batch line.
@@ -249,9 +278,14 @@ fn parse_line(model: &Model, line: &str) -> Result<(Transform, Option<Vec<f64>>)
         return Err(format!("\"pose\": expected 4 rows, got {}", rows.len()));
     }
     for (i, row) in rows.iter().enumerate() {
-        let row = row.as_array().ok_or("\"pose\" must be a 4×4 list of lists")?;
+        let row = row
+            .as_array()
+            .ok_or("\"pose\" must be a 4×4 list of lists")?;
         if row.len() != 4 {
-            return Err(format!("\"pose\": row {i} has {} entries, expected 4", row.len()));
+            return Err(format!(
+                "\"pose\": row {i} has {} entries, expected 4",
+                row.len()
+            ));
         }
         for (j, v) in row.iter().enumerate() {
             m[(i, j)] = v.as_f64().ok_or("\"pose\" entries must be numbers")?;
@@ -265,7 +299,11 @@ fn parse_line(model: &Model, line: &str) -> Result<(Transform, Option<Vec<f64>>)
             let values: Option<Vec<f64>> = list.iter().map(Value::as_f64).collect();
             let values = values.ok_or("\"seed\" must be a list of numbers")?;
             if values.len() != model.nq() {
-                return Err(format!("\"seed\": expected {} values, got {}", model.nq(), values.len()));
+                return Err(format!(
+                    "\"seed\": expected {} values, got {}",
+                    model.nq(),
+                    values.len()
+                ));
             }
             Some(values)
         }
@@ -286,9 +324,13 @@ fn batch(model: &Model, solver: &mut IkSolver<'_>, all: bool) -> CliResult {
             Ok((pose, seed)) => {
                 let started = Instant::now();
                 let result = if all {
-                    solver.solve_all(&pose, seed.as_deref()).map(|(r, s)| (r, s.to_vec()))
+                    solver
+                        .solve_all(&pose, seed.as_deref())
+                        .map(|(r, s)| (r, s.to_vec()))
                 } else {
-                    solver.solve(&pose, seed.as_deref()).map(|r| (r, Vec::new()))
+                    solver
+                        .solve(&pose, seed.as_deref())
+                        .map(|r| (r, Vec::new()))
                 };
                 let time_us = started.elapsed().as_secs_f64() * 1e6;
                 match result {

@@ -5,6 +5,7 @@ pub mod dynamics;
 pub mod eval;
 pub mod fd;
 pub mod fk;
+pub mod ik;
 pub mod info;
 pub mod jacobian;
 pub mod manipulability;

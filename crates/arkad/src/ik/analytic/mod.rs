@@ -432,7 +432,11 @@ mod tests {
 
     #[test]
     fn wrap_picks_the_equivalent_inside_the_limits_nearest_the_seed() {
-        assert!((wrap_near(0.1, 6.0, -2.0 * PI, 2.0 * PI) - (0.1 + TAU)).abs() < 1e-12);
+        assert!((wrap_near(-0.1, 6.0, -2.0 * PI, 2.0 * PI) - (-0.1 + TAU)).abs() < 1e-12);
+        assert!(
+            (wrap_near(0.1, 6.0, -2.0 * PI, 2.0 * PI) - 0.1).abs() < 1e-12,
+            "0.1 + 2π is nearer the seed but outside the limits"
+        );
         assert!((wrap_near(0.1 + TAU, 0.0, -2.0 * PI, 2.0 * PI) - 0.1).abs() < 1e-12);
         assert!(
             (wrap_near(3.0, 0.0, -1.0, 1.0) - 3.0).abs() < 1e-12,

@@ -16,7 +16,7 @@
 //! `r² = ‖c − p1‖²`, `h = ω₁ᵀ(c − p1)`, `w₂ = ω₂ᵀw` and `(u₁, u₂) = Rot(θ₂)·(nᵀw, mᵀw)`:
 //!
 //! ```text
-//! (1)  u₁ = (‖w‖² + a² − r²) / (2a)
+//! (1)  u₁ = (r² − ‖w‖² − a²) / (2a)
 //! (2)  u₂ = (h − cα·w₂) / sα
 //! (3)  u₁² + u₂² = ‖w‖² − w₂²
 //! ```
@@ -264,7 +264,7 @@ impl PieperSolver {
             match self.case {
                 Case::General => {
                     pairs[0] = (
-                        (w.norm_squared() + self.a * self.a - r2) / (2.0 * self.a),
+                        (r2 - w.norm_squared() - self.a * self.a) / (2.0 * self.a),
                         (h - self.ca * wz) / self.sa,
                     );
                     np = 1;
@@ -280,7 +280,7 @@ impl PieperSolver {
                     }
                 }
                 Case::Parallel => {
-                    let u1 = (w.norm_squared() + self.a * self.a - r2) / (2.0 * self.a);
+                    let u1 = (r2 - w.norm_squared() - self.a * self.a) / (2.0 * self.a);
                     let rest = perp2 - u1 * u1;
                     if rest >= -FEASIBILITY_TOLERANCE * self.scale * self.scale {
                         let u2 = rest.max(0.0).sqrt();
@@ -512,8 +512,8 @@ mod tests {
 
     #[test]
     fn quartic_roots_are_found() {
-        // (x − 1)(x + 2)(x − 0.5)(x + 3) = x⁴ + 3.5x³ − 1.5x² − 5.5x + 3
-        let (k, r) = real_roots(&[1.0, 3.5, -1.5, -5.5, 3.0]);
+        // (x − 1)(x + 2)(x − 0.5)(x + 3) = x⁴ + 3.5x³ − x² − 6.5x + 3
+        let (k, r) = real_roots(&[1.0, 3.5, -1.0, -6.5, 3.0]);
         assert_eq!(k, 4);
         for x in [1.0, -2.0, 0.5, -3.0] {
             assert!(

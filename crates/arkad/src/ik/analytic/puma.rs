@@ -13,7 +13,7 @@
 //! θ1 = atan2(Py, Px) + π − asin(d3/r)          left arm       (eq. 41)
 //! V114 = Px·cos θ1 + Py·sin θ1                                 (eq. 43)
 //! Ψ = acos((a2² − d4² − a3² + V114² + Pz²) / (2·a2·√(V114² + Pz²)))      (eq. 49)
-//! θ2 = atan2(Pz, V114) ± Ψ                     elbow up / down, sign reversed for the right arm (eq. 50–51)
+//! θ2 = atan2(Pz, V114) ± Ψ                     elbow up / down, sign reversed for the left arm (eq. 50–51)
 //! θ3 = atan2(a3, d4) − atan2(cos θ2·V114 + sin θ2·Pz − a2, cos θ2·Pz − sin θ2·V114)   (eq. 57)
 //! ```
 //!
@@ -137,7 +137,7 @@ impl PumaSolver {
             let psi = arg.clamp(-1.0, 1.0).acos();
             for (up, elbow) in [(true, 'u'), (false, 'd')] {
                 let mut n2 = if up { 1.0 } else { -1.0 };
-                if right {
+                if !right {
                     n2 = -n2;
                 }
                 let theta2 = pz.atan2(v114) + n2 * psi;
