@@ -1,0 +1,429 @@
+//! Numeric IK: FK∘IK round trips per method with and without joint limits, no false success,
+//! convergence of DLS from singular seeds, the orientation-error variants, position-only and
+//! 5-DOF tasks, null-space goals of redundant arms, and closed-loop IK along a trajectory.
+//!
+//! No test is timed: budgets are attempt counts (`max_time: None`), so every run is the same.
+//! Tolerances: a converged solve is checked here again by forward kinematics against the
+//! solver's stated tolerances (1e-9 m / 1e-9 rad by default, 1e-6 for the linearly converging
+//! transpose method).
+
+use arkad::ik::{
+    clik, Budget, ClikSettings, ClikVariant, IkSettings, IkSolver, IkStatus, LimitHandling, Method,
+    OrientationError, SecondaryGoal, Task,
+};
+use arkad::kinematics::ee_pose;
+use arkad::model::robots::builtin;
+use arkad::model::Model;
+use arkad::spatial::{EulerKind, EulerSequence, Transform, TransformExt};
+use arkad_testkit::{random_in_limits, rng};
+use nalgebra::{DVector, Vector3};
+
+fn limits(model: &Model) -> (Vec<f64>, Vec<f64>) {
+    let (lo, hi) = model.position_limits();
+    (lo.iter().copied().collect(), hi.iter().copied().collect())
+}
+
+/// Deterministic settings: attempts instead of a clock.
+fn settings(method: Method, attempts: usize) -> IkSettings {
+    let mut s = IkSettings::with_method(method);
+    s.budget = Budget {
+        max_time: None,
+        max_attempts: attempts,
+        max_iterations: usize::MAX,
+    };
+    s
+}
+
+/// The solver's claim re-checked: FK of the returned q meets the tolerances (and the limits
+/// when they are enforced).
+fn check_converged(model: &Model, solver: &IkSolver<'_>, target: &Transform, what: &str) {
+    let s = solver.settings();
+    let mut data = model.data();
+    let pose = ee_pose(model, &mut data, solver.q()).unwrap();
+    let task = s.numeric.task.unwrap_or_else(|| Task::for_model(model));
+    let (p, r) = task.residuals(&pose, target);
+    assert!(
+        p <= s.numeric.position_tolerance && r <= s.numeric.rotation_tolerance,
+        "{what}: converged but FK residual {p:e} m, {r:e} rad"
+    );
+    if s.numeric.limits == LimitHandling::Enforce {
+        assert!(
+            model.limit_violations(solver.q()).is_empty(),
+            "{what}: converged outside the limits at {:?}",
+            solver.q()
+        );
+    }
+}
+
+#[test]
+fn round_trips_per_method_with_and_without_limits() {
+    let cases = (arkad_testkit::cases() as usize / 8).max(4);
+    for name in ["panda", "ur5", "iiwa", "puma560"] {
+        let model = builtin(name).unwrap();
+        let (lo, hi) = limits(&model);
+        let mut data = model.data();
+        for method in [Method::Dls, Method::Newton, Method::Transpose] {
+            for limits_mode in [LimitHandling::Enforce, LimitHandling::Ignore] {
+                let mut s = settings(method, 50);
+                s.numeric.limits = limits_mode;
+                if method == Method::Transpose {
+                    s.numeric.position_tolerance = 1e-6;
+                    s.numeric.rotation_tolerance = 1e-6;
+                }
+                let mut solver = IkSolver::new(&model, s).unwrap();
+                let mut r = rng(7);
+                let mut failed = 0;
+                for c in 0..cases {
+                    let q = random_in_limits(&mut r, &lo, &hi);
+                    let target = ee_pose(&model, &mut data, q.as_slice()).unwrap();
+                    // The transpose method converges linearly: start it near the answer.
+                    let seed: Option<Vec<f64>> = (method == Method::Transpose).then(|| {
+                        q.iter()
+                            .zip(lo.iter().zip(&hi))
+                            .enumerate()
+                            .map(|(k, (v, (l, h)))| {
+                                (v + 0.05 * if k % 2 == 0 { 1.0 } else { -1.0 }).clamp(*l, *h)
+                            })
+                            .collect()
+                    });
+                    let report = solver.solve(&target, seed.as_deref()).unwrap();
+                    let what = format!("{name} {method} {limits_mode:?} case {c} q {q:?}");
+                    if method == Method::Transpose && report.status != IkStatus::Converged {
+                        failed += 1;
+                        continue;
+                    }
+                    assert_eq!(report.status, IkStatus::Converged, "{what}");
+                    check_converged(&model, &solver, &target, &what);
+                }
+                // The gradient method converges linearly at a rate set by the Jacobian's
+                // conditioning: near a singularity (a UR5 wrist at q5 ≈ 0) 5,000 iterations
+                // do not reach 1e-6 (about a quarter of the UR5's random targets, fewer on
+                // the other arms). It must still solve most targets; DLS and Newton all.
+                assert!(
+                    failed * 3 <= cases,
+                    "{name} transpose {limits_mode:?}: {failed} of {cases} not converged"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn no_false_success_on_random_targets() {
+    // Random poses in a 3 m cube around the base, most of them unreachable or unreachable
+    // inside the limits; whenever a solver says converged, forward kinematics must agree.
+    for name in ["panda", "ur5", "puma560"] {
+        let model = builtin(name).unwrap();
+        let mut r = rng(5);
+        for method in [Method::Dls, Method::Newton] {
+            let mut solver = IkSolver::new(&model, settings(method, 5)).unwrap();
+            let mut converged = 0;
+            for c in 0..24 {
+                let v = random_in_limits(&mut r, &[-1.5; 6], &[1.5; 6]);
+                let target =
+                    Transform::from_xyz_rpy([v[0], v[1], v[2]], [2.0 * v[3], v[4], 2.0 * v[5]]);
+                let report = solver.solve(&target, None).unwrap();
+                let what = format!("{name} {method} target {c}");
+                if report.status == IkStatus::Converged {
+                    converged += 1;
+                    check_converged(&model, &solver, &target, &what);
+                } else {
+                    assert!(
+                        report.residual_pos > 1e-9 || report.residual_rot > 1e-9,
+                        "{what}: {} with a residual within tolerance",
+                        report.status
+                    );
+                }
+                assert!(
+                    model.limit_violations(solver.q()).is_empty(),
+                    "{what}: q outside the limits"
+                );
+            }
+            assert!(converged < 24, "{name}: some targets must be unreachable");
+        }
+    }
+}
+
+#[test]
+fn unreachable_targets_are_not_reported_converged() {
+    let far = Transform::from_xyz(5.0, 4.0, 3.0);
+    for name in ["panda", "iiwa", "ur5"] {
+        let model = builtin(name).unwrap();
+        for method in [Method::Dls, Method::Newton, Method::Transpose] {
+            let mut solver = IkSolver::new(&model, settings(method, 3)).unwrap();
+            let report = solver.solve(&far, None).unwrap();
+            assert_eq!(report.status, IkStatus::Unreachable, "{name} {method}");
+            assert!(model.limit_violations(solver.q()).is_empty());
+        }
+    }
+    // Within the reach sphere but not reachable with this orientation inside the limits: the
+    // Panda's hand pointing up at a point just above its base. Any status but a false success.
+    let model = builtin("panda").unwrap();
+    let target = Transform::from_xyz_rpy([0.0, 0.0, 0.2], [0.0, 0.0, 0.0]);
+    let mut solver = IkSolver::new(&model, settings(Method::Dls, 20)).unwrap();
+    let report = solver.solve(&target, None).unwrap();
+    if report.status.is_converged() {
+        check_converged(&model, &solver, &target, "panda near its base");
+    } else {
+        assert_eq!(report.status, IkStatus::MaxIterations);
+    }
+}
+
+#[test]
+fn dls_converges_from_singular_seeds() {
+    // One attempt, no restart: damped least squares must leave the singular seed itself.
+    let cases: [(&str, Vec<f64>); 4] = [
+        // UR5 at zero: arm stretched and wrist axes 4 and 6 ... aligned with the shoulder.
+        ("ur5", vec![0.0; 6]),
+        // Puma stretched upright (elbow singularity) with the wrist aligned (q5 = 0).
+        ("puma560", vec![0.0, 1.5708, -1.5708, 0.0, 0.0, 0.0]),
+        // Panda with joints 5 and 7 aligned (q6 = 0 is outside, so near the limit) and
+        // iiwa stretched straight up (every joint zero: axes 1, 3, 5, 7 aligned).
+        ("panda", vec![0.0, 0.0, 0.0, -0.0698, 0.0, 0.0, 0.0]),
+        ("iiwa", vec![0.0; 7]),
+    ];
+    for (name, singular) in cases {
+        let model = builtin(name).unwrap();
+        let mut data = model.data();
+        let (lo, hi) = limits(&model);
+        let mut r = rng(13);
+        let mut solver = IkSolver::new(&model, settings(Method::Dls, 1)).unwrap();
+        for c in 0..8 {
+            let dq = random_in_limits(&mut r, &[-0.6; 7][..lo.len()], &[0.6; 7][..lo.len()]);
+            let q: Vec<f64> = (0..lo.len())
+                .map(|k| (singular[k] + dq[k]).clamp(lo[k], hi[k]))
+                .collect();
+            let target = ee_pose(&model, &mut data, &q).unwrap();
+            let seed: Vec<f64> = (0..lo.len())
+                .map(|k| singular[k].clamp(lo[k], hi[k]))
+                .collect();
+            let report = solver.solve(&target, Some(&seed)).unwrap();
+            let what = format!("{name} case {c} from the singular seed to {q:?}");
+            assert_eq!(report.status, IkStatus::Converged, "{what}");
+            assert_eq!(report.attempts, 1, "{what}");
+            check_converged(&model, &solver, &target, &what);
+        }
+    }
+}
+
+#[test]
+fn every_orientation_error_converges() {
+    let model = builtin("ur5").unwrap();
+    let (lo, hi) = limits(&model);
+    let mut data = model.data();
+    for orientation in [
+        OrientationError::RotationVector,
+        OrientationError::Quaternion,
+        OrientationError::Euler(EulerSequence::Xyz, EulerKind::Extrinsic),
+        OrientationError::Euler(EulerSequence::Zyz, EulerKind::Intrinsic),
+    ] {
+        let mut s = settings(Method::Dls, 50);
+        s.numeric.orientation = orientation;
+        let mut solver = IkSolver::new(&model, s).unwrap();
+        let mut r = rng(17);
+        for c in 0..10 {
+            let q = random_in_limits(&mut r, &lo, &hi);
+            let target = ee_pose(&model, &mut data, q.as_slice()).unwrap();
+            let report = solver.solve(&target, None).unwrap();
+            let what = format!("{orientation:?} case {c}");
+            assert_eq!(report.status, IkStatus::Converged, "{what}");
+            check_converged(&model, &solver, &target, &what);
+        }
+    }
+}
+
+#[test]
+fn position_only_and_five_dof_tasks() {
+    let model = builtin("panda").unwrap();
+    let (lo, hi) = limits(&model);
+    let mut data = model.data();
+    let z = Vector3::z();
+    for task in [Task::Position, Task::axis(z).unwrap()] {
+        let mut s = settings(Method::Dls, 50);
+        s.numeric.task = Some(task);
+        let mut solver = IkSolver::new(&model, s).unwrap();
+        let mut r = rng(19);
+        for c in 0..10 {
+            let q = random_in_limits(&mut r, &lo, &hi);
+            // The target's orientation is turned about its tool z axis (and, for the
+            // position task, tilted): that freedom must not stop convergence.
+            let reached = ee_pose(&model, &mut data, q.as_slice()).unwrap();
+            let turn = Transform::from_xyz_rpy(
+                [0.0; 3],
+                match task {
+                    Task::Position => [0.7, -0.4, 1.1],
+                    _ => [0.0, 0.0, 1.1],
+                },
+            );
+            let target = reached * turn;
+            let report = solver.solve(&target, None).unwrap();
+            let what = format!("{task:?} case {c}");
+            assert_eq!(report.status, IkStatus::Converged, "{what}");
+            check_converged(&model, &solver, &target, &what);
+            let pose = ee_pose(&model, &mut data, solver.q()).unwrap();
+            assert!((pose.translation.vector - target.translation.vector).norm() < 1e-9);
+            if let Task::Axis { .. } = task {
+                let axis = pose.rotation * z;
+                let wanted = target.rotation * z;
+                assert!((axis - wanted).norm() < 1e-8, "{what}: tool axis");
+            }
+        }
+    }
+}
+
+#[test]
+fn null_space_goals_of_redundant_arms() {
+    for name in ["panda", "iiwa"] {
+        let model = builtin(name).unwrap();
+        let (lo, hi) = limits(&model);
+        let mut data = model.data();
+        let mid = model.neutral();
+        let mut r = rng(23);
+        let mut plain = IkSolver::new(&model, settings(Method::Dls, 50)).unwrap();
+        let mut posture = {
+            let mut s = settings(Method::Dls, 50);
+            s.secondary = Some(SecondaryGoal::posture(mid.clone()));
+            IkSolver::new(&model, s).unwrap()
+        };
+        let mut away = {
+            let mut s = settings(Method::Dls, 50);
+            s.secondary = Some(SecondaryGoal::joint_limits());
+            IkSolver::new(&model, s).unwrap()
+        };
+        let mut manip = {
+            let mut s = settings(Method::Dls, 50);
+            s.secondary = Some(SecondaryGoal::manipulability());
+            IkSolver::new(&model, s).unwrap()
+        };
+        let (mut d_plain, mut d_posture) = (0.0, 0.0);
+        for c in 0..8 {
+            let q = random_in_limits(&mut r, &lo, &hi);
+            let target = ee_pose(&model, &mut data, q.as_slice()).unwrap();
+            // Start far from the preferred posture: at the generating q's neighbourhood.
+            let seed: Vec<f64> = q.iter().map(|v| v * 0.98).collect();
+            for (solver, label) in [
+                (&mut plain, "plain"),
+                (&mut posture, "posture"),
+                (&mut away, "limits"),
+                (&mut manip, "manipulability"),
+            ] {
+                let report = solver.solve(&target, Some(&seed)).unwrap();
+                let what = format!("{name} {label} case {c}");
+                assert_eq!(report.status, IkStatus::Converged, "{what}");
+                check_converged(&model, solver, &target, &what);
+            }
+            let dist = |q: &[f64]| (DVector::from_column_slice(q) - &mid).norm();
+            // The refinement starts from the plain solution and only moves in the null space.
+            assert!(
+                dist(posture.q()) <= dist(plain.q()) + 1e-9,
+                "{name} case {c}: the posture goal moved away"
+            );
+            d_plain += dist(plain.q());
+            d_posture += dist(posture.q());
+        }
+        assert!(
+            d_posture < 0.95 * d_plain,
+            "{name}: the posture goal moves the solutions toward the preferred posture \
+             ({d_posture} vs {d_plain})"
+        );
+    }
+}
+
+/// A circle of radius 5 cm in the x-y plane with a slow turn about z, sampled every `dt` for
+/// `T` seconds, starting at the pose of `q0`.
+fn circle(model: &Model, q0: &[f64], dt: f64, t_end: f64) -> Vec<Transform> {
+    let mut data = model.data();
+    let start = ee_pose(model, &mut data, q0).unwrap();
+    let steps = (t_end / dt).round() as usize;
+    (0..=steps)
+        .map(|k| {
+            let t = k as f64 * dt;
+            let a = std::f64::consts::TAU * t / t_end;
+            let offset = Transform::from_xyz(0.05 * (a.cos() - 1.0), 0.05 * a.sin(), 0.0);
+            let turn = Transform::from_xyz_rpy([0.0; 3], [0.0, 0.0, 0.3 * a.sin()]);
+            offset * start * turn
+        })
+        .collect()
+}
+
+#[test]
+fn clik_tracks_a_circle() {
+    let dt = 1e-3;
+    for (name, q0) in [
+        ("ur5", vec![0.3, -1.2, 1.4, -1.6, -1.5, 0.2]),
+        ("panda", vec![0.1, -0.3, 0.2, -2.0, 0.1, 1.8, 0.6]),
+    ] {
+        let model = builtin(name).unwrap();
+        let mut data = model.data();
+        let poses = circle(&model, &q0, dt, 2.0);
+        let report = clik(
+            &model,
+            &mut data,
+            &q0,
+            &poses,
+            None,
+            dt,
+            &ClikSettings::default(),
+        )
+        .unwrap();
+        assert_eq!(report.q.len(), poses.len());
+        // Feed-forward from finite differences plus K = 50/s feedback: the Euler step's
+        // O(Δt²·ẍ) per-sample error stays below 1e-5 m / 1e-4 rad on this 5 cm circle.
+        assert!(
+            report.max_position_error() < 1e-5 && report.max_rotation_error() < 1e-4,
+            "{name} pseudo-inverse: {} m, {} rad",
+            report.max_position_error(),
+            report.max_rotation_error()
+        );
+        // The transpose law has no feed-forward: a lag proportional to the speed over K.
+        let transpose = ClikSettings {
+            variant: ClikVariant::Transpose,
+            gain: [500.0; 6],
+            ..ClikSettings::default()
+        };
+        let t = clik(&model, &mut data, &q0, &poses, None, dt, &transpose).unwrap();
+        assert!(
+            t.max_position_error() < 2e-2 && t.max_rotation_error() < 5e-2,
+            "{name} transpose: {} m, {} rad",
+            t.max_position_error(),
+            t.max_rotation_error()
+        );
+        assert!(t.max_position_error() > report.max_position_error());
+        for q in report.q.iter().chain(&t.q) {
+            assert!(model.limit_violations(q.as_slice()).is_empty());
+        }
+    }
+}
+
+#[test]
+fn clik_rejects_an_unstable_gain_and_bad_input() {
+    let model = builtin("ur5").unwrap();
+    let mut data = model.data();
+    let q0 = [0.3, -1.2, 1.4, -1.6, -1.5, 0.2];
+    let poses = circle(&model, &q0, 1e-2, 0.1);
+    let unstable = ClikSettings {
+        gain: [250.0; 6],
+        ..ClikSettings::default()
+    };
+    assert!(clik(&model, &mut data, &q0, &poses, None, 1e-2, &unstable).is_err());
+    assert!(clik(
+        &model,
+        &mut data,
+        &q0[..5],
+        &poses,
+        None,
+        1e-2,
+        &ClikSettings::default()
+    )
+    .is_err());
+    assert!(clik(
+        &model,
+        &mut data,
+        &q0,
+        &[],
+        None,
+        1e-2,
+        &ClikSettings::default()
+    )
+    .is_err());
+}
