@@ -55,6 +55,16 @@ pub enum Error {
         /// Where, and by which measure.
         why: String,
     },
+    /// The input is well formed but no motion meets it: the bound that fails and by how much
+    /// (a trajectory whose duration is too short for its limits, a displacement too short for
+    /// its boundary velocities, …).
+    #[error("infeasible ({bound}): {why}")]
+    Infeasible {
+        /// The bound that fails, e.g. "acceleration" or "duration".
+        bound: String,
+        /// The values involved.
+        why: String,
+    },
     /// A robot, frame or joint name that does not exist.
     #[error("unknown {kind} '{name}'{}", if candidates.is_empty() { String::new() } else { format!(" (candidates: {})", candidates.join(", ")) })]
     UnknownName {
@@ -71,6 +81,14 @@ pub enum Error {
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 impl Error {
+    /// Shorthand for [`Error::Infeasible`].
+    pub fn infeasible(bound: impl Into<String>, why: impl Into<String>) -> Self {
+        Error::Infeasible {
+            bound: bound.into(),
+            why: why.into(),
+        }
+    }
+
     /// Shorthand for [`Error::InvalidArgument`].
     pub fn invalid(what: impl Into<String>, why: impl Into<String>) -> Self {
         Error::InvalidArgument {

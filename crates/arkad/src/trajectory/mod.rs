@@ -9,13 +9,23 @@
 //! | module | what |
 //! |---|---|
 //! | [`polynomial`] | cubic, quintic and 7th-order point-to-point laws |
+//! | [`trapezoidal`] | trapezoidal velocity: from duration and acceleration or velocity, or minimum time |
+//! | [`double_s`] | double-S (jerk-limited) with boundary velocities, minimum time or stretched |
+//! | [`piecewise`] | the constant-jerk segments trapezoidal and double-S laws are made of |
+//! | [`sync`] | n joints finishing together (time or phase synchronisation) |
 //! | [`otg`] | time-optimal state-to-state jerk-limited motion of n joints (the Ruckig problem) |
+//! | [`sample`] | sampling at a step Δt, CSV |
 //!
 //! Conventions: time in s; joint values in rad or m; outside `[0, T]` a law holds its boundary
 //! state (positions continue with the boundary velocity only where a type says so).
 
+pub mod double_s;
 pub mod otg;
+pub mod piecewise;
 pub mod polynomial;
+pub mod sample;
+pub mod sync;
+pub mod trapezoidal;
 
 /// Position, velocity, acceleration and jerk of one coordinate at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
