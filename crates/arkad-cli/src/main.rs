@@ -79,6 +79,10 @@ enum Command {
     Simulate(commands::simulate::Args),
     /// Parallel robots: Stewart-Gough platform (ik, fk, jacobian, workspace) and delta robot.
     Parallel(commands::parallel::Args),
+    /// Point-to-point and multi-point joint trajectories: samples as a table, JSON or CSV; SVG plot.
+    Traj(commands::traj::Args),
+    /// Time-optimal jerk-limited state-to-state motion (JSON in, JSON out).
+    Otg(commands::otg::Args),
 }
 
 fn main() -> ExitCode {
@@ -104,6 +108,8 @@ fn main() -> ExitCode {
         Command::Fd(a) => commands::fd::run(a),
         Command::Simulate(a) => commands::simulate::run(a),
         Command::Parallel(a) => commands::parallel::run(a),
+        Command::Traj(a) => commands::traj::run(a),
+        Command::Otg(a) => commands::otg::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

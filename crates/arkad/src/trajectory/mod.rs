@@ -13,6 +13,9 @@
 //! | [`double_s`] | double-S (jerk-limited) with boundary velocities, minimum time or stretched |
 //! | [`piecewise`] | the constant-jerk segments trapezoidal and double-S laws are made of |
 //! | [`sync`] | n joints finishing together (time or phase synchronisation) |
+//! | [`multipoint`] | cubic segments through via points, imposed or computed velocities |
+//! | [`spline`] | cubic splines (natural, clamped, virtual points), O(N) |
+//! | [`knots`] | time allocation of the knots: uniform, chord length, centripetal |
 //! | [`otg`] | time-optimal state-to-state jerk-limited motion of n joints (the Ruckig problem) |
 //! | [`sample`] | sampling at a step Δt, CSV |
 //!
@@ -20,10 +23,13 @@
 //! state (positions continue with the boundary velocity only where a type says so).
 
 pub mod double_s;
+pub mod knots;
+pub mod multipoint;
 pub mod otg;
 pub mod piecewise;
 pub mod polynomial;
 pub mod sample;
+pub mod spline;
 pub mod sync;
 pub mod trapezoidal;
 

@@ -121,12 +121,17 @@ impl Trapezoidal {
         Ok(Self::rest(q0, q1, t, ta, v / ta))
     }
 
-    /// Rest to rest in minimum time under `max_velocity` and `max_acceleration` (triangular
-    /// when the velocity limit is not reached).
+    /// Rest to rest in minimum time under `max_velocity` (may be `∞`) and `max_acceleration`
+    /// (triangular when the velocity limit is not reached).
     pub fn min_time(q0: f64, q1: f64, max_velocity: f64, max_acceleration: f64) -> Result<Self> {
         check_finite1("q0", q0)?;
         check_finite1("q1", q1)?;
-        check_positive("velocity limit", max_velocity)?;
+        if !(max_velocity > 0.0) {
+            return Err(Error::invalid(
+                "velocity limit",
+                format!("{max_velocity} (must be > 0; ∞ for none)"),
+            ));
+        }
         check_positive("acceleration limit", max_acceleration)?;
         let (h, v, a) = ((q1 - q0).abs(), max_velocity, max_acceleration);
         if h == 0.0 {

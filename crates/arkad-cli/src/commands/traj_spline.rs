@@ -1,0 +1,193 @@
+//! `arkad traj spline`: a cubic spline per joint through the points of a CSV file (header
+//! `t,q1,…,qn`, or `q1,…,qn` with `--times` and `--duration`).
+
+use std::path::PathBuf;
+
+use arkad::trajectory::knots::{allocate, TimeAllocation};
+use arkad::trajectory::multipoint::CubicSegments;
+use arkad::trajectory::spline::{CubicSpline, EndConditions};
+use arkad::trajectory::{JointLaws, TimingLaw};
+
+use crate::commands::traj::{emit, per_joint, OutputArgs};
+use crate::{CliError, CliResult};
+
+/// End conditions on the command line.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum Bc {
+    /// Zero end accelerations.
+    Natural,
+    /// End velocities --v0, --v1 (default 0).
+    Clamped,
+    /// End velocities and accelerations (--v0, --v1, --a0, --a1) with two virtual points.
+    Virtual,
+    /// Cubic segments with via-point velocities by the sign rule (C¹ only).
+    Heuristic,
+}
+
+/// Knot spacing on the command line.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum Times {
+    /// Equal intervals.
+    Uniform,
+    /// Proportional to the chord length.
+    Chord,
+    /// Proportional to the square root of the chord length.
+    Centripetal,
+}
+
+/// Options of `arkad traj spline`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// CSV file with header t,q1,…,qn (or q1,…,qn with --times and --duration).
+    #[arg(long)]
+    points: PathBuf,
+    /// End conditions.
+    #[arg(long, value_enum, default_value_t = Bc::Natural)]
+    bc: Bc,
+    /// Knot times when the file has no t column.
+    #[arg(long, value_enum)]
+    times: Option<Times>,
+    /// Total duration (s) for --times.
+    #[arg(long)]
+    duration: Option<f64>,
+    /// End velocities (one value or one per joint; default 0).
+    #[arg(long, allow_hyphen_values = true)]
+    v0: Option<String>,
+    /// End velocity at the last point.
+    #[arg(long, allow_hyphen_values = true)]
+    v1: Option<String>,
+    /// Start acceleration (virtual end conditions).
+    #[arg(long, allow_hyphen_values = true)]
+    a0: Option<String>,
+    /// End acceleration (virtual end conditions).
+    #[arg(long, allow_hyphen_values = true)]
+    a1: Option<String>,
+    #[command(flatten)]
+    out: OutputArgs,
+}
+
+/// One coordinate's multi-point law.
+enum Multi {
+    Spline(CubicSpline),
+    Segments(CubicSegments),
+}
+
+impl TimingLaw for Multi {
+    fn duration(&self) -> f64 {
+        match self {
+            Multi::Spline(s) => s.duration(),
+            Multi::Segments(s) => s.duration(),
+        }
+    }
+
+    fn eval(&self, t: f64) -> arkad::trajectory::Point {
+        match self {
+            Multi::Spline(s) => s.eval(t),
+            Multi::Segments(s) => s.eval(t),
+        }
+    }
+}
+
+/// Reads the points file: optional times (shifted to start at 0) and rows of joint values.
+fn read_points(path: &PathBuf) -> Result<(Option<Vec<f64>>, Vec<Vec<f64>>), CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let (_, header) = lines
+        .next()
+        .ok_or_else(|| CliError::Input(format!("{}: empty file", path.display())))?;
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let has_t = names.first() == Some(&"t");
+    let n = names.len() - usize::from(has_t);
+    for (k, name) in names.iter().skip(usize::from(has_t)).enumerate() {
+        if *name != format!("q{}", k + 1) {
+            return Err(CliError::Input(format!(
+                "{}:1: expected the header t,q1,…,qn or q1,…,qn, got column '{name}'",
+                path.display()
+            )));
+        }
+    }
+    let (mut times, mut rows) = (Vec::new(), Vec::new());
+    for (l, line) in lines {
+        let cells: Result<Vec<f64>, _> = line.split(',').map(|c| c.trim().parse::<f64>()).collect();
+        let cells =
+            cells.map_err(|e| CliError::Input(format!("{}:{}: {e}", path.display(), l + 1)))?;
+        if cells.len() != names.len() {
+            return Err(CliError::Input(format!(
+                "{}:{}: expected {} values, got {}",
+                path.display(),
+                l + 1,
+                names.len(),
+                cells.len()
+            )));
+        }
+        if has_t {
+            times.push(cells[0]);
+        }
+        rows.push(cells[usize::from(has_t)..usize::from(has_t) + n].to_vec());
+    }
+    let times = has_t.then(|| {
+        let t0 = times.first().copied().unwrap_or(0.0);
+        times.iter().map(|t| t - t0).collect()
+    });
+    Ok((times, rows))
+}
+
+/// Runs `arkad traj spline`.
+pub fn run(a: Args) -> CliResult {
+    let (times, rows) = read_points(&a.points)?;
+    let t = match (times, a.times, a.duration) {
+        (Some(_), Some(_), _) => {
+            return Err(CliError::Input(
+                "--times: the file already has a t column".into(),
+            ));
+        }
+        (Some(t), None, _) => t,
+        (None, Some(kind), Some(d)) => {
+            let kind = match kind {
+                Times::Uniform => TimeAllocation::Uniform,
+                Times::Chord => TimeAllocation::Chord,
+                Times::Centripetal => TimeAllocation::Centripetal,
+            };
+            allocate(&rows, kind, d)?
+        }
+        (None, _, _) => {
+            return Err(CliError::Input(
+                "the points have no t column: give --times uniform|chord|centripetal and --duration".into(),
+            ));
+        }
+    };
+    let n = rows.first().map_or(0, Vec::len);
+    let v0 = per_joint("--v0", a.v0.as_deref(), n, 0.0)?;
+    let v1 = per_joint("--v1", a.v1.as_deref(), n, 0.0)?;
+    let a0 = per_joint("--a0", a.a0.as_deref(), n, 0.0)?;
+    let a1 = per_joint("--a1", a.a1.as_deref(), n, 0.0)?;
+    let mut laws = Vec::with_capacity(n);
+    for j in 0..n {
+        let q: Vec<f64> = rows.iter().map(|r| r[j]).collect();
+        let bc = match a.bc {
+            Bc::Natural => EndConditions::Natural,
+            Bc::Clamped => EndConditions::Clamped {
+                v0: v0[j],
+                v1: v1[j],
+            },
+            Bc::Virtual => EndConditions::Virtual {
+                v0: v0[j],
+                v1: v1[j],
+                a0: a0[j],
+                a1: a1[j],
+            },
+            Bc::Heuristic => {
+                laws.push(Multi::Segments(CubicSegments::with_computed_velocities(
+                    &t, &q, v0[j], v1[j],
+                )?));
+                continue;
+            }
+        };
+        laws.push(Multi::Spline(CubicSpline::new(&t, &q, bc)?));
+    }
+    emit(&JointLaws { laws }, &a.out, None)
+}
