@@ -16,20 +16,31 @@
 //! | [`multipoint`] | cubic segments through via points, imposed or computed velocities |
 //! | [`spline`] | cubic splines (natural, clamped, virtual points), O(N) |
 //! | [`knots`] | time allocation of the knots: uniform, chord length, centripetal |
+//! | [`path`], [`line`], [`arc`], [`spline_path`] | operational-space paths by arc length |
+//! | [`frenet`] | Frenet frames, rotation-minimising where undefined |
+//! | [`orientation`] | orientation interpolation (axis-angle, = slerp) |
+//! | [`operational`] | path + timing law + orientation, sampled; joint space by IK with violations |
 //! | [`otg`] | time-optimal state-to-state jerk-limited motion of n joints (the Ruckig problem) |
 //! | [`sample`] | sampling at a step Δt, CSV |
 //!
 //! Conventions: time in s; joint values in rad or m; outside `[0, T]` a law holds its boundary
 //! state (positions continue with the boundary velocity only where a type says so).
 
+pub mod arc;
 pub mod double_s;
+pub mod frenet;
 pub mod knots;
+pub mod line;
 pub mod multipoint;
+pub mod operational;
+pub mod orientation;
 pub mod otg;
+pub mod path;
 pub mod piecewise;
 pub mod polynomial;
 pub mod sample;
 pub mod spline;
+pub mod spline_path;
 pub mod sync;
 pub mod trapezoidal;
 
