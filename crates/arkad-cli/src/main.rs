@@ -83,6 +83,8 @@ enum Command {
     Traj(commands::traj::Args),
     /// Time-optimal jerk-limited state-to-state motion (JSON in, JSON out).
     Otg(commands::otg::Args),
+    /// Operational-space path (line, arc, spline) with a timing law, Frenet frames and IK.
+    Path(commands::path::Args),
 }
 
 fn main() -> ExitCode {
@@ -110,6 +112,7 @@ fn main() -> ExitCode {
         Command::Parallel(a) => commands::parallel::run(a),
         Command::Traj(a) => commands::traj::run(a),
         Command::Otg(a) => commands::otg::run(a),
+        Command::Path(a) => commands::path::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

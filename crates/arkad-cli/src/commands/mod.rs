@@ -14,6 +14,8 @@ pub mod parallel_bench;
 pub mod parallel_delta;
 pub mod parallel_stewart;
 pub mod parallel_svg;
+pub mod path;
+pub mod path_svg;
 pub mod robots;
 pub mod simulate;
 pub mod singularity;

@@ -1,0 +1,305 @@
+//! `arkad path line|arc|spline ROBOT --points "x,y,z;…"`: an operational-space path with a
+//! timing law on its arc length and an orientation interpolated from `--rpy-start` to
+//! `--rpy-end`; prints the Cartesian samples (position, orientation, Frenet frame) and the
+//! joint trajectory from IK, with the joint-limit, velocity and acceleration violations.
+
+use std::path::PathBuf;
+
+use arkad::kinematics::ee_pose;
+use arkad::spatial::euler::{rotation_to_rpy, rpy_to_rotation};
+use arkad::trajectory::arc::Arc;
+use arkad::trajectory::double_s::Move;
+use arkad::trajectory::line::Line;
+use arkad::trajectory::operational::{
+    to_joint_space, CartesianSample, CartesianTrajectory, JointPath,
+};
+use arkad::trajectory::orientation::OrientationInterp;
+use arkad::trajectory::path::Path;
+use arkad::trajectory::spline_path::SplinePath;
+use arkad::trajectory::sync::{synchronise, LawKind, SyncOptions};
+use arkad::trajectory::{Limits, TimingLaw};
+use nalgebra::Vector3;
+use serde_json::json;
+
+use crate::args::{parse_list, RobotArgs};
+use crate::{CliError, CliResult};
+
+/// The path primitive.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum Kind {
+    /// Straight segment through two points.
+    Line,
+    /// Circular arc through three points.
+    Arc,
+    /// Quintic spline through two or more points.
+    Spline,
+}
+
+/// The timing law on the arc length.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum LawArg {
+    /// Double-S (needs --vmax, --amax, --jmax).
+    #[value(name = "double-s")]
+    DoubleS,
+    /// Trapezoidal velocity (--vmax, --amax).
+    Trapezoid,
+    /// Cubic polynomial.
+    Poly3,
+    /// Quintic polynomial.
+    Poly5,
+    /// 7th-order polynomial.
+    Poly7,
+}
+
+/// Options of `arkad path`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// line, arc or spline.
+    #[arg(value_enum)]
+    kind: Kind,
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// The points, "x,y,z;x,y,z;…" (m, world frame).
+    #[arg(long, allow_hyphen_values = true)]
+    points: String,
+    /// Start orientation roll,pitch,yaw (rad); default: the end effector's at the seed.
+    #[arg(long, allow_hyphen_values = true)]
+    rpy_start: Option<String>,
+    /// End orientation (default: the start orientation).
+    #[arg(long, allow_hyphen_values = true)]
+    rpy_end: Option<String>,
+    /// Timing law of the arc length.
+    #[arg(long, value_enum, default_value_t = LawArg::DoubleS)]
+    law: LawArg,
+    /// Path speed limit (m/s).
+    #[arg(long)]
+    vmax: Option<f64>,
+    /// Path acceleration limit (m/s²).
+    #[arg(long)]
+    amax: Option<f64>,
+    /// Path jerk limit (m/s³).
+    #[arg(long)]
+    jmax: Option<f64>,
+    /// Duration (s) instead of the minimum time.
+    #[arg(long)]
+    duration: Option<f64>,
+    /// IK seed for the first sample (default: the middle of the joint limits).
+    #[arg(long, allow_hyphen_values = true)]
+    seed: Option<String>,
+    /// Sampling step (s).
+    #[arg(long, default_value_t = 0.01)]
+    dt: f64,
+    /// Write the samples as CSV.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Plot the path projected on the coordinate planes with Frenet frames (SVG).
+    #[arg(long)]
+    svg: Option<PathBuf>,
+    /// JSON on standard output.
+    #[arg(long)]
+    json: bool,
+}
+
+fn parse_points(text: &str) -> Result<Vec<Vector3<f64>>, CliError> {
+    text.split(';')
+        .filter(|s| !s.trim().is_empty())
+        .map(|p| {
+            let v = parse_list("--points", p)?;
+            if v.len() != 3 {
+                return Err(CliError::Input(format!("--points: '{p}' is not x,y,z")));
+            }
+            Ok(Vector3::new(v[0], v[1], v[2]))
+        })
+        .collect()
+}
+
+fn rpy(what: &str, text: &str) -> Result<nalgebra::Rotation3<f64>, CliError> {
+    let v = parse_list(what, text)?;
+    if v.len() != 3 {
+        return Err(CliError::Input(format!("{what}: expected roll,pitch,yaw")));
+    }
+    Ok(rpy_to_rotation(v[0], v[1], v[2]))
+}
+
+/// Runs `arkad path`.
+pub fn run(a: Args) -> CliResult {
+    let model = a.robot.load(false)?.model;
+    let pts = parse_points(&a.points)?;
+    let need = match a.kind {
+        Kind::Line => Some(2),
+        Kind::Arc => Some(3),
+        Kind::Spline => None,
+    };
+    if need.is_some_and(|n| pts.len() != n) || pts.len() < 2 {
+        return Err(CliError::Input(format!(
+            "--points: {:?} needs {} points, got {}",
+            a.kind,
+            need.map_or("at least 2".to_string(), |n| n.to_string()),
+            pts.len()
+        )));
+    }
+    let seed = match &a.seed {
+        Some(s) => crate::args::parse_q(&model, s, false)?,
+        None => model.neutral().iter().copied().collect(),
+    };
+    let mut data = model.data();
+    let r_start = match &a.rpy_start {
+        Some(t) => rpy("--rpy-start", t)?,
+        None => ee_pose(&model, &mut data, &seed)?.rotation,
+    };
+    let r_end = match &a.rpy_end {
+        Some(t) => rpy("--rpy-end", t)?,
+        None => r_start,
+    };
+    let orientation = OrientationInterp::new(r_start, r_end);
+    match a.kind {
+        Kind::Line => finish(&a, &model, &seed, Line::new(pts[0], pts[1])?, orientation),
+        Kind::Arc => finish(
+            &a,
+            &model,
+            &seed,
+            Arc::through(pts[0], pts[1], pts[2])?,
+            orientation,
+        ),
+        Kind::Spline => finish(&a, &model, &seed, SplinePath::through(&pts)?, orientation),
+    }
+}
+
+fn finish(
+    a: &Args,
+    model: &arkad::Model,
+    seed: &[f64],
+    path: impl Path,
+    orientation: OrientationInterp,
+) -> CliResult {
+    let kind = match a.law {
+        LawArg::DoubleS => LawKind::DoubleS,
+        LawArg::Trapezoid => LawKind::Trapezoidal,
+        LawArg::Poly3 => LawKind::Cubic,
+        LawArg::Poly5 => LawKind::Quintic,
+        LawArg::Poly7 => LawKind::Septic,
+    };
+    let lim = Limits::new(
+        a.vmax.unwrap_or(f64::INFINITY),
+        a.amax.unwrap_or(f64::INFINITY),
+        a.jmax.unwrap_or(f64::INFINITY),
+    );
+    let len = path.length();
+    let law = synchronise(
+        kind,
+        &[Move::rest(0.0, len)],
+        &[lim],
+        SyncOptions {
+            duration: a.duration,
+            phase: false,
+        },
+    )?
+    .laws
+    .remove(0);
+    let traj = CartesianTrajectory::new(path, law, orientation)?;
+    let samples = traj.sample(a.dt)?;
+    let joints = to_joint_space(model, &samples, seed)?;
+    if let Some(p) = &a.csv {
+        write_csv(p, &samples, &joints)?;
+    }
+    if let Some(p) = &a.svg {
+        crate::commands::path_svg::plot(p, &samples)?;
+    }
+    let duration = traj.law.duration();
+    if a.json {
+        outln!("{}", to_json(len, duration, &samples, &joints))?;
+    } else if a.csv.is_none() {
+        outln!(
+            "path length {len:.6} m, duration {duration:.6} s, {} samples, {} violations",
+            samples.len(),
+            joints.violations.len()
+        )?;
+        for v in joints.violations.iter().take(20) {
+            let joint = v
+                .joint
+                .map_or(String::new(), |j| format!(" joint {}", j + 1));
+            outln!(
+                "  t = {:.4} s{joint}: {} {}",
+                samples[v.sample].t,
+                v.kind,
+                v.detail
+            )?;
+        }
+        if joints.violations.len() > 20 {
+            outln!("  … {} more", joints.violations.len() - 20)?;
+        }
+    }
+    let failed = joints.violations.iter().filter(|v| v.kind == "ik").count();
+    if failed > 0 {
+        return Err(CliError::NoSolution(format!(
+            "IK did not converge at {failed} of {} samples",
+            samples.len()
+        )));
+    }
+    Ok(())
+}
+
+fn row_rpy(s: &CartesianSample) -> [f64; 3] {
+    rotation_to_rpy(&s.orientation.rotation).primary
+}
+
+fn to_json(
+    len: f64,
+    duration: f64,
+    samples: &[CartesianSample],
+    j: &JointPath,
+) -> serde_json::Value {
+    let v3 = |v: &Vector3<f64>| [v.x, v.y, v.z];
+    let rows: Vec<_> = samples
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            json!({
+                "t": s.t, "s": s.s[0], "sd": s.s[1], "sdd": s.s[2],
+                "p": v3(&s.p), "v": v3(&s.v), "a": v3(&s.a),
+                "rpy": row_rpy(s), "omega": v3(&s.orientation.omega),
+                "frenet": {"t": v3(&s.frame.t), "n": v3(&s.frame.n), "b": v3(&s.frame.b), "defined": s.frame.frenet},
+                "q": j.q[i], "qd": j.qd[i], "qdd": j.qdd[i],
+            })
+        })
+        .collect();
+    let violations: Vec<_> = j
+        .violations
+        .iter()
+        .map(|v| json!({"t": samples[v.sample].t, "joint": v.joint.map(|k| k + 1), "kind": v.kind, "detail": v.detail}))
+        .collect();
+    json!({"length": len, "duration": duration, "samples": rows, "violations": violations})
+}
+
+fn write_csv(path: &PathBuf, samples: &[CartesianSample], j: &JointPath) -> CliResult {
+    use std::io::Write;
+    let err = |e: std::io::Error| CliError::Output(format!("{}: {e}", path.display()));
+    let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(err)?);
+    let n = j.q.first().map_or(0, Vec::len);
+    let mut header: Vec<String> =
+        "t,s,sd,sdd,x,y,z,vx,vy,vz,roll,pitch,yaw,tx,ty,tz,nx,ny,nz,bx,by,bz"
+            .split(',')
+            .map(String::from)
+            .collect();
+    for prefix in ["q", "qd", "qdd"] {
+        header.extend((1..=n).map(|k| format!("{prefix}{k}")));
+    }
+    writeln!(w, "{}", header.join(",")).map_err(err)?;
+    for (i, s) in samples.iter().enumerate() {
+        let mut cells = vec![s.t, s.s[0], s.s[1], s.s[2]];
+        for v in [s.p, s.v] {
+            cells.extend(v.iter());
+        }
+        cells.extend(row_rpy(s));
+        for v in [s.frame.t, s.frame.n, s.frame.b] {
+            cells.extend(v.iter());
+        }
+        cells.extend(&j.q[i]);
+        cells.extend(&j.qd[i]);
+        cells.extend(&j.qdd[i]);
+        let line: Vec<String> = cells.iter().map(f64::to_string).collect();
+        writeln!(w, "{}", line.join(",")).map_err(err)?;
+    }
+    w.flush().map_err(err)?;
+    Ok(())
+}
