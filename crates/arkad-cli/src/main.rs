@@ -83,6 +83,12 @@ enum Command {
     Parallel(commands::parallel::Args),
     /// Degrees of freedom of a robot or mechanism: Grübler-Kutzbach and constraint rank.
     Mobility(commands::mobility::Args),
+    /// Point-to-point and multi-point joint trajectories: samples as a table, JSON or CSV; SVG plot.
+    Traj(commands::traj::Args),
+    /// Time-optimal jerk-limited state-to-state motion (JSON in, JSON out).
+    Otg(commands::otg::Args),
+    /// Operational-space path (line, arc, spline) with a timing law, Frenet frames and IK.
+    Path(commands::path::Args),
 }
 
 fn main() -> ExitCode {
@@ -110,6 +116,9 @@ fn main() -> ExitCode {
         Command::Simulate(a) => commands::simulate::run(a),
         Command::Parallel(a) => commands::parallel::run(a),
         Command::Mobility(a) => commands::mobility::run(a),
+        Command::Traj(a) => commands::traj::run(a),
+        Command::Otg(a) => commands::otg::run(a),
+        Command::Path(a) => commands::path::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
