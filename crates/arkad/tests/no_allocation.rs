@@ -49,6 +49,95 @@ fn hot_paths_do_not_allocate() {
             b.name
         );
         differential_kinematics_does_not_allocate(&model, &mut data, q);
+        dynamics_does_not_allocate(&model, &mut data, q);
+    }
+}
+
+/// Every dynamics algorithm, with and without the drive terms, on a robot that has mass (a
+/// massless robot's M is singular, and that error allocates its message).
+fn dynamics_does_not_allocate(model: &arkad::Model, data: &mut arkad::Data, neutral: &[f64]) {
+    use arkad::dynamics::*;
+    if model.total_mass() <= 0.0 {
+        return;
+    }
+    let n = model.nq();
+    let q: Vec<f64> = (0..n)
+        .map(|k| {
+            let l = &model.dof_joint(k).limits;
+            (neutral[k] + 0.3 - 0.05 * k as f64).clamp(l.lower, l.upper)
+        })
+        .collect();
+    let (q, qd, qdd, tau) = (q.as_slice(), vec![0.4; n], vec![-0.2; n], vec![0.5; n]);
+    let wrench = [ExternalWrench {
+        site: WrenchSite::EndEffector,
+        force: nalgebra::Vector3::new(1.0, -2.0, 3.0),
+        moment: nalgebra::Vector3::new(0.1, 0.2, -0.3),
+    }];
+    let smooth = DynamicsOptions {
+        friction: FrictionModel::Smooth { epsilon: 1e-2 },
+        ..DynamicsOptions::FULL
+    };
+    let name = model.name();
+    // Each call is counted on its own, so a failure names the algorithm; the first call
+    // counts too (nothing may be sized lazily).
+    let mut check = |what: &str, f: &mut dyn FnMut(&mut arkad::Data)| {
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        f(data);
+        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        assert_eq!(after - before, 0, "{name}: {what} allocated");
+    };
+    for o in [DynamicsOptions::FULL, DynamicsOptions::RIGID, smooth] {
+        check("rnea", &mut |d| {
+            let _ = rnea(model, d, q, &qd, &qdd, &o).unwrap();
+        });
+        check("rnea_with_wrenches", &mut |d| {
+            let _ = rnea_with_wrenches(model, d, q, &qd, &qdd, &wrench, &o).unwrap();
+        });
+        check("gravity", &mut |d| {
+            let _ = gravity(model, d, q).unwrap();
+        });
+        check("nonlinear_effects", &mut |d| {
+            let _ = nonlinear_effects(model, d, q, &qd).unwrap();
+        });
+        check("crba", &mut |d| {
+            let _ = crba(model, d, q, &o).unwrap();
+        });
+        check("mass_matrix_lagrange", &mut |d| {
+            let _ = mass_matrix_lagrange(model, d, q, &o).unwrap();
+        });
+        check("gravity_lagrange", &mut |d| {
+            let _ = gravity_lagrange(model, d, q).unwrap();
+        });
+        check("coriolis", &mut |d| {
+            let _ = coriolis(model, d, q, &qd).unwrap();
+        });
+        check("coriolis_christoffel", &mut |d| {
+            let _ = coriolis_christoffel(model, d, q, &qd).unwrap();
+        });
+        check("mass_matrix_derivatives", &mut |d| {
+            let _ = mass_matrix_derivatives(model, d, q).unwrap();
+        });
+        check("aba", &mut |d| {
+            let _ = aba(model, d, q, &qd, &tau, &o).unwrap();
+        });
+        check("forward_dynamics_cholesky", &mut |d| {
+            let _ = forward_dynamics_cholesky(model, d, q, &qd, &tau, &o).unwrap();
+        });
+        check("minv", &mut |d| {
+            let _ = minv(model, d, q, &o).unwrap();
+        });
+        check("rnea_derivatives", &mut |d| {
+            let _ = rnea_derivatives(model, d, q, &qd, &qdd, &o).unwrap();
+        });
+        check("aba_derivatives", &mut |d| {
+            let _ = aba_derivatives(model, d, q, &qd, &tau, &o).unwrap();
+        });
+        check("friction_torque", &mut |d| {
+            let _ = friction_torque(model, d, &qd, o.friction).unwrap();
+        });
+        check("energy", &mut |d| {
+            let _ = energy(model, d, q, &qd, &o).unwrap();
+        });
     }
 }
 

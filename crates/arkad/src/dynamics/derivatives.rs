@@ -110,14 +110,31 @@ pub fn aba_derivatives<'a>(
     let d = &mut data.dynamics;
     factor(&d.mass_matrix, &mut d.cholesky).map_err(|k| singular_inertia(model, k, false))?;
     inverse(&d.cholesky, &mut d.minv);
-    d.dqdd_dq.gemm(-1.0, &d.minv, &d.dtau_dq, 0.0);
-    d.dqdd_dqd.gemm(-1.0, &d.minv, &d.dtau_dqd, 0.0);
+    negated_product(&d.minv, &d.dtau_dq, &mut d.dqdd_dq);
+    negated_product(&d.minv, &d.dtau_dqd, &mut d.dqdd_dqd);
     Ok(AbaDerivatives {
         qdd: &d.qdd,
         dqdd_dq: &d.dqdd_dq,
         dqdd_dqd: &d.dqdd_dqd,
         dqdd_dtau: &d.minv,
     })
+}
+
+/// `out = −a·b` for square matrices of one size. A plain loop: nalgebra's `gemm` hands dynamic
+/// matrices to `matrixmultiply`, which allocates packing buffers, and at robot sizes
+/// (n ≤ a dozen) the loop is faster anyway.
+fn negated_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+    let n = a.nrows();
+    for j in 0..n {
+        let bj = b.column(j);
+        for i in 0..n {
+            let mut s = 0.0;
+            for k in 0..n {
+                s += a[(i, k)] * bj[k];
+            }
+            out[(i, j)] = -s;
+        }
+    }
 }
 
 /// Equations (1)–(3) for the joint rates in `data.dynamics.joint`.
