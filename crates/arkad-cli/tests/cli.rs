@@ -275,3 +275,583 @@ fn bench_json_has_the_project_keys() {
     assert_eq!(v["robot"], "planar2r");
     assert!(v["ns_per_call"]["fk"].as_f64().unwrap() > 0.0);
 }
+
+// ---- Differential kinematics and dynamics: eval keys, jacobian, singularity, statics,
+// manipulability, dynamics, fd, simulate.
+
+/// Entry-by-entry error relative to max(1, |reference|) (the tolerance of the references'
+/// issue: the files hold round-off such as 1e-21 where the true value is 0).
+fn scaled_error(got: &Value, expected: &[f64]) -> f64 {
+    let got: Vec<f64> = match got {
+        Value::Array(a) if a.first().is_some_and(Value::is_array) => a
+            .iter()
+            .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()))
+            .collect(),
+        Value::Array(a) => a.iter().map(|x| x.as_f64().unwrap()).collect(),
+        Value::Number(x) => vec![x.as_f64().unwrap()],
+        other => panic!("not numbers: {other}"),
+    };
+    assert_eq!(got.len(), expected.len(), "entry count");
+    got.iter()
+        .zip(expected)
+        .map(|(g, e)| (g - e).abs() / e.abs().max(1.0))
+        .fold(0.0, f64::max)
+}
+
+/// Row-major entries of a reference matrix.
+fn row_major(m: &nalgebra::DMatrix<f64>) -> Vec<f64> {
+    m.transpose().as_slice().to_vec()
+}
+
+fn request(
+    q: &nalgebra::DVector<f64>,
+    qd: &nalgebra::DVector<f64>,
+    qdd: &nalgebra::DVector<f64>,
+    tau: &nalgebra::DVector<f64>,
+) -> String {
+    serde_json::json!({"q": q.as_slice(), "qd": qd.as_slice(), "qdd": qdd.as_slice(), "tau": tau.as_slice()})
+        .to_string()
+}
+
+fn eval_lines(args: &[&str], input: &str) -> Vec<Value> {
+    let out = arkad_stdin(args, input);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+/// Tolerance of the reference comparisons through the CLI: 1e-9 relative to max(1, |ref|),
+/// as in the library tests (JSON output is shortest round-trip, so it costs nothing).
+const REF_TOL: f64 = 1e-9;
+
+#[test]
+fn eval_matches_every_pinocchio_sample_with_rigid() {
+    for robot in arkad_testkit::PINOCCHIO_ROBOTS {
+        let p = arkad_testkit::load_pinocchio(robot);
+        let urdf = p.urdf_path().to_string_lossy().to_string();
+        let args: Vec<&str> = if robot == "double_pendulum" {
+            vec!["eval", &urdf, "--ee", &p.ee_frame, "--rigid"]
+        } else {
+            vec!["eval", robot, "--rigid"]
+        };
+        let input: String = p
+            .samples
+            .iter()
+            .map(|s| request(&s.q, &s.qd, &s.qdd, &s.tau) + "\n")
+            .collect();
+        let replies = eval_lines(&args, &input);
+        assert_eq!(replies.len(), p.samples.len());
+        let mut worst = 0.0f64;
+        for (k, (r, s)) in replies.iter().zip(&p.samples).enumerate() {
+            let twist = &s.jacobian * &s.qd;
+            let acc = &s.jacobian * &s.qdd + &s.jacobian_dot * &s.qd;
+            let checks: [(&str, Vec<f64>); 13] = [
+                ("jacobian", row_major(&s.jacobian)),
+                ("jacobian_dot", row_major(&s.jacobian_dot)),
+                ("manipulability", vec![s.manipulability]),
+                ("singular_values", s.singular_values.as_slice().to_vec()),
+                ("ee_twist", twist.as_slice().to_vec()),
+                ("ee_acceleration", acc.as_slice().to_vec()),
+                ("M", row_major(&s.M)),
+                ("rnea", s.rnea.as_slice().to_vec()),
+                ("g", s.g.as_slice().to_vec()),
+                ("h", s.h.as_slice().to_vec()),
+                ("C", row_major(&s.C)),
+                ("aba", s.aba.as_slice().to_vec()),
+                ("friction", vec![0.0; s.q.len()]),
+            ];
+            for (key, expected) in checks {
+                let e = scaled_error(&r[key], &expected);
+                assert!(e <= REF_TOL, "{robot} sample {k} {key}: error {e:e}");
+                worst = worst.max(e);
+            }
+        }
+        eprintln!("{robot}: worst eval error vs Pinocchio {worst:e}");
+    }
+}
+
+#[test]
+fn eval_matches_every_robotics_toolbox_sample_full_and_rigid() {
+    for robot in arkad_testkit::RTB_ROBOTS {
+        let r = arkad_testkit::load_rtb(robot);
+        let name = robot.replace('_', "-");
+        // kr5 has no mass, so its forward dynamics is an error: ask it for kinematics only.
+        let input: String = r
+            .samples
+            .iter()
+            .map(|s| match s.M {
+                Some(_) => request(&s.q, &s.qd, &s.qdd, &s.tau) + "\n",
+                None => serde_json::json!({"q": s.q.as_slice()}).to_string() + "\n",
+            })
+            .collect();
+        let full = eval_lines(&["eval", &name], &input);
+        let rigid = eval_lines(&["eval", &name, "--rigid"], &input);
+        for (k, s) in r.samples.iter().enumerate() {
+            let (f, g) = (&full[k], &rigid[k]);
+            assert!(f.get("error").is_none(), "{robot} sample {k}: {f}");
+            let mut checks: Vec<(&Value, &str, Vec<f64>)> = vec![
+                (f, "jacobian", row_major(&s.jacob0)),
+                (f, "manipulability", vec![s.manipulability]),
+            ];
+            if let (Some(m), Some(m_rigid)) = (&s.M, &s.M_rigid) {
+                let v = |x: &Option<nalgebra::DVector<f64>>| x.as_ref().unwrap().as_slice().to_vec();
+                checks.extend([
+                    (f, "M", row_major(m)),
+                    (f, "rnea", v(&s.rne)),
+                    (f, "aba", v(&s.accel)),
+                    (f, "g", v(&s.gravload)),
+                    (f, "C", row_major(s.coriolis.as_ref().unwrap())),
+                    (f, "friction", v(&s.friction)),
+                    (g, "M", row_major(m_rigid)),
+                    (g, "rnea", v(&s.rne_rigid)),
+                    (g, "aba", v(&s.accel_rigid)),
+                    (g, "g", v(&s.gravload)),
+                ]);
+            }
+            for (reply, key, expected) in checks {
+                let e = scaled_error(&reply[key], &expected);
+                assert!(e <= REF_TOL, "{robot} sample {k} {key}: error {e:e}");
+            }
+        }
+    }
+}
+
+#[test]
+fn eval_leaves_out_keys_whose_inputs_are_missing() {
+    let lines = eval_lines(
+        &["eval", "puma560"],
+        "{\"q\":[0,0.5,-1,0,0.5,0]}\n{\"q\":[0,0.5,-1,0,0.5,0],\"qd\":[0.1,0.2,0.3,0.4,0.5,0.6]}\n",
+    );
+    let keys = |v: &Value| {
+        let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+        k.sort();
+        k
+    };
+    assert_eq!(
+        keys(&lines[0]),
+        ["M", "ee_pose", "g", "jacobian", "joint_poses", "manipulability", "singular_values"]
+    );
+    assert_eq!(
+        keys(&lines[1]),
+        [
+            "C",
+            "M",
+            "ee_pose",
+            "ee_twist",
+            "friction",
+            "g",
+            "h",
+            "jacobian",
+            "jacobian_dot",
+            "joint_poses",
+            "manipulability",
+            "singular_values"
+        ]
+    );
+}
+
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|x| match x {
+            Value::Array(r) => r.iter().map(|y| y.as_f64().unwrap()).collect::<Vec<_>>(),
+            y => vec![y.as_f64().unwrap()],
+        })
+        .collect()
+}
+
+fn csv_list(v: &nalgebra::DVector<f64>) -> String {
+    v.iter()
+        .map(|x| format!("{x:?}"))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+#[test]
+fn jacobian_prints_every_frame_and_the_analytical_form() {
+    let p = arkad_testkit::load_pinocchio("panda");
+    let s = &p.samples[0];
+    let q = csv_list(&s.q);
+    let v = json(&arkad(&["jacobian", "panda", "--q", &q, "--json"]));
+    assert_eq!(v["frame"], "aligned");
+    assert_eq!(v["columns"].as_array().unwrap().len(), 7);
+    assert!(scaled_error(&v["jacobian"], &row_major(&s.jacobian)) <= 1e-10);
+    for frame in ["local", "world", "aligned"] {
+        let v = json(&arkad(&[
+            "jacobian", "panda", "--q", &q, "--frame", frame, "--json",
+        ]));
+        assert_eq!(v["frame"], frame);
+        assert_eq!(v["jacobian"].as_array().unwrap().len(), 6);
+    }
+    // The analytical Jacobian keeps the linear rows of the geometric one.
+    let a = json(&arkad(&[
+        "jacobian", "panda", "--q", &q, "--analytic", "zyz", "--json",
+    ]));
+    assert_eq!(a["angles"].as_array().unwrap().len(), 3);
+    assert!(a["analytic"].is_string());
+    let (ja, jg) = (numbers(&a["jacobian"]), numbers(&v["jacobian"]));
+    for k in 0..21 {
+        assert!((ja[k] - jg[k]).abs() < 1e-15, "linear row entry {k}");
+    }
+    let text = arkad(&["jacobian", "panda", "--q", &q, "--analytic", "rpy"]);
+    assert!(text.status.success());
+    assert!(String::from_utf8_lossy(&text.stdout).contains("dphi1"));
+    for bad in [
+        vec!["jacobian", "panda", "--q", &q, "--frame", "sideways"],
+        vec!["jacobian", "panda", "--q", &q, "--analytic", "abc"],
+        vec!["jacobian", "panda", "--q", &q, "--analytic", "zyz", "--frame", "local"],
+        vec!["jacobian", "panda", "--q", "0,0"],
+    ] {
+        let out = arkad(&bad);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        stderr_line(&out);
+    }
+    // ZYZ is singular when the middle angle is 0: at q = 0 the panda's flange z points down,
+    // ZYZ of the hand has θ = π; either way a representation singularity is an error, not inf.
+    let out = arkad(&[
+        "jacobian", "planar2r", "--q", "0.3,0.2", "--analytic", "zyz",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    stderr_line(&out);
+}
+
+#[test]
+fn singularity_names_the_kind_and_the_lost_directions() {
+    // Puma 560 with q5 = 0: axes 4 and 6 aligned, a wrist singularity.
+    let v = json(&arkad(&[
+        "singularity",
+        "puma560",
+        "--q",
+        "0.2,0.5,-0.8,0.3,0,0.4",
+        "--json",
+    ]));
+    assert_eq!(v["singular"], true);
+    assert_eq!(v["rank"], 5);
+    assert_eq!(v["full_rank"], 6);
+    let lost = v["lost_directions"].as_array().unwrap();
+    assert_eq!(lost.len(), 1);
+    assert_eq!(lost[0]["kind"], "internal");
+    assert_eq!(lost[0]["direction"].as_array().unwrap().len(), 6);
+    assert_eq!(v["null_motions"].as_array().unwrap().len(), 1);
+    let names = v["wrist_partition"]["singularities"].as_array().unwrap();
+    assert!(names.iter().any(|n| n == "wrist"), "{names:?}");
+    // The stretched planar arm loses its radial direction at the workspace boundary.
+    let v = json(&arkad(&["singularity", "planar2r", "--q", "0.4,0", "--json"]));
+    assert_eq!(v["singular"], true);
+    assert_eq!(v["lost_directions"][0]["kind"], "boundary");
+    // Two joints, two task rows: the planar 2R arm's task is the position in its plane.
+    assert_eq!(v["task"], "x,y");
+    let v = json(&arkad(&["singularity", "planar3r", "--q", "0.4,0.3,0.2", "--json"]));
+    assert_eq!(v["task"], "x,y,rz");
+    assert_eq!(v["singular"], false);
+    assert!(v["determinant"].as_f64().unwrap().abs() > 1e-3);
+    // A regular configuration, in the human-readable form.
+    let out = arkad(&["singularity", "puma560", "--q", "0.2,0.5,-0.8,0.3,0.6,0.4"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout).to_lowercase();
+    assert!(text.contains("regular") && !text.contains("lost direction"), "{text}");
+    let out = arkad(&["singularity", "puma560", "--q", "0.2,0.5,-0.8,0.3,0,0.4"]);
+    let text = String::from_utf8_lossy(&out.stdout).to_lowercase();
+    assert!(text.contains("wrist") && text.contains("lost"), "{text}");
+    let out = arkad(&["singularity", "puma560", "--q", "0,0,0,0,0,0", "--task", "x,y,q"]);
+    assert_eq!(out.status.code(), Some(2));
+    stderr_line(&out);
+}
+
+#[test]
+fn statics_balances_a_wrench_and_recovers_it_from_torques() {
+    let q = "0.2,0.5,-0.8,0.3,0.6,0.4";
+    let j = json(&arkad(&["jacobian", "puma560", "--q", q, "--json"]));
+    let j = numbers(&j["jacobian"]);
+    let gamma = [1.0, -2.0, 3.0, 0.1, 0.2, -0.3];
+    let v = json(&arkad(&[
+        "statics",
+        "puma560",
+        "--q",
+        q,
+        "--wrench",
+        "1,-2,3,0.1,0.2,-0.3",
+        "--json",
+    ]));
+    let tau = numbers(&v["tau"]);
+    for (k, t) in tau.iter().enumerate() {
+        let expected: f64 = (0..6).map(|r| j[6 * r + k] * gamma[r]).sum();
+        assert!((t - expected).abs() < 1e-12, "tau {k}: {t} vs {expected}");
+    }
+    let tau_text = tau
+        .iter()
+        .map(|x| format!("{x:?}"))
+        .collect::<Vec<_>>()
+        .join(",");
+    let w = json(&arkad(&[
+        "statics", "puma560", "--q", q, "--tau", &tau_text, "--json",
+    ]));
+    assert_eq!(w["rank"], 6);
+    for (k, g) in numbers(&w["wrench"]).iter().enumerate() {
+        assert!((g - gamma[k]).abs() < 1e-9, "wrench {k}: {g}");
+    }
+    for bad in [
+        vec!["statics", "puma560", "--q", q, "--wrench", "1,2,3"],
+        vec!["statics", "puma560", "--q", q, "--tau", "1,2"],
+        vec!["statics", "puma560", "--q", q],
+    ] {
+        let out = arkad(&bad);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        stderr_line(&out);
+    }
+}
+
+#[test]
+fn manipulability_matches_pinocchio_and_draws_the_ellipses() {
+    let p = arkad_testkit::load_pinocchio("ur5");
+    let s = &p.samples[3];
+    let q = csv_list(&s.q);
+    let v = json(&arkad(&["manipulability", "ur5", "--q", &q, "--json"]));
+    assert!(scaled_error(&v["manipulability"], &[s.manipulability]) <= 1e-10);
+    assert!(scaled_error(&v["singular_values"], s.singular_values.as_slice()) <= 1e-10);
+    for part in ["translational", "rotational"] {
+        let (vel, force) = (
+            numbers(&v[part]["velocity_radii"]),
+            numbers(&v[part]["force_radii"]),
+        );
+        for (a, b) in vel.iter().zip(&force) {
+            assert!((a * b - 1.0).abs() < 1e-12, "{part}: force radii are reciprocal");
+        }
+    }
+    let path = std::env::temp_dir().join(format!("arkad-cli-ellipses-{}.svg", std::process::id()));
+    let out = arkad(&["manipulability", "ur5", "--q", &q, "--svg", path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("</svg>"));
+    std::fs::remove_file(&path).unwrap();
+}
+
+#[test]
+fn dynamics_prints_tau_and_its_parts() {
+    let r = arkad_testkit::load_rtb("puma560");
+    let s = &r.samples[0];
+    let (q, qd, qdd) = (csv_list(&s.q), csv_list(&s.qd), csv_list(&s.qdd));
+    let full = json(&arkad(&[
+        "dynamics", "puma560", "--q", &q, "--qd", &qd, "--qdd", &qdd, "--json",
+    ]));
+    let rigid = json(&arkad(&[
+        "dynamics", "puma560", "--q", &q, "--qd", &qd, "--qdd", &qdd, "--rigid", "--json",
+    ]));
+    assert!(scaled_error(&full["tau"], s.rne.as_ref().unwrap().as_slice()) <= REF_TOL);
+    assert!(scaled_error(&rigid["tau"], s.rne_rigid.as_ref().unwrap().as_slice()) <= REF_TOL);
+    assert!(scaled_error(&full["M"], &row_major(s.M.as_ref().unwrap())) <= REF_TOL);
+    assert!(scaled_error(&full["C"], &row_major(s.coriolis.as_ref().unwrap())) <= REF_TOL);
+    assert!(scaled_error(&full["g"], s.gravload.as_ref().unwrap().as_slice()) <= REF_TOL);
+    // τ_f is the torque the drive spends on friction: minus the toolbox's friction.
+    let minus: Vec<f64> = s.friction.as_ref().unwrap().iter().map(|f| -f).collect();
+    assert!(scaled_error(&full["friction"], &minus) <= REF_TOL);
+    assert!(numbers(&rigid["friction"]).iter().all(|f| *f == 0.0));
+    for v in [&full, &rigid] {
+        let parts: Vec<Vec<f64>> = ["inertial", "coriolis", "gravity", "friction"]
+            .iter()
+            .map(|k| numbers(&v[*k]))
+            .collect();
+        for (k, t) in numbers(&v["tau"]).iter().enumerate() {
+            let sum: f64 = parts.iter().map(|p| p[k]).sum();
+            assert!((t - sum).abs() < 1e-9 * t.abs().max(1.0), "joint {k}");
+        }
+    }
+    let text = arkad(&["dynamics", "puma560", "--q", &q, "--qd", &qd]);
+    assert!(text.status.success());
+    let text = String::from_utf8_lossy(&text.stdout);
+    for word in ["tau", "inertial", "coriolis", "gravity", "friction", "M ", "C ", "g "] {
+        assert!(text.contains(word), "{word} in {text}");
+    }
+    let out = arkad(&["dynamics", "puma560", "--q", &q, "--qd", "1,2"]);
+    assert_eq!(out.status.code(), Some(2));
+    stderr_line(&out);
+    // A robot without mass has no dynamics to speak of, but no panic either.
+    let out = arkad(&["fd", "kr5", "--q", "0,0,0,0,0,0"]);
+    assert_eq!(out.status.code(), Some(2));
+    stderr_line(&out);
+}
+
+#[test]
+fn fd_matches_the_toolbox_and_its_derivatives_hold() {
+    let r = arkad_testkit::load_rtb("stanford");
+    let s = &r.samples[5];
+    let (q, qd, tau) = (csv_list(&s.q), csv_list(&s.qd), csv_list(&s.tau));
+    let full = json(&arkad(&[
+        "fd", "stanford", "--q", &q, "--qd", &qd, "--tau", &tau, "--json",
+    ]));
+    assert!(scaled_error(&full["qdd"], s.accel.as_ref().unwrap().as_slice()) <= REF_TOL);
+    let rigid = json(&arkad(&[
+        "fd", "stanford", "--q", &q, "--qd", &qd, "--tau", &tau, "--rigid", "--derivatives",
+        "--json",
+    ]));
+    assert!(scaled_error(&rigid["qdd"], s.accel_rigid.as_ref().unwrap().as_slice()) <= REF_TOL);
+    // ∂q̈/∂τ = M⁻¹: times the toolbox's rigid M it is the identity.
+    let minv = numbers(&rigid["dqdd_dtau"]);
+    let m = s.M_rigid.as_ref().unwrap();
+    let n = s.q.len();
+    for i in 0..n {
+        for j in 0..n {
+            let x: f64 = (0..n).map(|k| m[(i, k)] * minv[k * n + j]).sum();
+            let expected = if i == j { 1.0 } else { 0.0 };
+            assert!((x - expected).abs() < 1e-9, "(M·M⁻¹)[{i}][{j}] = {x}");
+        }
+    }
+    assert_eq!(numbers(&rigid["dqdd_dq"]).len(), n * n);
+    assert_eq!(numbers(&rigid["dqdd_dqd"]).len(), n * n);
+}
+
+fn temp(name: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("arkad-cli-{}-{name}", std::process::id()))
+}
+
+/// The rows of a simulation CSV: header, then values.
+fn read_csv(path: &std::path::Path) -> (String, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().to_string();
+    let rows = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn simulate_writes_one_csv_row_per_dt_for_every_integrator() {
+    let header = "t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,energy";
+    for integrator in ["euler", "semi-implicit", "rk4", "rk45"] {
+        let csv = temp(&format!("{integrator}.csv"));
+        let out = arkad(&[
+            "simulate",
+            "planar2r",
+            "--q0",
+            "0.3,-0.2",
+            "--control",
+            "zero",
+            "--duration",
+            "0.1",
+            "--dt",
+            "0.01",
+            "--integrator",
+            integrator,
+            "--rigid",
+            "--out",
+            csv.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let (h, rows) = read_csv(&csv);
+        assert_eq!(h, header);
+        assert_eq!(rows.len(), 11, "{integrator}: t = 0, 0.01, …, 0.1");
+        for (k, r) in rows.iter().enumerate() {
+            assert_eq!(r.len(), 10);
+            assert!((r[0] - 0.01 * k as f64).abs() < 1e-12, "{integrator}: t");
+            assert_eq!(&r[7..9], &[0.0, 0.0], "zero torque");
+        }
+        // Free fall without friction: the fourth- and fifth-order methods keep the energy
+        // to 1e-6 J over 0.1 s; the first-order ones drift by joules.
+        let drift = (rows[10][9] - rows[0][9]).abs();
+        if integrator.starts_with("rk") {
+            assert!(drift < 1e-6, "{integrator}: drift {drift}");
+        }
+        std::fs::remove_file(&csv).unwrap();
+    }
+}
+
+#[test]
+fn simulate_runs_each_torque_law_with_noise_and_a_plot() {
+    let (csv, svg) = (temp("pd.csv"), temp("pd.svg"));
+    let json_summary = json(&arkad(&[
+        "simulate",
+        "planar2r",
+        "--q0",
+        "0,0",
+        "--control",
+        "pd",
+        "--target",
+        "0.5,-0.5",
+        "--kp",
+        "20000",
+        "--kd",
+        "4000",
+        "--gravity-compensation",
+        "--duration",
+        "2",
+        "--dt",
+        "0.01",
+        "--integrator",
+        "rk4",
+        "--out",
+        csv.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!(json_summary["status"], "completed");
+    assert_eq!(json_summary["samples"], 201);
+    let (_, rows) = read_csv(&csv);
+    let last = rows.last().unwrap();
+    assert!((last[1] - 0.5).abs() < 1e-2 && (last[2] + 0.5).abs() < 1e-2, "{last:?}");
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    // Constant torque, with and without noise on the logged torques (seeded).
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "simulate", "planar2r", "--q0", "0,0", "--control", "const", "--tau", "10,-5",
+            "--duration", "0.05", "--dt", "0.01",
+        ];
+        args.extend_from_slice(extra);
+        let out = arkad(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let clean = run(&[]);
+    let row: Vec<f64> = clean.lines().nth(2).unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    assert_eq!(&row[7..9], &[10.0, -5.0]);
+    let (a, b, c) = (
+        run(&["--noise", "0.1", "--seed", "7"]),
+        run(&["--noise", "0.1", "--seed", "7"]),
+        run(&["--noise", "0.1", "--seed", "8"]),
+    );
+    assert_eq!(a, b, "the same seed gives the same noise");
+    assert_ne!(a, c);
+    assert_ne!(a, clean);
+    // Computed torque along a reference with the traj/excite header, plus a column to ignore.
+    let reference = temp("ref.csv");
+    let mut text = String::from("t,q1,q2,qd1,qd2,qdd1,qdd2,qddd1,qddd2\n");
+    for k in 0..=100 {
+        let t = 0.01 * k as f64;
+        let (s, c) = ((2.0 * t).sin(), (2.0 * t).cos());
+        text += &format!("{t},{},{},{},{},{},{},0,0\n", 0.3 * s, -0.2 * s, 0.6 * c, -0.4 * c, -1.2 * s, 0.8 * s);
+    }
+    std::fs::write(&reference, text).unwrap();
+    let out = arkad(&[
+        "simulate", "planar2r", "--q0", "0,0", "--qd0", "0.6,-0.4", "--control", "ctc",
+        "--reference", reference.to_str().unwrap(), "--kp", "100", "--kd", "20", "--duration",
+        "1", "--dt", "0.01", "--integrator", "rk45", "--out", csv.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (_, rows) = read_csv(&csv);
+    let last = rows.last().unwrap();
+    // The reference is interpolated linearly between 10 ms samples: error ~ h²/8·|q̈| ≈ 2e-5.
+    assert!((last[1] - 0.3 * 2f64.sin()).abs() < 1e-4, "{last:?}");
+    for f in [&csv, &svg, &reference] {
+        std::fs::remove_file(f).unwrap();
+    }
+    for bad in [
+        vec!["simulate", "planar2r", "--q0", "0,0", "--control", "const"],
+        vec!["simulate", "planar2r", "--q0", "0,0", "--integrator", "leapfrog"],
+        vec!["simulate", "planar2r", "--q0", "0,0", "--dt", "-1"],
+        vec!["simulate", "planar2r", "--q0", "0,0", "--control", "ctc", "--kp", "1", "--kd", "1"],
+        vec!["simulate", "planar2r", "--q0", "0,0", "--noise", "-1"],
+    ] {
+        let out = arkad(&bad);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        stderr_line(&out);
+    }
+}

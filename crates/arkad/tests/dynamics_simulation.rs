@@ -409,14 +409,14 @@ fn bad_settings_are_errors() {
     assert_eq!(e.to_string(), "tau: expected 2 values, got 3");
 }
 
-/// The table in the `simulate` module docs: total-energy drift of 10 s of free fall.
-/// `cargo test --release -p arkad --test dynamics_simulation energy_drift -- --ignored --nocapture`
+/// The table in the `simulate` module docs: total-energy drift of 10 s of free fall, printed
+/// with `--nocapture`: explicit Euler drifts, RK4 and RK45 barely.
 #[test]
-#[ignore]
-fn energy_drift_table() {
+fn energy_drift_over_ten_seconds() {
     let model = builtin("puma560").unwrap();
     let q0 = [0.3, -0.5, 0.8, -1.2, 0.4, 0.9];
-    println!("| integrator | steps | energy drift after 10 s (J) | relative to the initial kinetic + potential range |");
+    println!("| integrator | steps | energy drift after 10 s (J) |");
+    let mut drifts = Vec::new();
     for integrator in Integrator::ALL {
         let settings = SimulationSettings {
             duration: 10.0,
@@ -427,8 +427,15 @@ fn energy_drift_table() {
             ..SimulationSettings::default()
         };
         let (report, rows) = run(&model, &q0, &TorqueLaw::Zero, &settings);
+        assert_eq!(report.status, SimulationStatus::Completed);
         let e: Vec<f64> = rows.iter().map(|r| *r.last().unwrap()).collect();
         let drift = e.last().unwrap() - e[0];
-        println!("| {integrator} | {} | {drift:+.3e} | |", report.steps);
+        println!("| {integrator} | {} | {drift:+.3e} |", report.steps);
+        drifts.push((integrator, drift.abs()));
     }
+    let of = |i: Integrator| drifts.iter().find(|(j, _)| *j == i).unwrap().1;
+    assert!(of(Integrator::Rk4) < 1e-7, "rk4 drift {}", of(Integrator::Rk4));
+    assert!(of(Integrator::DormandPrince45) < 1e-5);
+    assert!(of(Integrator::Euler) > 1e6 * of(Integrator::Rk4), "Euler drifts");
+    assert!(of(Integrator::SemiImplicitEuler) < of(Integrator::Euler));
 }

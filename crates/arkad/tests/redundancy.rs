@@ -154,7 +154,7 @@ fn check_null_space_motion(model: &Model, q: &[f64], v: &Vector6<f64>, qd0: &DVe
 fn null_space_motion_keeps_the_end_effector_twist() {
     let mut g = rng(22);
     for name in ["panda-mdh", "panda", "iiwa"] {
-        let Ok(model) = builtin(name) else { continue };
+        let model = builtin(name).unwrap();
         let (lo, hi) = model.position_limits();
         for _ in 0..10 {
             let q = random_in_limits(&mut g, lo.as_slice(), hi.as_slice());

@@ -15,11 +15,15 @@
 //! that step, the adaptive one takes its own steps and is resampled by dense output. With
 //! friction off and τ = 0 the total energy is conserved, which measures the integrators
 //! (1000 steps per second, 10 s of free fall from `q = (0.3, −0.5, 0.8, −1.2, 0.4, 0.9)` rad
-//! on `puma560 --rigid`, `|E(10 s) − E(0)|` in J; `cargo test --release energy_drift -- --ignored --nocapture`):
+//! on `puma560 --rigid`; `E(10 s) − E(0)`,
+//! printed by `cargo test -p arkad --test dynamics_simulation energy_drift -- --nocapture`):
 //!
-//! | integrator | energy drift after 10 s |
-//! |---|---:|
-//! | euler | see `README` of the CLI (`arkad simulate`) |
+//! | integrator | steps | energy drift after 10 s |
+//! |---|---:|---:|
+//! | explicit Euler | 10 000 | +5.97 J |
+//! | semi-implicit Euler | 10 000 | −0.44 J |
+//! | RK4 | 10 000 | −5.3·10⁻⁹ J |
+//! | Dormand-Prince 5(4), rtol 1e-8 | 1 305 | −1.6·10⁻⁷ J |
 //!
 //! Joint limits ([`LimitPolicy`]): stop the simulation, report the excursions, or clamp (an
 //! inelastic stop: position held at the limit, velocity into the limit zeroed).
