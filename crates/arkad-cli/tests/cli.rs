@@ -401,7 +401,8 @@ fn eval_matches_every_robotics_toolbox_sample_full_and_rigid() {
                 (f, "manipulability", vec![s.manipulability]),
             ];
             if let (Some(m), Some(m_rigid)) = (&s.M, &s.M_rigid) {
-                let v = |x: &Option<nalgebra::DVector<f64>>| x.as_ref().unwrap().as_slice().to_vec();
+                let v =
+                    |x: &Option<nalgebra::DVector<f64>>| x.as_ref().unwrap().as_slice().to_vec();
                 checks.extend([
                     (f, "M", row_major(m)),
                     (f, "rnea", v(&s.rne)),
@@ -436,7 +437,15 @@ fn eval_leaves_out_keys_whose_inputs_are_missing() {
     };
     assert_eq!(
         keys(&lines[0]),
-        ["M", "ee_pose", "g", "jacobian", "joint_poses", "manipulability", "singular_values"]
+        [
+            "M",
+            "ee_pose",
+            "g",
+            "jacobian",
+            "joint_poses",
+            "manipulability",
+            "singular_values"
+        ]
     );
     assert_eq!(
         keys(&lines[1]),
@@ -493,7 +502,13 @@ fn jacobian_prints_every_frame_and_the_analytical_form() {
     }
     // The analytical Jacobian keeps the linear rows of the geometric one.
     let a = json(&arkad(&[
-        "jacobian", "panda", "--q", &q, "--analytic", "zyz", "--json",
+        "jacobian",
+        "panda",
+        "--q",
+        &q,
+        "--analytic",
+        "zyz",
+        "--json",
     ]));
     assert_eq!(a["angles"].as_array().unwrap().len(), 3);
     assert!(a["analytic"].is_string());
@@ -507,7 +522,16 @@ fn jacobian_prints_every_frame_and_the_analytical_form() {
     for bad in [
         vec!["jacobian", "panda", "--q", &q, "--frame", "sideways"],
         vec!["jacobian", "panda", "--q", &q, "--analytic", "abc"],
-        vec!["jacobian", "panda", "--q", &q, "--analytic", "zyz", "--frame", "local"],
+        vec![
+            "jacobian",
+            "panda",
+            "--q",
+            &q,
+            "--analytic",
+            "zyz",
+            "--frame",
+            "local",
+        ],
         vec!["jacobian", "panda", "--q", "0,0"],
     ] {
         let out = arkad(&bad);
@@ -517,7 +541,12 @@ fn jacobian_prints_every_frame_and_the_analytical_form() {
     // ZYZ is singular when the middle angle is 0: at q = 0 the panda's flange z points down,
     // ZYZ of the hand has θ = π; either way a representation singularity is an error, not inf.
     let out = arkad(&[
-        "jacobian", "planar2r", "--q", "0.3,0.2", "--analytic", "zyz",
+        "jacobian",
+        "planar2r",
+        "--q",
+        "0.3,0.2",
+        "--analytic",
+        "zyz",
     ]);
     assert_eq!(out.status.code(), Some(2));
     stderr_line(&out);
@@ -544,12 +573,24 @@ fn singularity_names_the_kind_and_the_lost_directions() {
     let names = v["wrist_partition"]["singularities"].as_array().unwrap();
     assert!(names.iter().any(|n| n == "wrist"), "{names:?}");
     // The stretched planar arm loses its radial direction at the workspace boundary.
-    let v = json(&arkad(&["singularity", "planar2r", "--q", "0.4,0", "--json"]));
+    let v = json(&arkad(&[
+        "singularity",
+        "planar2r",
+        "--q",
+        "0.4,0",
+        "--json",
+    ]));
     assert_eq!(v["singular"], true);
     assert_eq!(v["lost_directions"][0]["kind"], "boundary");
     // Two joints, two task rows: the planar 2R arm's task is the position in its plane.
     assert_eq!(v["task"], "x,y");
-    let v = json(&arkad(&["singularity", "planar3r", "--q", "0.4,0.3,0.2", "--json"]));
+    let v = json(&arkad(&[
+        "singularity",
+        "planar3r",
+        "--q",
+        "0.4,0.3,0.2",
+        "--json",
+    ]));
     assert_eq!(v["task"], "x,y,rz");
     assert_eq!(v["singular"], false);
     assert!(v["determinant"].as_f64().unwrap().abs() > 1e-3);
@@ -557,11 +598,21 @@ fn singularity_names_the_kind_and_the_lost_directions() {
     let out = arkad(&["singularity", "puma560", "--q", "0.2,0.5,-0.8,0.3,0.6,0.4"]);
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout).to_lowercase();
-    assert!(text.contains("regular") && !text.contains("lost direction"), "{text}");
+    assert!(
+        text.contains("regular") && !text.contains("lost direction"),
+        "{text}"
+    );
     let out = arkad(&["singularity", "puma560", "--q", "0.2,0.5,-0.8,0.3,0,0.4"]);
     let text = String::from_utf8_lossy(&out.stdout).to_lowercase();
     assert!(text.contains("wrist") && text.contains("lost"), "{text}");
-    let out = arkad(&["singularity", "puma560", "--q", "0,0,0,0,0,0", "--task", "x,y,q"]);
+    let out = arkad(&[
+        "singularity",
+        "puma560",
+        "--q",
+        "0,0,0,0,0,0",
+        "--task",
+        "x,y,q",
+    ]);
     assert_eq!(out.status.code(), Some(2));
     stderr_line(&out);
 }
@@ -623,12 +674,26 @@ fn manipulability_matches_pinocchio_and_draws_the_ellipses() {
             numbers(&v[part]["force_radii"]),
         );
         for (a, b) in vel.iter().zip(&force) {
-            assert!((a * b - 1.0).abs() < 1e-12, "{part}: force radii are reciprocal");
+            assert!(
+                (a * b - 1.0).abs() < 1e-12,
+                "{part}: force radii are reciprocal"
+            );
         }
     }
     let path = std::env::temp_dir().join(format!("arkad-cli-ellipses-{}.svg", std::process::id()));
-    let out = arkad(&["manipulability", "ur5", "--q", &q, "--svg", path.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = arkad(&[
+        "manipulability",
+        "ur5",
+        "--q",
+        &q,
+        "--svg",
+        path.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let svg = std::fs::read_to_string(&path).unwrap();
     assert!(svg.contains("<svg") && svg.contains("</svg>"));
     std::fs::remove_file(&path).unwrap();
@@ -667,7 +732,9 @@ fn dynamics_prints_tau_and_its_parts() {
     let text = arkad(&["dynamics", "puma560", "--q", &q, "--qd", &qd]);
     assert!(text.status.success());
     let text = String::from_utf8_lossy(&text.stdout);
-    for word in ["tau", "inertial", "coriolis", "gravity", "friction", "M ", "C ", "g "] {
+    for word in [
+        "tau", "inertial", "coriolis", "gravity", "friction", "M ", "C ", "g ",
+    ] {
         assert!(text.contains(word), "{word} in {text}");
     }
     let out = arkad(&["dynamics", "puma560", "--q", &q, "--qd", "1,2"]);
@@ -689,7 +756,16 @@ fn fd_matches_the_toolbox_and_its_derivatives_hold() {
     ]));
     assert!(scaled_error(&full["qdd"], s.accel.as_ref().unwrap().as_slice()) <= REF_TOL);
     let rigid = json(&arkad(&[
-        "fd", "stanford", "--q", &q, "--qd", &qd, "--tau", &tau, "--rigid", "--derivatives",
+        "fd",
+        "stanford",
+        "--q",
+        &q,
+        "--qd",
+        &qd,
+        "--tau",
+        &tau,
+        "--rigid",
+        "--derivatives",
         "--json",
     ]));
     assert!(scaled_error(&rigid["qdd"], s.accel_rigid.as_ref().unwrap().as_slice()) <= REF_TOL);
@@ -745,7 +821,11 @@ fn simulate_writes_one_csv_row_per_dt_for_every_integrator() {
             "--out",
             csv.to_str().unwrap(),
         ]);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let (h, rows) = read_csv(&csv);
         assert_eq!(h, header);
         assert_eq!(rows.len(), 11, "{integrator}: t = 0, 0.01, …, 0.1");
@@ -797,21 +877,44 @@ fn simulate_runs_each_torque_law_with_noise_and_a_plot() {
     assert_eq!(json_summary["samples"], 201);
     let (_, rows) = read_csv(&csv);
     let last = rows.last().unwrap();
-    assert!((last[1] - 0.5).abs() < 1e-2 && (last[2] + 0.5).abs() < 1e-2, "{last:?}");
+    assert!(
+        (last[1] - 0.5).abs() < 1e-2 && (last[2] + 0.5).abs() < 1e-2,
+        "{last:?}"
+    );
     assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
     // Constant torque, with and without noise on the logged torques (seeded).
     let run = |extra: &[&str]| {
         let mut args = vec![
-            "simulate", "planar2r", "--q0", "0,0", "--control", "const", "--tau", "10,-5",
-            "--duration", "0.05", "--dt", "0.01",
+            "simulate",
+            "planar2r",
+            "--q0",
+            "0,0",
+            "--control",
+            "const",
+            "--tau",
+            "10,-5",
+            "--duration",
+            "0.05",
+            "--dt",
+            "0.01",
         ];
         args.extend_from_slice(extra);
         let out = arkad(&args);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         String::from_utf8(out.stdout).unwrap()
     };
     let clean = run(&[]);
-    let row: Vec<f64> = clean.lines().nth(2).unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    let row: Vec<f64> = clean
+        .lines()
+        .nth(2)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
     assert_eq!(&row[7..9], &[10.0, -5.0]);
     let (a, b, c) = (
         run(&["--noise", "0.1", "--seed", "7"]),
@@ -827,15 +930,46 @@ fn simulate_runs_each_torque_law_with_noise_and_a_plot() {
     for k in 0..=100 {
         let t = 0.01 * k as f64;
         let (s, c) = ((2.0 * t).sin(), (2.0 * t).cos());
-        text += &format!("{t},{},{},{},{},{},{},0,0\n", 0.3 * s, -0.2 * s, 0.6 * c, -0.4 * c, -1.2 * s, 0.8 * s);
+        text += &format!(
+            "{t},{},{},{},{},{},{},0,0\n",
+            0.3 * s,
+            -0.2 * s,
+            0.6 * c,
+            -0.4 * c,
+            -1.2 * s,
+            0.8 * s
+        );
     }
     std::fs::write(&reference, text).unwrap();
     let out = arkad(&[
-        "simulate", "planar2r", "--q0", "0,0", "--qd0", "0.6,-0.4", "--control", "ctc",
-        "--reference", reference.to_str().unwrap(), "--kp", "100", "--kd", "20", "--duration",
-        "1", "--dt", "0.01", "--integrator", "rk45", "--out", csv.to_str().unwrap(),
+        "simulate",
+        "planar2r",
+        "--q0",
+        "0,0",
+        "--qd0",
+        "0.6,-0.4",
+        "--control",
+        "ctc",
+        "--reference",
+        reference.to_str().unwrap(),
+        "--kp",
+        "100",
+        "--kd",
+        "20",
+        "--duration",
+        "1",
+        "--dt",
+        "0.01",
+        "--integrator",
+        "rk45",
+        "--out",
+        csv.to_str().unwrap(),
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let (_, rows) = read_csv(&csv);
     let last = rows.last().unwrap();
     // The reference is interpolated linearly between 10 ms samples: error ~ h²/8·|q̈| ≈ 2e-5.
@@ -845,9 +979,27 @@ fn simulate_runs_each_torque_law_with_noise_and_a_plot() {
     }
     for bad in [
         vec!["simulate", "planar2r", "--q0", "0,0", "--control", "const"],
-        vec!["simulate", "planar2r", "--q0", "0,0", "--integrator", "leapfrog"],
+        vec![
+            "simulate",
+            "planar2r",
+            "--q0",
+            "0,0",
+            "--integrator",
+            "leapfrog",
+        ],
         vec!["simulate", "planar2r", "--q0", "0,0", "--dt", "-1"],
-        vec!["simulate", "planar2r", "--q0", "0,0", "--control", "ctc", "--kp", "1", "--kd", "1"],
+        vec![
+            "simulate",
+            "planar2r",
+            "--q0",
+            "0,0",
+            "--control",
+            "ctc",
+            "--kp",
+            "1",
+            "--kd",
+            "1",
+        ],
         vec!["simulate", "planar2r", "--q0", "0,0", "--noise", "-1"],
     ] {
         let out = arkad(&bad);

@@ -434,8 +434,15 @@ fn energy_drift_over_ten_seconds() {
         drifts.push((integrator, drift.abs()));
     }
     let of = |i: Integrator| drifts.iter().find(|(j, _)| *j == i).unwrap().1;
-    assert!(of(Integrator::Rk4) < 1e-7, "rk4 drift {}", of(Integrator::Rk4));
+    assert!(
+        of(Integrator::Rk4) < 1e-7,
+        "rk4 drift {}",
+        of(Integrator::Rk4)
+    );
     assert!(of(Integrator::DormandPrince45) < 1e-5);
-    assert!(of(Integrator::Euler) > 1e6 * of(Integrator::Rk4), "Euler drifts");
+    assert!(
+        of(Integrator::Euler) > 1e6 * of(Integrator::Rk4),
+        "Euler drifts"
+    );
     assert!(of(Integrator::SemiImplicitEuler) < of(Integrator::Euler));
 }

@@ -166,7 +166,8 @@ pub fn run(args: Args) -> CliResult {
 
 /// Pinocchio 4.1.0's ns per call for the same work on this machine kind
 /// (`../shared/peers/README.md`: panda, ur5, iiwa; the Jacobian is `computeFrameJacobian`,
-/// LOCAL_WORLD_ALIGNED, from q with FK included). Compare only figures from the same run.
+/// LOCAL_WORLD_ALIGNED, from q with FK included; `crba` is Pinocchio's upper triangle against
+/// arkad's full matrix). Compare only figures from the same run.
 fn pinocchio_ns(robot: &str, key: &str) -> Option<f64> {
     let row: [f64; 3] = match key {
         "fk" => [270.0, 244.0, 267.0],
@@ -174,6 +175,8 @@ fn pinocchio_ns(robot: &str, key: &str) -> Option<f64> {
         "rnea" => [1091.0, 966.0, 1063.0],
         "nle" => [911.0, 883.0, 910.0],
         "gravity" => [557.0, 486.0, 560.0],
+        // Pinocchio's crba fills the upper triangle only; arkad's the full symmetric M.
+        "crba" => [489.0, 427.0, 473.0],
         "aba" => [1957.0, 1634.0, 1966.0],
         "minv" => [1410.0, 1158.0, 1412.0],
         _ => return None,

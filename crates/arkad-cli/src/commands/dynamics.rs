@@ -288,7 +288,7 @@ pub fn bench_cases() -> Vec<BenchCase> {
         }),
         (
             "crba",
-            "joint-space inertia M, full symmetric matrix",
+            "joint-space inertia M, full symmetric matrix (Pinocchio's: upper triangle)",
             |m, d, x| {
                 std::hint::black_box(crba(m, d, split(m, x)[0], &R).expect(OK));
             },
