@@ -4,8 +4,9 @@
 
 use arkad::parallel::stewart_fk_elimination::SIX_THREE_SOLUTIONS;
 use arkad::parallel::{
-    pose_from_xyz_rpy, robots, stewart_fk_all, stewart_fk_elimination, stewart_ik,
-    AllSolutionsMethod, AllSolutionsSettings, EliminationSettings, StewartPlatform,
+    pose_from_xyz_rpy, robots, stewart_fk_all, stewart_fk_elimination, stewart_fk_homotopy,
+    stewart_ik, AllSolutionsMethod, AllSolutionsSettings, EliminationSettings, HomotopySettings,
+    StewartPlatform,
 };
 use arkad::Error;
 use arkad_testkit::{cases, rng, ChaCha8Rng};
@@ -94,6 +95,28 @@ fn planar_base_gives_mirror_pairs() {
         .all(|a| a.pose.translation.z > 0.0));
     assert!(all.assemblies[0].within_limits);
     assert!((all.assemblies[0].pose.to_homogeneous() - pose.to_homogeneous()).amax() < 1e-9);
+}
+
+#[test]
+fn symmetric_poses_with_multiple_roots_keep_every_assembly() {
+    // At the symmetric home pose of the semi-regular 6-3 platform, three assemblies share each
+    // of several values of t₀: the eliminant has triple roots, which the root finder returns
+    // spread ~1e-4 off the real axis. All 16 assemblies are real there (continuation agrees),
+    // the home pose among them.
+    let platform = robots::stewart("stewart-6-3").unwrap();
+    let lengths = stewart_ik(&platform, platform.home()).unwrap().lengths;
+    let elim = stewart_fk_elimination(&platform, &lengths, &EliminationSettings::default()).unwrap();
+    let hom = stewart_fk_homotopy(&platform, &lengths, &HomotopySettings::default()).unwrap();
+    assert_eq!(hom.assemblies.len(), 16);
+    assert_eq!(elim.assemblies.len(), 16);
+    assert_eq!(elim.failed, 0);
+    for a in &hom.assemblies {
+        assert!(elim
+            .assemblies
+            .iter()
+            .any(|b| (a.pose.to_homogeneous() - b.pose.to_homogeneous()).amax() < 1e-9));
+    }
+    assert!((elim.assemblies[0].pose.to_homogeneous() - platform.home().to_homogeneous()).amax() < 1e-9);
 }
 
 #[test]

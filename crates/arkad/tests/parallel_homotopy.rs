@@ -132,7 +132,10 @@ fn random_platforms_have_40_finite_solutions() {
         let lengths = stewart_ik(&platform, &pose).unwrap().lengths;
         let all = stewart_fk_homotopy(&platform, &lengths, &HomotopySettings::default()).unwrap();
         assert_eq!(all.complex_solutions, 40, "case {case}");
-        assert!(all.assemblies.len() % 2 == 0 || all.assemblies.len() <= 40);
+        // The system has real coefficients: non-real solutions come in conjugate pairs, so
+        // the real ones number 40 minus an even count.
+        assert_eq!(all.assemblies.len() % 2, 0, "case {case}: {} real", all.assemblies.len());
+        assert_eq!(all.failed, 0, "case {case}");
         assert!(
             contains(&all, &pose, 1e-9),
             "case {case}: the pose itself is found"

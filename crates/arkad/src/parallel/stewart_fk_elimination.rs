@@ -62,6 +62,13 @@ pub const SIX_THREE_SOLUTIONS: usize = 16;
 /// coefficients must vanish).
 const SAMPLES: usize = 32;
 
+/// Roots of `U` closer than this (relative) are one multiple root ([`cluster_means`]).
+const CLUSTER_RADIUS: f64 = 1e-3;
+
+/// A pair `(t₁, t₂)` from the quadratics whose third side polynomial is below this (relative to
+/// its coefficients) is an assembly candidate; Newton's method on the six legs then decides.
+const BACK_SUBSTITUTION_TOLERANCE: f64 = 1e-6;
+
 /// Interpolated coefficients below this fraction of the largest are round-off.
 const COEFFICIENT_NOISE: f64 = 1e-13;
 
@@ -239,6 +246,9 @@ impl Eliminant {
 /// let all = stewart_fk_elimination(&hexapod, &lengths, &EliminationSettings::default()).unwrap();
 /// assert_eq!(all.complex_solutions, 16);
 /// assert!(all.assemblies.len() >= 2 && all.assemblies.len() % 2 == 0); // mirror pairs
+/// // The home pose is among them.
+/// let home = hexapod.home().to_homogeneous();
+/// assert!(all.assemblies.iter().any(|a| (a.pose.to_homogeneous() - home).amax() < 1e-9));
 /// ```
 pub fn stewart_fk_elimination(
     platform: &StewartPlatform,
@@ -330,19 +340,22 @@ pub fn stewart_fk_elimination(
     let mut assemblies = Vec::new();
     let mut failed = 0;
     let real_circles = circles.iter().all(|c| c.radius.im == 0.0);
-    for &t0 in &t0s {
+    // Each root, and the mean of each cluster of near-equal roots (a multiple root).
+    let candidates: Vec<C64> = t0s.iter().copied().chain(cluster_means(&t0s)).collect();
+    for t0 in candidates {
         if t0.im.abs() > settings.real_tolerance * (1.0 + t0.norm()) || !real_circles {
             continue;
         }
-        match back_substitute(&elim, t0.re, &circles, &q) {
-            Some((rm, tv)) => {
-                let approx = pose_from_parts(&rm, &tv);
-                match polish(platform, lengths, &approx, &settings.newton) {
-                    Some(a) => push_distinct(&mut assemblies, a, scale),
-                    None => failed += 1,
-                }
+        let mut found = false;
+        for (rm, tv) in back_substitute(&elim, t0.re, &circles, &q) {
+            let approx = pose_from_parts(&rm, &tv);
+            if let Some(a) = polish(platform, lengths, &approx, &settings.newton) {
+                push_distinct(&mut assemblies, a, scale);
+                found = true;
             }
-            None => failed += 1,
+        }
+        if !found {
+            failed += 1;
         }
     }
     sort_assemblies(&mut assemblies);
@@ -355,42 +368,92 @@ pub fn stewart_fk_elimination(
     })
 }
 
-/// From a real root `t₀`: `t₁` and `t₂` as the common roots, the three points, and the pose
-/// `(R, t)` that carries the platform triangle onto them.
+/// The mean of each cluster of two or more near-equal roots of `U`.
+///
+/// A root of multiplicity m — m assemblies sharing `t₀`, as at symmetric poses — comes out of
+/// the root finder as m roots spread by about `ε^(1/m)` around it, off the real axis; their
+/// mean is accurate to about ε (the sum of a cluster's roots is well conditioned; Wilkinson
+/// 1963, *Rounding Errors in Algebraic Processes*, §2.8). Roots within
+/// [`CLUSTER_RADIUS`]`·(1 + |t|)` of each other form a cluster. Two close simple roots form a
+/// cluster too; they are also tried one by one, so nothing is lost.
+fn cluster_means(roots: &[C64]) -> Vec<C64> {
+    let mut assigned = vec![false; roots.len()];
+    let mut means = Vec::new();
+    for i in 0..roots.len() {
+        if assigned[i] {
+            continue;
+        }
+        let mut members = vec![i];
+        assigned[i] = true;
+        let mut k = 0;
+        while k < members.len() {
+            let z = roots[members[k]];
+            for j in 0..roots.len() {
+                if !assigned[j] && (roots[j] - z).norm() <= CLUSTER_RADIUS * (1.0 + z.norm()) {
+                    assigned[j] = true;
+                    members.push(j);
+                }
+            }
+            k += 1;
+        }
+        if members.len() > 1 {
+            let sum = members
+                .iter()
+                .fold(C64::new(0.0, 0.0), |acc, &m| acc + roots[m]);
+            means.push(sum / members.len() as f64);
+        }
+    }
+    means
+}
+
+/// From a real root `t₀`: `t₁` and `t₂` as the common roots of the quadratics, the three
+/// points, and the pose `(R, t)` that carries the platform triangle onto them.
+///
+/// Every pair `(t₁, t₂)` that satisfies the third side to [`BACK_SUBSTITUTION_TOLERANCE`] is
+/// returned (the best one when none does): distinct assemblies can share `t₀` — point `P₀` at
+/// the same place, the other two mirrored about the plane through it, as in symmetric poses —
+/// and then `t₀` is a double root of `U` that stands for both.
 fn back_substitute(
     elim: &Eliminant,
     t0: f64,
     circles: &[Circle; 3],
     q: &[Vector3<f64>; 3],
-) -> Option<(Matrix3<f64>, Vector3<f64>)> {
+) -> Vec<(Matrix3<f64>, Vector3<f64>)> {
     let z0 = C64::new(t0, 0.0);
     let a = in_second(&elim.f01, z0);
     let g = in_first(&elim.f20, z0);
     let t1s = quadratic_roots(a[2], a[1], a[0]);
     let t2s = quadratic_roots(g[2], g[1], g[0]);
-    let mut best: Option<(f64, C64, C64)> = None;
+    let mut pairs: Vec<(f64, C64, C64)> = Vec::new();
     for t1 in t1s.iter().flatten() {
         for t2 in t2s.iter().flatten() {
             let f = in_first(&elim.f12, *t2);
             let v = eval(&f, *t1).norm();
             let size = f.iter().map(|c| c.norm()).sum::<f64>() * (1.0 + t1.norm_sqr());
-            let rel = v / size.max(f64::MIN_POSITIVE);
-            if best.is_none_or(|(r, _, _)| rel < r) {
-                best = Some((rel, *t1, *t2));
-            }
+            pairs.push((v / size.max(f64::MIN_POSITIVE), *t1, *t2));
         }
     }
-    let (_, t1, t2) = best?;
-    let theta = [t0, t1.re, t2.re].map(|t| 2.0 * t.atan());
-    let world = [0, 1, 2].map(|k| circles[k].point(theta[k]));
+    pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let keep = pairs
+        .iter()
+        .enumerate()
+        .take_while(|(k, p)| *k == 0 || p.0 <= BACK_SUBSTITUTION_TOLERANCE)
+        .count();
     // Frames on the triangle: origin at point 0, x towards point 1, z normal to the plane.
     let frame = |p: &[Vector3<f64>; 3]| {
         let x = (p[1] - p[0]).normalize();
         let z = x.cross(&(p[2] - p[0])).normalize();
         Matrix3::from_columns(&[x, z.cross(&x), z])
     };
-    let (fw, fp) = (frame(&world), frame(q));
-    let r = fw * fp.transpose();
-    let t = world[0] - r * q[0];
-    (r.iter().chain(t.iter()).all(|v| v.is_finite())).then_some((r, t))
+    let fp = frame(q);
+    pairs[..keep]
+        .iter()
+        .filter_map(|&(_, t1, t2)| {
+            let theta = [t0, t1.re, t2.re].map(|t| 2.0 * t.atan());
+            let world = [0, 1, 2].map(|k| circles[k].point(theta[k]));
+            let r = frame(&world) * fp.transpose();
+            let t = world[0] - r * q[0];
+            (r.iter().chain(t.iter()).all(|v| v.is_finite())).then_some((r, t))
+        })
+        .collect()
 }
