@@ -79,6 +79,10 @@ enum Command {
     Simulate(commands::simulate::Args),
     /// Parallel robots: Stewart-Gough platform (ik, fk, jacobian, workspace) and delta robot.
     Parallel(commands::parallel::Args),
+    /// An optimised excitation trajectory for identification (Fourier series), sampled to CSV.
+    Excite(commands::excite::Args),
+    /// Identify the dynamic parameters from a log: base parameters, σ, fit, validation.
+    Identify(commands::identify::Args),
 }
 
 fn main() -> ExitCode {
@@ -104,6 +108,8 @@ fn main() -> ExitCode {
         Command::Fd(a) => commands::fd::run(a),
         Command::Simulate(a) => commands::simulate::run(a),
         Command::Parallel(a) => commands::parallel::run(a),
+        Command::Excite(a) => commands::excite::run(a),
+        Command::Identify(a) => commands::identify::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -275,3 +275,465 @@ fn bench_json_has_the_project_keys() {
     assert_eq!(v["robot"], "planar2r");
     assert!(v["ns_per_call"]["fk"].as_f64().unwrap() > 0.0);
 }
+
+/// A scratch path unique to this test process.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("arkad-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap_or_else(|| panic!("not an array: {v}"))
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+fn fails_with(out: &Output, code: i32) -> String {
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "stdout {} stderr {}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stderr_line(out)
+}
+
+#[test]
+fn parallel_stewart_ik_and_fk_follow_the_json_contract() {
+    let pose = "0.01,-0.02,0.34,0.05,-0.03,0.1";
+    let ik = json(&arkad(&[
+        "parallel",
+        "stewart",
+        "ik",
+        "--model",
+        "stewart-6-6",
+        "--pose",
+        pose,
+        "--json",
+    ]));
+    let lengths = floats(&ik["lengths"]);
+    assert_eq!(lengths.len(), 6);
+    let text: Vec<String> = lengths.iter().map(|l| format!("{l:.17}")).collect();
+    let fk = json(&arkad(&[
+        "parallel",
+        "stewart",
+        "fk",
+        "--model",
+        "stewart-6-6",
+        "--lengths",
+        &text.join(","),
+        "--guess",
+        "0,0,0.33,0,0,0",
+        "--json",
+    ]));
+    assert!(fk["iterations"].as_u64().unwrap() >= 1);
+    let m = fk["pose"].as_array().unwrap();
+    assert_eq!(m.len(), 4);
+    // Translation recovered to Newton's tolerance (the lengths were printed to 17 digits).
+    for (k, x) in [0.01, -0.02, 0.34].iter().enumerate() {
+        let got = m[k][3].as_f64().unwrap();
+        assert!((got - x).abs() < 1e-9, "{got} vs {x}");
+    }
+    assert_eq!(floats(&m[3]), vec![0.0, 0.0, 0.0, 1.0]);
+}
+
+#[test]
+fn parallel_stewart_fk_all_lists_every_assembly() {
+    let model = "stewart-6-3";
+    let ik = json(&arkad(&[
+        "parallel",
+        "stewart",
+        "ik",
+        "--model",
+        model,
+        "--pose",
+        "0,0,0.35,0,0,0",
+        "--json",
+    ]));
+    let text: Vec<String> = floats(&ik["lengths"])
+        .iter()
+        .map(|l| format!("{l:.17}"))
+        .collect();
+    let all = json(&arkad(&[
+        "parallel",
+        "stewart",
+        "fk",
+        "--model",
+        model,
+        "--lengths",
+        &text.join(","),
+        "--all",
+        "--json",
+    ]));
+    assert_eq!(all["complex_solutions"].as_u64(), Some(16));
+    let solutions = all["solutions"].as_array().unwrap();
+    assert!(!solutions.is_empty());
+    for s in solutions {
+        assert_eq!(s["pose"].as_array().unwrap().len(), 4);
+        assert!(s["within_limits"].is_boolean());
+    }
+    // The pose the lengths came from is among them.
+    assert!(solutions.iter().any(|s| {
+        let z = s["pose"][2][3].as_f64().unwrap();
+        (z - 0.35).abs() < 1e-9 && s["within_limits"] == Value::Bool(true)
+    }));
+}
+
+#[test]
+fn parallel_unreachable_input_exits_3_with_one_line() {
+    let out = arkad(&[
+        "parallel",
+        "stewart",
+        "ik",
+        "--pose",
+        "0,0,1.5,0,0,0",
+        "--json",
+    ]);
+    fails_with(&out, 3);
+    let out = arkad(&[
+        "parallel",
+        "stewart",
+        "fk",
+        "--lengths",
+        "0.1,0.1,0.1,0.1,0.1,0.1",
+    ]);
+    fails_with(&out, 3);
+    let out = arkad(&["parallel", "delta", "ik", "--position", "0,0,-5", "--json"]);
+    fails_with(&out, 3);
+    // Bad input is 2.
+    let out = arkad(&["parallel", "stewart", "ik", "--pose", "0,0,0.3"]);
+    fails_with(&out, 2);
+    let out = arkad(&[
+        "parallel", "delta", "fk", "--model", "nope", "--angles", "0,0,0",
+    ]);
+    fails_with(&out, 2);
+}
+
+#[test]
+fn parallel_delta_ik_and_fk_round_trip() {
+    let ik = json(&arkad(&[
+        "parallel",
+        "delta",
+        "ik",
+        "--model",
+        "delta",
+        "--position",
+        "0.03,-0.02,-0.75",
+        "--json",
+    ]));
+    let angles = floats(&ik["angles"]);
+    assert_eq!(angles.len(), 3);
+    let text: Vec<String> = angles.iter().map(|a| format!("{a:.17}")).collect();
+    let fk = json(&arkad(&[
+        "parallel",
+        "delta",
+        "fk",
+        "--model",
+        "delta",
+        "--angles",
+        &text.join(","),
+        "--json",
+    ]));
+    let p = floats(&fk["position"]);
+    for (got, want) in p.iter().zip([0.03, -0.02, -0.75]) {
+        assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+    }
+}
+
+#[test]
+fn parallel_jacobian_workspace_svg_and_toml_models() {
+    let j = json(&arkad(&[
+        "parallel",
+        "stewart",
+        "jacobian",
+        "--pose",
+        "0,0,0.34,0,0,0",
+        "--wrench",
+        "0,0,100,0,0,0",
+        "--json",
+    ]));
+    assert_eq!(j["jacobian"].as_array().unwrap().len(), 6);
+    for key in ["det", "sigma_min", "inverse_condition", "singular"] {
+        assert!(j.get(key).is_some(), "missing {key}: {j}");
+    }
+    // Holding a 100 N weight up, every leg pushes.
+    let f = floats(&j["leg_forces"]);
+    assert_eq!(f.len(), 6);
+    assert!(f.iter().all(|x| *x > 0.0), "{f:?}");
+    let w = json(&arkad(&[
+        "parallel",
+        "stewart",
+        "workspace",
+        "--resolution",
+        "12",
+        "--json",
+    ]));
+    assert!(w["volume"].as_f64().unwrap() > 0.0);
+    let w = json(&arkad(&[
+        "parallel",
+        "delta",
+        "workspace",
+        "--resolution",
+        "12",
+        "--json",
+    ]));
+    assert!(w["volume"].as_f64().unwrap() > 0.0);
+    let svg = scratch("hexapod.svg");
+    let out = arkad(&[
+        "parallel",
+        "stewart",
+        "ik",
+        "--pose",
+        "0,0,0.34,0,0,0.1",
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    // A TOML description works as --model.
+    let toml = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../arkad/src/parallel/robots/stewart-6-6.toml"
+    );
+    let a = json(&arkad(&[
+        "parallel",
+        "stewart",
+        "ik",
+        "--model",
+        toml,
+        "--pose",
+        "0,0,0.34,0,0,0",
+        "--json",
+    ]));
+    let b = json(&arkad(&[
+        "parallel",
+        "stewart",
+        "ik",
+        "--pose",
+        "0,0,0.34,0,0,0",
+        "--json",
+    ]));
+    assert_eq!(a["lengths"], b["lengths"]);
+    // `arkad robots` lists the parallel built-ins with their kind.
+    let list = String::from_utf8(arkad(&["robots"]).stdout).unwrap();
+    for name in ["stewart-6-6", "stewart-6-3", "delta"] {
+        assert!(list.contains(name), "{list}");
+    }
+}
+
+/// The README loop: excite → simulate (computed torque, noisy torques) → identify, on the
+/// two-link arm so that it runs in seconds.
+#[test]
+fn excite_simulate_identify_runs_the_whole_loop() {
+    let (excite, log, valid) = (
+        scratch("excite.csv"),
+        scratch("log.csv"),
+        scratch("valid.csv"),
+    );
+    let e = json(&arkad(&[
+        "excite",
+        "planar2r",
+        "--duration",
+        "4",
+        "--harmonics",
+        "3",
+        "--iterations",
+        "60",
+        "--seed",
+        "3",
+        "--dt",
+        "0.002",
+        "--out",
+        excite.to_str().unwrap(),
+        "--json",
+    ]));
+    assert!(e["condition_number"].as_f64().unwrap() >= 1.0);
+    assert_eq!(e["limits_ok"], Value::Bool(true));
+    let csv = std::fs::read_to_string(&excite).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("t,q1,q2,qd1,qd2,qdd1,qdd2"));
+    // Starts at rest.
+    let first: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert!(first[3..].iter().all(|v| v.abs() < 1e-9), "{first:?}");
+    // The same seed gives the same trajectory.
+    let again = scratch("excite2.csv");
+    let out = arkad(&[
+        "excite",
+        "planar2r",
+        "--duration",
+        "4",
+        "--harmonics",
+        "3",
+        "--iterations",
+        "60",
+        "--seed",
+        "3",
+        "--dt",
+        "0.002",
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("condition number"));
+    assert_eq!(csv, std::fs::read_to_string(&again).unwrap());
+
+    for (path, seed) in [(&log, "1"), (&valid, "2")] {
+        let out = arkad(&[
+            "simulate",
+            "planar2r",
+            "--control",
+            "ctc",
+            "--reference",
+            excite.to_str().unwrap(),
+            "--noise",
+            "0.05",
+            "--seed",
+            seed,
+            "--dt",
+            "0.002",
+            "--out",
+            path.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let report = scratch("report");
+    let model = scratch("identified.toml");
+    let v = json(&arkad(&[
+        "identify",
+        "planar2r",
+        "--data",
+        log.to_str().unwrap(),
+        "--validate",
+        valid.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+        "--out",
+        model.to_str().unwrap(),
+        "--json",
+    ]));
+    let n_base = v["n_base"].as_u64().unwrap() as usize;
+    let params = v["parameters"].as_array().unwrap();
+    assert_eq!(params.len(), n_base);
+    for p in params {
+        for key in ["name", "expression", "value", "std"] {
+            assert!(p.get(key).is_some(), "missing {key}: {p}");
+        }
+    }
+    // Noise σ = 0.05 N·m: the residual and the prediction of a second run sit at the noise.
+    for key in ["rms_residual", "rms_validation"] {
+        let r = floats(&v[key]);
+        assert_eq!(r.len(), 2);
+        assert!(r.iter().all(|x| *x > 0.04 && *x < 0.065), "{key}: {r:?}");
+    }
+    for file in [
+        "summary.txt",
+        "summary.json",
+        "torques_identification.svg",
+        "torques_validation.svg",
+    ] {
+        assert!(report.join(file).exists(), "{file}");
+    }
+    // The identified model loads and simulates like any other.
+    let info = arkad(&["info", model.to_str().unwrap()]);
+    assert!(
+        info.status.success(),
+        "{}",
+        String::from_utf8_lossy(&info.stderr)
+    );
+
+    // The other methods and --rigid.
+    for method in ["wls", "damped", "consistent"] {
+        let v = json(&arkad(&[
+            "identify",
+            "planar2r",
+            "--data",
+            log.to_str().unwrap(),
+            "--method",
+            method,
+            "--json",
+        ]));
+        assert_eq!(v["method"], Value::String(method.into()));
+        let r = floats(&v["rms_residual"]);
+        assert!(r.iter().all(|x| *x < 0.065), "{method}: {r:?}");
+    }
+    let rigid = json(&arkad(&[
+        "identify",
+        "planar2r",
+        "--data",
+        log.to_str().unwrap(),
+        "--rigid",
+        "--json",
+    ]));
+    assert!((rigid["n_base"].as_u64().unwrap() as usize) < n_base);
+    let human = arkad(&["identify", "planar2r", "--data", log.to_str().unwrap()]);
+    assert!(human.status.success());
+    let text = String::from_utf8_lossy(&human.stdout);
+    assert!(
+        text.contains("rms residual") && text.contains("Izz2"),
+        "{text}"
+    );
+}
+
+#[test]
+fn identify_rejects_bad_logs_and_flags_with_one_line() {
+    let bad = scratch("bad.csv");
+    std::fs::write(&bad, "t,q1,q2,tau1\n0,0,0,0\n").unwrap();
+    let out = arkad(&["identify", "planar2r", "--data", bad.to_str().unwrap()]);
+    assert!(fails_with(&out, 2).contains("tau2"));
+    let nan = scratch("nan.csv");
+    std::fs::write(
+        &nan,
+        "t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2\n0,0,0,0,0,0,0,NaN,0\n",
+    )
+    .unwrap();
+    let out = arkad(&["identify", "planar2r", "--data", nan.to_str().unwrap()]);
+    fails_with(&out, 2);
+    // A log that does not excite the parameters: the condition check refuses it.
+    let still = scratch("still.csv");
+    let mut text = String::from("t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2\n");
+    for k in 0..200 {
+        text.push_str(&format!("{},0.1,0.2,0,0,0,0,1,2\n", k as f64 * 0.01));
+    }
+    std::fs::write(&still, text).unwrap();
+    let out = arkad(&[
+        "identify",
+        "planar2r",
+        "--data",
+        still.to_str().unwrap(),
+        "--rigid",
+    ]);
+    fails_with(&out, 2);
+    let out = arkad(&[
+        "identify",
+        "planar2r",
+        "--data",
+        still.to_str().unwrap(),
+        "--lambda",
+        "0.1",
+    ]);
+    assert!(fails_with(&out, 2).contains("--lambda"));
+    let out = arkad(&[
+        "identify",
+        "planar2r",
+        "--data",
+        still.to_str().unwrap(),
+        "--out",
+        "model.txt",
+    ]);
+    fails_with(&out, 2);
+    let out = arkad(&["excite", "planar2r", "--harmonics", "1"]);
+    fails_with(&out, 2);
+}

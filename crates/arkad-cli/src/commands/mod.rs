@@ -3,8 +3,10 @@
 pub mod bench;
 pub mod dynamics;
 pub mod eval;
+pub mod excite;
 pub mod fd;
 pub mod fk;
+pub mod identify;
 pub mod info;
 pub mod jacobian;
 pub mod manipulability;

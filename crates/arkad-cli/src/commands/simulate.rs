@@ -62,9 +62,10 @@ enum Limits {
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Initial joint positions (rad or m).
+    /// Initial joint positions (rad or m); with `--control ctc`, the reference's first
+    /// sample when omitted.
     #[arg(long, allow_hyphen_values = true)]
-    q0: String,
+    q0: Option<String>,
     /// Initial joint velocities; zero when omitted.
     #[arg(long, allow_hyphen_values = true)]
     qd0: Option<String>,
@@ -77,10 +78,12 @@ pub struct Args {
     /// Set point of `--control pd`.
     #[arg(long, allow_hyphen_values = true)]
     target: Option<String>,
-    /// Position gains: one value for every joint, or one per joint.
+    /// Position gains: one value for every joint, or one per joint (`--control ctc`: 100
+    /// when omitted).
     #[arg(long, allow_hyphen_values = true)]
     kp: Option<String>,
-    /// Velocity gains: one value for every joint, or one per joint.
+    /// Velocity gains: one value for every joint, or one per joint (`--control ctc`: 20 when
+    /// omitted, critical damping with kp = 100).
     #[arg(long, allow_hyphen_values = true)]
     kd: Option<String>,
     /// With `--control pd`: add the gravity torque g(q).
@@ -89,9 +92,9 @@ pub struct Args {
     /// Reference of `--control ctc`: CSV with header t,q1…,qd1…,qdd1… (other columns ignored).
     #[arg(long)]
     reference: Option<PathBuf>,
-    /// Simulated time (s).
-    #[arg(long, default_value_t = 2.0)]
-    duration: f64,
+    /// Simulated time (s); 2 by default, the reference's last time with `--control ctc`.
+    #[arg(long)]
+    duration: Option<f64>,
     /// Output interval and fixed step (s).
     #[arg(long, default_value_t = 1e-3)]
     dt: f64,
@@ -129,6 +132,13 @@ pub struct Args {
     #[arg(long)]
     json: bool,
 }
+
+/// Default gains of `--control ctc`: critically damped error dynamics, `kd = 2·sqrt(kp)`.
+const CTC_KP: &str = "100";
+/// See [`CTC_KP`].
+const CTC_KD: &str = "20";
+/// Simulated time without `--duration` (s), except under `--control ctc`.
+const DEFAULT_DURATION: f64 = 2.0;
 
 /// Runs with fewer samples than this get no progress bar.
 const PROGRESS_MIN_SAMPLES: usize = 5000;
@@ -177,14 +187,14 @@ fn law(args: &Args, model: &Model) -> Result<TorqueLaw, CliError> {
                     model.nq(),
                     &path.display().to_string(),
                 )?,
-                kp: gains(model, "--kp", args.kp.as_deref())?,
-                kd: gains(model, "--kd", args.kd.as_deref())?,
+                kp: gains(model, "--kp", args.kp.as_deref().or(Some(CTC_KP)))?,
+                kd: gains(model, "--kd", args.kd.as_deref().or(Some(CTC_KD)))?,
             }
         }
     })
 }
 
-fn settings(args: &Args) -> Result<SimulationSettings, CliError> {
+fn settings(args: &Args, law: &TorqueLaw) -> Result<SimulationSettings, CliError> {
     let mut o = options(args.rigid);
     if let Some(eps) = args.friction_smoothing {
         if !args.rigid {
@@ -198,7 +208,15 @@ fn settings(args: &Args) -> Result<SimulationSettings, CliError> {
         )));
     }
     let s = SimulationSettings {
-        duration: args.duration,
+        duration: match (args.duration, law) {
+            (Some(d), _) => d,
+            (None, TorqueLaw::ComputedTorque { reference, .. }) => reference
+                .times()
+                .last()
+                .copied()
+                .unwrap_or(DEFAULT_DURATION),
+            (None, _) => DEFAULT_DURATION,
+        },
         dt: args.dt,
         integrator: match args.integrator {
             Method::Euler => Integrator::Euler,
@@ -242,10 +260,28 @@ fn gaussian(rng: &mut impl Rng) -> f64 {
 /// Runs the simulation, writes the CSV (and SVG) and prints the summary.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(false)?.model;
-    let q0 = parse_q(&model, &args.q0, false)?;
-    let qd0 = parse_vector(&model, "--qd0", args.qd0.as_deref())?;
     let law = law(&args, &model)?;
-    let s = settings(&args)?;
+    let (q0, qd0) = match (&args.q0, &law) {
+        (Some(text), _) => (
+            parse_q(&model, text, false)?,
+            parse_vector(&model, "--qd0", args.qd0.as_deref())?,
+        ),
+        (None, TorqueLaw::ComputedTorque { reference, .. }) => {
+            let n = model.nq();
+            let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            reference.sample(reference.times()[0], &mut q, &mut qd, &mut qdd);
+            if args.qd0.is_some() {
+                qd = parse_vector(&model, "--qd0", args.qd0.as_deref())?;
+            }
+            (q, qd)
+        }
+        (None, _) => {
+            return Err(CliError::Input(
+                "--q0 is required (--control ctc without it starts on the reference)".into(),
+            ))
+        }
+    };
+    let s = settings(&args, &law)?;
     law.validate(&model)?;
     let n = model.nq();
     let mut out: Box<dyn Write> = match &args.out {

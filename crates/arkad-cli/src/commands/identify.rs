@@ -1,0 +1,517 @@
+//! `arkad identify`: dynamic parameters from a measured log (`arkad::identification`): base
+//! parameters with standard deviations, fit quality per joint, consistency, optional
+//! validation on a second log, an SVG/summary report and the identified model.
+//!
+//! JSON: `"robot"`, `"method"`, `"n_base"`, `"parameters"` (a list of `{"name", "expression",
+//! "value", "std", "relative_std"}`, relative in percent), `"rms_residual"` (per joint, on the
+//! identification data), `"rms_validation"` (per joint, with `--validate`), `"sigma"`,
+//! `"condition_number"`, `"rows"`, `"lambda"` (damped), `"std_meaning"`, `"consistency"`.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use arkad::identification::data::DEFAULT_MIN_VELOCITY;
+use arkad::identification::{
+    estimate, model_with_parameters, parameters, prepare, read_log_file, BaseParameterSettings,
+    BaseParameters, Estimate, EstimationSettings, LambdaChoice, Method, Observations, ParameterSet,
+    PreprocessSettings, Samples,
+};
+use arkad::model::robots;
+use arkad::model::toml::to_toml_string;
+use arkad::model::urdf::to_urdf_string;
+use arkad::Model;
+use nalgebra::DVector;
+use serde_json::{json, Value};
+
+use crate::args::RobotArgs;
+use crate::commands::dynamics::options;
+use crate::output::print_json;
+use crate::{CliError, CliResult};
+
+/// Estimators.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum MethodArg {
+    /// Ordinary least squares on the base parameters.
+    Ols,
+    /// Weighted least squares (per-joint noise from the residual).
+    Wls,
+    /// Damped least squares around the prior (standard parameters).
+    Damped,
+    /// Physically consistent standard parameters (semidefinite constraints).
+    Consistent,
+}
+
+/// Options of `arkad identify`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// The measured log: CSV with header t,q1…,[qd1…,qdd1…,]tau1… (columns by name).
+    #[arg(long)]
+    data: PathBuf,
+    /// The estimator.
+    #[arg(long, value_enum, default_value = "ols")]
+    method: MethodArg,
+    /// A robot description whose parameters are the prior π₀ (default: ROBOT's own).
+    #[arg(long)]
+    prior: Option<String>,
+    /// λ of the damped method: a number ≥ 0, `gcv` (default) or `lcurve`.
+    #[arg(long)]
+    lambda: Option<String>,
+    /// Leave the drive parameters (motor inertia, friction) out of the parameter set.
+    #[arg(long)]
+    rigid: bool,
+    /// A second log whose torques the identified model predicts.
+    #[arg(long)]
+    validate: Option<PathBuf>,
+    /// Write measured-vs-predicted torque plots (SVG) and a summary into this directory.
+    #[arg(long)]
+    report: Option<PathBuf>,
+    /// Write the identified model (the consistent estimate) to FILE.toml or FILE.urdf.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Cut-off of the zero-phase low-pass filter (Hz); by default the log is filtered only
+    /// when q̇ or q̈ must be differentiated from q.
+    #[arg(long)]
+    cutoff: Option<f64>,
+    /// Keep every N-th sample.
+    #[arg(long, default_value_t = 1)]
+    decimate: usize,
+    /// Rows of joints slower than this are dropped when Coulomb friction is identified
+    /// (rad/s or m/s).
+    #[arg(long, default_value_t = DEFAULT_MIN_VELOCITY)]
+    min_velocity: f64,
+    /// Print the result as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Logs with at least this many samples get a progress bar.
+const PROGRESS_MIN_SAMPLES: usize = 2000;
+/// At most this many points per curve in the SVG plots.
+const SVG_POINTS: usize = 2000;
+
+fn lambda_choice(args: &Args) -> Result<LambdaChoice, CliError> {
+    let Some(text) = args.lambda.as_deref() else {
+        return Ok(LambdaChoice::Gcv);
+    };
+    if args.method != MethodArg::Damped {
+        return Err(CliError::Input(
+            "--lambda applies to --method damped only".into(),
+        ));
+    }
+    match text.trim().to_ascii_lowercase().as_str() {
+        "gcv" => Ok(LambdaChoice::Gcv),
+        "lcurve" | "l-curve" => Ok(LambdaChoice::LCurve),
+        t => t
+            .parse::<f64>()
+            .ok()
+            .filter(|l| *l >= 0.0 && l.is_finite())
+            .map(LambdaChoice::Fixed)
+            .ok_or_else(|| {
+                CliError::Input(format!(
+                    "--lambda: '{text}' is neither a non-negative number, gcv nor lcurve"
+                ))
+            }),
+    }
+}
+
+fn load_samples(path: &Path, model: &Model, pre: &PreprocessSettings) -> Result<Samples, CliError> {
+    let log = read_log_file(path, model.nq())?;
+    Ok(prepare(&log, pre)?)
+}
+
+fn progress_bar(samples: usize) -> indicatif::ProgressBar {
+    if std::io::stderr().is_terminal() && samples >= PROGRESS_MIN_SAMPLES {
+        indicatif::ProgressBar::with_draw_target(
+            Some(samples as u64),
+            indicatif::ProgressDrawTarget::stderr(),
+        )
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}
+
+fn stack(
+    model: &Model,
+    args: &Args,
+    samples: &Samples,
+    min_velocity: f64,
+) -> Result<Observations, CliError> {
+    let bar = progress_bar(samples.len());
+    let obs = Observations::build(
+        model,
+        options(args.rigid),
+        samples,
+        min_velocity,
+        |done, _| bar.set_position(done as u64),
+    )?;
+    bar.finish_and_clear();
+    Ok(obs)
+}
+
+/// What the reported standard deviations mean for each method.
+fn std_meaning(method: Method) -> &'static str {
+    match method {
+        Method::Ols | Method::Wls => "sigma*sqrt(diag((Yb'Yb)^-1)) on the (weighted) base regressor",
+        Method::Damped => "spread of the damped estimator about its mean; leaves out the bias the prior introduces",
+        Method::Consistent => "those of OLS on the same data: the constrained estimator has no closed-form covariance",
+    }
+}
+
+/// Identifies the parameters and prints, plots and writes the results.
+pub fn run(args: Args) -> CliResult {
+    let model = args.robot.load(false)?.model;
+    let out_format = match &args.out {
+        None => None,
+        Some(p) => match p.extension().and_then(|e| e.to_str()) {
+            Some(e) if e.eq_ignore_ascii_case("toml") => Some(false),
+            Some(e) if e.eq_ignore_ascii_case("urdf") => Some(true),
+            _ => {
+                return Err(CliError::Input(format!(
+                    "--out {}: the file must end in .toml or .urdf",
+                    p.display()
+                )))
+            }
+        },
+    };
+    let settings = EstimationSettings {
+        method: match args.method {
+            MethodArg::Ols => Method::Ols,
+            MethodArg::Wls => Method::Wls,
+            MethodArg::Damped => Method::Damped,
+            MethodArg::Consistent => Method::Consistent,
+        },
+        lambda: lambda_choice(&args)?,
+        ..EstimationSettings::default()
+    };
+    let pre = PreprocessSettings {
+        cutoff_hz: args.cutoff,
+        decimate: args.decimate,
+    };
+    pre.validate()?;
+    let dyn_options = options(args.rigid);
+    let set = ParameterSet::for_options(&dyn_options);
+    let prior = match &args.prior {
+        None => parameters(&model, set),
+        Some(p) => {
+            let prior_model = robots::load(p, args.robot.ee.as_deref())?.model;
+            let pi = parameters(&prior_model, set);
+            if pi.len() != set.count(&model) || prior_model.nq() != model.nq() {
+                return Err(CliError::Input(format!(
+                    "--prior {p}: {} has {} joints and {} parameters, {} has {} and {}",
+                    prior_model.name(),
+                    prior_model.nq(),
+                    pi.len(),
+                    model.name(),
+                    model.nq(),
+                    set.count(&model)
+                )));
+            }
+            pi
+        }
+    };
+
+    let samples = load_samples(&args.data, &model, &pre)?;
+    let obs = stack(&model, &args, &samples, args.min_velocity)?;
+    let base = BaseParameters::compute(&model, dyn_options, &BaseParameterSettings::default())?;
+    let est = estimate(&obs, &base, &prior, &settings)?;
+
+    let validation = match &args.validate {
+        None => None,
+        Some(path) => {
+            let s = load_samples(path, &model, &pre)?;
+            let v = stack(&model, &args, &s, args.min_velocity)?;
+            let rms = v.rms_per_joint(&(&v.tau - est.predict(&base, &v)));
+            Some((s, rms))
+        }
+    };
+
+    let identified = match out_format {
+        None => None,
+        Some(urdf) => {
+            let m = model_with_parameters(&model, set, est.consistent_parameters().as_slice())?;
+            Some((m, urdf))
+        }
+    };
+    if let (Some((m, urdf)), Some(path)) = (&identified, &args.out) {
+        let text = if *urdf {
+            to_urdf_string(m)
+        } else {
+            to_toml_string(m)
+        };
+        std::fs::write(path, text)
+            .map_err(|e| CliError::Output(format!("--out {}: {e}", path.display())))?;
+    }
+
+    let summary = summary_json(&model, &base, &est, validation.as_ref().map(|v| &v.1));
+    let text = summary_text(&model, &base, &est, validation.as_ref().map(|v| &v.1));
+    if let Some(dir) = &args.report {
+        write_report(
+            dir,
+            &model,
+            &args,
+            &base,
+            &est,
+            &samples,
+            validation.as_ref().map(|v| &v.0),
+            &summary,
+            &text,
+        )?;
+    }
+    if args.json {
+        print_json(&summary)
+    } else {
+        out!("{text}")
+    }
+}
+
+fn finite_or_null(v: f64) -> Value {
+    if v.is_finite() {
+        json!(v)
+    } else {
+        Value::Null
+    }
+}
+
+fn summary_json(
+    model: &Model,
+    base: &BaseParameters,
+    est: &Estimate,
+    rms_validation: Option<&DVector<f64>>,
+) -> Value {
+    let names = base.names();
+    let expressions = base.expressions();
+    let rel = est.relative_std_percent();
+    let parameters: Vec<Value> = (0..base.count())
+        .map(|i| {
+            json!({
+                "name": names[i],
+                "expression": expressions[i],
+                "value": est.base[i],
+                "std": finite_or_null(est.base_std[i]),
+                "relative_std": finite_or_null(rel[i]),
+            })
+        })
+        .collect();
+    let c = &est.consistency;
+    let mut v = json!({
+        "robot": model.name(),
+        "method": est.method.name(),
+        "n_base": base.count(),
+        "parameters": parameters,
+        "rms_residual": est.rms_residual.as_slice(),
+        "sigma": est.sigma.as_slice(),
+        "condition_number": finite_or_null(est.condition),
+        "rows": est.rows,
+        "std_meaning": std_meaning(est.method),
+        "consistency": {
+            "links_consistent": c.links.iter().map(|l| l.consistent).collect::<Vec<_>>(),
+            "exists_near": c.exists_near,
+            "max_deviation_sigma": finite_or_null(c.max_deviation_sigma),
+            "changed_links": c.changed_links.iter().map(|i| i + 1).collect::<Vec<_>>(),
+        },
+    });
+    if let Some(l) = est.lambda {
+        v["lambda"] = json!(l);
+    }
+    if let Some(r) = rms_validation {
+        v["rms_validation"] = json!(r.as_slice());
+    }
+    v
+}
+
+fn summary_text(
+    model: &Model,
+    base: &BaseParameters,
+    est: &Estimate,
+    rms_validation: Option<&DVector<f64>>,
+) -> String {
+    let names = base.names();
+    let expressions = base.expressions();
+    let rel = est.relative_std_percent();
+    let mut s = format!(
+        "{}: {} estimate of {} base parameters from {} equations, condition number {:.4e}{}\n",
+        model.name(),
+        est.method.name(),
+        base.count(),
+        est.rows,
+        est.condition,
+        est.lambda
+            .map_or(String::new(), |l| format!(", λ = {l:.4e}"))
+    );
+    s.push_str(&format!(
+        "{:>8} {:>14} {:>12} {:>9}  expression\n",
+        "name", "value", "std", "std %"
+    ));
+    for i in 0..base.count() {
+        s.push_str(&format!(
+            "{:>8} {:>14.6e} {:>12.4e} {:>9.3}  {}\n",
+            names[i], est.base[i], est.base_std[i], rel[i], expressions[i]
+        ));
+    }
+    s.push_str(&format!("std: {}\n", std_meaning(est.method)));
+    s.push_str(&format!(
+        "{:>10} {:>14} {:>14}{}\n",
+        "joint",
+        "rms residual",
+        "noise σ",
+        if rms_validation.is_some() {
+            format!(" {:>14}", "rms validation")
+        } else {
+            String::new()
+        }
+    ));
+    for (j, name) in model.dof_names().iter().enumerate() {
+        s.push_str(&format!(
+            "{:>10} {:>14.6e} {:>14.6e}{}\n",
+            name,
+            est.rms_residual[j],
+            est.sigma[j],
+            rms_validation.map_or(String::new(), |r| format!(" {:>14.6e}", r[j]))
+        ));
+    }
+    let c = &est.consistency;
+    let bad: Vec<String> = c
+        .links
+        .iter()
+        .filter(|l| !l.consistent)
+        .map(|l| (l.link + 1).to_string())
+        .collect();
+    if est.method == Method::Consistent {
+        s.push_str(&format!(
+            "physically consistent: every body has m > 0 and a positive semidefinite pseudo-inertia; base parameters within {:.2} σ of OLS\n",
+            c.max_deviation_sigma
+        ));
+    } else {
+        s.push_str(&format!(
+            "consistency: {}; the nearest consistent set {} (max deviation {:.2} σ){}\n",
+            if bad.is_empty() {
+                "every body of the completed estimate is consistent".to_string()
+            } else {
+                format!(
+                    "bodies {} of the completed estimate are not",
+                    bad.join(", ")
+                )
+            },
+            if c.exists_near {
+                "exists near the estimate"
+            } else {
+                "is not near the estimate"
+            },
+            c.max_deviation_sigma,
+            if c.changed_links.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    ", changing bodies {}",
+                    c.changed_links
+                        .iter()
+                        .map(|i| (i + 1).to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            }
+        ));
+    }
+    s
+}
+
+#[allow(clippy::too_many_arguments)]
+fn write_report(
+    dir: &Path,
+    model: &Model,
+    args: &Args,
+    base: &BaseParameters,
+    est: &Estimate,
+    samples: &Samples,
+    validation: Option<&Samples>,
+    summary: &Value,
+    text: &str,
+) -> CliResult {
+    let io = |e: std::io::Error| CliError::Output(format!("--report {}: {e}", dir.display()));
+    std::fs::create_dir_all(dir).map_err(io)?;
+    std::fs::write(dir.join("summary.txt"), text).map_err(io)?;
+    std::fs::write(
+        dir.join("summary.json"),
+        serde_json::to_string_pretty(summary).unwrap_or_default(),
+    )
+    .map_err(io)?;
+    let mut logs = vec![("identification", samples)];
+    if let Some(v) = validation {
+        logs.push(("validation", v));
+    }
+    for (what, s) in logs {
+        // Every row, so the curves follow the samples in time.
+        let all = stack(model, args, s, 0.0)?;
+        let predicted = est.predict(base, &all);
+        let path = dir.join(format!("torques_{what}.svg"));
+        plot(&path, model, s, &all.tau, &predicted, what)
+            .map_err(|e| CliError::Output(format!("{}: {e}", path.display())))?;
+    }
+    Ok(())
+}
+
+/// One panel per joint: measured and predicted torque against time.
+fn plot(
+    path: &Path,
+    model: &Model,
+    samples: &Samples,
+    measured: &DVector<f64>,
+    predicted: &DVector<f64>,
+    what: &str,
+) -> Result<(), Box<dyn std::error::Error>> {
+    use plotters::prelude::*;
+    let n = model.nq();
+    let root = SVGBackend::new(path, (960, 260 * n as u32)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let stride = samples.len().div_ceil(SVG_POINTS).max(1);
+    let t_end = samples.t.last().copied().unwrap_or(1.0).max(1e-9);
+    let t0 = samples.t.first().copied().unwrap_or(0.0);
+    for (j, area) in root.split_evenly((n, 1)).iter().enumerate() {
+        let series = |v: &DVector<f64>| -> Vec<(f64, f64)> {
+            (0..samples.len())
+                .step_by(stride)
+                .map(|s| (samples.t[s], v[s * n + j]))
+                .collect()
+        };
+        let (m, p) = (series(measured), series(predicted));
+        let (lo, hi) = m
+            .iter()
+            .chain(&p)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (_, v)| {
+                (a.min(*v), b.max(*v))
+            });
+        let pad = ((hi - lo) * 0.05).max(1e-9);
+        let (lo, hi) = if lo.is_finite() {
+            (lo - pad, hi + pad)
+        } else {
+            (-1.0, 1.0)
+        };
+        let mut chart = ChartBuilder::on(area)
+            .caption(
+                format!("{} torque, {what} data", model.dof_names()[j]),
+                ("sans-serif", 16),
+            )
+            .margin(8)
+            .x_label_area_size(28)
+            .y_label_area_size(70)
+            .build_cartesian_2d(t0..t_end, lo..hi)?;
+        chart.configure_mesh().x_desc("t (s)").draw()?;
+        chart
+            .draw_series(LineSeries::new(m, BLACK.mix(0.4).stroke_width(1)))?
+            .label("measured")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK));
+        chart
+            .draw_series(LineSeries::new(p, RED.stroke_width(2)))?
+            .label("predicted")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RED));
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}
