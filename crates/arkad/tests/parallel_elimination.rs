@@ -105,7 +105,8 @@ fn symmetric_poses_with_multiple_roots_keep_every_assembly() {
     // the home pose among them.
     let platform = robots::stewart("stewart-6-3").unwrap();
     let lengths = stewart_ik(&platform, platform.home()).unwrap().lengths;
-    let elim = stewart_fk_elimination(&platform, &lengths, &EliminationSettings::default()).unwrap();
+    let elim =
+        stewart_fk_elimination(&platform, &lengths, &EliminationSettings::default()).unwrap();
     let hom = stewart_fk_homotopy(&platform, &lengths, &HomotopySettings::default()).unwrap();
     assert_eq!(hom.assemblies.len(), 16);
     assert_eq!(elim.assemblies.len(), 16);
@@ -116,7 +117,9 @@ fn symmetric_poses_with_multiple_roots_keep_every_assembly() {
             .iter()
             .any(|b| (a.pose.to_homogeneous() - b.pose.to_homogeneous()).amax() < 1e-9));
     }
-    assert!((elim.assemblies[0].pose.to_homogeneous() - platform.home().to_homogeneous()).amax() < 1e-9);
+    assert!(
+        (elim.assemblies[0].pose.to_homogeneous() - platform.home().to_homogeneous()).amax() < 1e-9
+    );
 }
 
 #[test]

@@ -134,7 +134,12 @@ fn random_platforms_have_40_finite_solutions() {
         assert_eq!(all.complex_solutions, 40, "case {case}");
         // The system has real coefficients: non-real solutions come in conjugate pairs, so
         // the real ones number 40 minus an even count.
-        assert_eq!(all.assemblies.len() % 2, 0, "case {case}: {} real", all.assemblies.len());
+        assert_eq!(
+            all.assemblies.len() % 2,
+            0,
+            "case {case}: {} real",
+            all.assemblies.len()
+        );
         assert_eq!(all.failed, 0, "case {case}");
         assert!(
             contains(&all, &pose, 1e-9),
