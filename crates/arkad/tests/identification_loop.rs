@@ -206,3 +206,139 @@ fn noiseless_identification_is_exact() {
         (&ols.base - &truth).amax()
     );
 }
+
+/// Static samples excite only gravity: OLS refuses them, the damped estimate fits them and
+/// changes the prior only within the row space of Ȳ (the prior fills every other direction),
+/// for each way of choosing λ.
+#[test]
+fn damped_least_squares_works_where_ols_refuses() {
+    let model = arkad::model::robots::builtin("planar2r").unwrap();
+    let options = DynamicsOptions::RIGID;
+    let base = BaseParameters::compute(&model, options, &BaseParameterSettings::default()).unwrap();
+    let truth = parameters(&model, ParameterSet::Rigid);
+    let mut data = model.data();
+    let mut samples = Samples {
+        t: Vec::new(),
+        q: Vec::new(),
+        qd: Vec::new(),
+        qdd: Vec::new(),
+        tau: Vec::new(),
+    };
+    let mut r = arkad_testkit::rng(5);
+    for k in 0..40 {
+        let q = DVector::from_fn(2, |_, _| r.random_range(-3.0..3.0));
+        let zero = DVector::zeros(2);
+        let tau = arkad::dynamics::rnea(
+            &model,
+            &mut data,
+            q.as_slice(),
+            zero.as_slice(),
+            zero.as_slice(),
+            &options,
+        )
+        .unwrap()
+        .clone();
+        samples.t.push(k as f64 * 0.1);
+        samples.q.push(q);
+        samples.qd.push(zero.clone());
+        samples.qdd.push(zero);
+        samples.tau.push(tau);
+    }
+    let obs = Observations::build(&model, options, &samples, 0.0, |_, _| {}).unwrap();
+    let prior = truth.map(|v| 1.3 * v + 0.01);
+    let err = estimate(&obs, &base, &prior, &EstimationSettings::default()).unwrap_err();
+    assert!(err.to_string().contains("condition number"), "{err}");
+    let svd = obs.y.clone().svd(false, true);
+    let vt = svd.v_t.unwrap();
+    let smax = svd.singular_values.max();
+    for lambda in [
+        LambdaChoice::Gcv,
+        LambdaChoice::LCurve,
+        LambdaChoice::Fixed(1e-6),
+    ] {
+        let settings = EstimationSettings {
+            method: Method::Damped,
+            lambda,
+            ..EstimationSettings::default()
+        };
+        let e = estimate(&obs, &base, &prior, &settings).unwrap();
+        let pi = e.standard.clone().unwrap();
+        let step = &pi - &prior;
+        // The step has no component along the right singular vectors Ȳ does not see.
+        for (i, s) in svd.singular_values.iter().enumerate() {
+            if *s < 1e-10 * smax {
+                let along = vt.row(i).dot(&step.transpose());
+                assert!(
+                    along.abs() < 1e-9 * (1.0 + step.norm()),
+                    "{lambda:?}: {along}"
+                );
+            }
+        }
+        // The fit to the (noise-free) data is no worse than the prior's, and good for a
+        // small λ.
+        let fit = (&obs.tau - &obs.y * &pi).norm();
+        let prior_fit = (&obs.tau - &obs.y * &prior).norm();
+        assert!(fit < prior_fit, "{lambda:?}: {fit} vs {prior_fit}");
+        if lambda == LambdaChoice::Fixed(1e-6) {
+            assert!(fit < 1e-6 * obs.tau.norm(), "{fit}");
+        }
+        assert!(e.lambda.unwrap() >= 0.0);
+    }
+}
+
+/// A log with positions and torques only: q̇ and q̈ come from the zero-phase filter and central
+/// differences, rows at rest are dropped for Coulomb friction, and the identified model still
+/// predicts the torques to within 1 % of their RMS (the differentiation error, O(Δt²·ω²), and
+/// the filter's attenuation near the trajectory's top harmonic are of that order).
+#[test]
+fn identification_from_positions_only() {
+    use arkad::identification::{prepare, JointLog, PreprocessSettings};
+    let model = arkad::model::robots::builtin("planar2r").unwrap();
+    let options = DynamicsOptions::FULL;
+    let base = BaseParameters::compute(&model, options, &BaseParameterSettings::default()).unwrap();
+    let prior = parameters(&model, ParameterSet::Full);
+    let full = simulated_log(&model, &excitation(&model, &base, 3), 0.0, 1);
+    let log = JointLog {
+        t: full.t.clone(),
+        q: full.q.clone(),
+        qd: None,
+        qdd: None,
+        tau: full.tau.clone(),
+    };
+    let samples = prepare(&log, &PreprocessSettings::default()).unwrap();
+    assert_eq!(
+        samples.len(),
+        full.len() - 2,
+        "differentiation drops the end samples"
+    );
+    let decimated = prepare(
+        &log,
+        &PreprocessSettings {
+            decimate: 2,
+            ..PreprocessSettings::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(decimated.len(), samples.len().div_ceil(2));
+    let min_velocity = arkad::identification::data::DEFAULT_MIN_VELOCITY;
+    let obs = Observations::build(&model, options, &samples, min_velocity, |_, _| {}).unwrap();
+    let slow = samples
+        .qd
+        .iter()
+        .map(|qd| qd.iter().filter(|v| v.abs() < min_velocity).count())
+        .sum::<usize>();
+    assert!(slow > 0, "the trajectory starts and ends at rest");
+    assert_eq!(obs.rows(), samples.len() * model.nq() - slow);
+    let ols = estimate(&obs, &base, &prior, &EstimationSettings::default()).unwrap();
+    let exact = Observations::build(&model, options, &full, 0.0, |_, _| {}).unwrap();
+    let rms = exact.rms_per_joint(&(&exact.tau - ols.predict(&base, &exact)));
+    let scale = exact.rms_per_joint(&exact.tau);
+    for j in 0..model.nq() {
+        assert!(
+            rms[j] < 1e-2 * scale[j],
+            "joint {j}: {} vs {}",
+            rms[j],
+            scale[j]
+        );
+    }
+}
