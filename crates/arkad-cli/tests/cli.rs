@@ -646,13 +646,59 @@ fn excite_simulate_identify_runs_the_whole_loop() {
     ] {
         assert!(report.join(file).exists(), "{file}");
     }
-    // The identified model loads and simulates like any other.
+    // The identified model loads like any other and reproduces the original's torques at a
+    // state the trajectory passes near (to a few noise levels: its parameters carry the noise).
     let info = arkad(&["info", model.to_str().unwrap()]);
     assert!(
         info.status.success(),
         "{}",
         String::from_utf8_lossy(&info.stderr)
     );
+    let state = [
+        "--q", "0.3,-0.4", "--qd", "0.2,0.3", "--qdd", "0.5,-0.5", "--json",
+    ];
+    let tau = |robot: &str| {
+        let mut a = vec!["dynamics", robot];
+        a.extend(state);
+        floats(&json(&arkad(&a))["tau"])
+    };
+    for (a, b) in tau("planar2r").iter().zip(tau(model.to_str().unwrap())) {
+        assert!((a - b).abs() < 0.05, "{a} vs {b}");
+    }
+    // --prior names a description whose parameters are the damped method's prior.
+    let prior = scratch("prior.toml");
+    let out = arkad(&[
+        "info",
+        "planar2r",
+        "--export",
+        "toml",
+        "--out",
+        prior.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let with_prior = json(&arkad(&[
+        "identify",
+        "planar2r",
+        "--data",
+        log.to_str().unwrap(),
+        "--method",
+        "damped",
+        "--prior",
+        prior.to_str().unwrap(),
+        "--lambda",
+        "lcurve",
+        "--json",
+    ]));
+    assert!(with_prior["lambda"].as_f64().unwrap() >= 0.0);
+    let out = arkad(&[
+        "identify",
+        "planar2r",
+        "--data",
+        log.to_str().unwrap(),
+        "--prior",
+        "puma560",
+    ]);
+    assert!(fails_with(&out, 2).contains("--prior"));
 
     // The other methods and --rigid.
     for method in ["wls", "damped", "consistent"] {
