@@ -89,6 +89,10 @@ enum Command {
     Otg(commands::otg::Args),
     /// Operational-space path (line, arc, spline) with a timing law, Frenet frames and IK.
     Path(commands::path::Args),
+    /// An optimised excitation trajectory for identification (Fourier series), sampled to CSV.
+    Excite(commands::excite::Args),
+    /// Identify the dynamic parameters from a log: base parameters, σ, fit, validation.
+    Identify(commands::identify::Args),
 }
 
 fn main() -> ExitCode {
@@ -130,6 +134,8 @@ fn main() -> ExitCode {
         Command::Traj(a) => commands::traj::run(a),
         Command::Otg(a) => commands::otg::run(a),
         Command::Path(a) => commands::path::run(a),
+        Command::Excite(a) => commands::excite::run(a),
+        Command::Identify(a) => commands::identify::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
