@@ -83,6 +83,8 @@ enum Command {
     Parallel(commands::parallel::Args),
     /// Degrees of freedom of a robot or mechanism: Grübler-Kutzbach and constraint rank.
     Mobility(commands::mobility::Args),
+    /// Reachable workspace (volume, cross-sections) and, with --dexterous, its dexterity.
+    Workspace(commands::workspace::Args),
     /// Point-to-point and multi-point joint trajectories: samples as a table, JSON or CSV; SVG plot.
     Traj(commands::traj::Args),
     /// Time-optimal jerk-limited state-to-state motion (JSON in, JSON out).
@@ -131,6 +133,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => commands::simulate::run(a),
         Command::Parallel(a) => commands::parallel::run(a),
         Command::Mobility(a) => commands::mobility::run(a),
+        Command::Workspace(a) => commands::workspace::run(a),
         Command::Traj(a) => commands::traj::run(a),
         Command::Otg(a) => commands::otg::run(a),
         Command::Path(a) => commands::path::run(a),

@@ -313,6 +313,34 @@ fn mobility_counts_serial_parallel_and_described_mechanisms() {
 }
 
 #[test]
+fn workspace_reports_volume_dexterity_and_draws_sections() {
+    let dir = std::env::temp_dir().join(format!("arkad-workspace-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("ws.svg");
+    let v = json(&arkad(&[
+        "workspace",
+        "puma560",
+        "--samples",
+        "20000",
+        "--dexterous",
+        "--points",
+        "30",
+        "--svg",
+        svg.to_str().unwrap(),
+        "--json",
+    ]));
+    assert!(v["volume"].as_f64().unwrap() > 0.0);
+    assert!(v["max_reach"].as_f64().unwrap() < 1.6);
+    assert_eq!(v["dexterous"]["orientations"], 24);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.contains("z = "));
+    let out = arkad(&["workspace", "puma560", "--resolution", "1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr_line(&out).contains("resolution"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn bench_json_has_the_project_keys() {
     let v = json(&arkad(&[
         "bench", "planar2r", "--iters", "200", "--reps", "3", "--json",

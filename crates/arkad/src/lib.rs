@@ -4,7 +4,7 @@
 //! [`kinematics`] (where its frames are, how fast they move, singularities, redundancy) →
 //! [`ik`] (joint values for a pose) and [`dynamics`] (torques and motion) →
 //! [`identification`] (dynamic parameters from data), [`trajectory`] (timing laws and paths),
-//! [`parallel`] (Stewart platform, delta robot) and [`mechanism`] (mobility of any linkage).
+//! [`parallel`] (Stewart platform, delta robot) [`mechanism`] (mobility of any linkage) and [`workspace`] (reachable and dexterous).
 #![warn(missing_docs)]
 
 pub mod dynamics;
@@ -17,6 +17,7 @@ pub mod model;
 pub mod parallel;
 pub mod spatial;
 pub mod trajectory;
+pub mod workspace;
 
 pub use error::{Error, Result};
 pub use model::{Data, Model};

@@ -27,3 +27,4 @@ pub mod statics;
 pub mod traj;
 pub mod traj_spline;
 pub mod traj_svg;
+pub mod workspace;
