@@ -70,5 +70,80 @@ fn jacobian(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, fk, jacobian);
+/// IK: damped least squares from the middle of the limits to the poses of the pool (limits
+/// enforced, default 5 ms budget); every analytic solution with residuals; and the OPW closed
+/// form alone on the KUKA KR6 R700 sixx parameters (rs-opw-kinematics' benchmark robot).
+fn ik(c: &mut Criterion) {
+    use arkad::ik::analytic::opw::{OpwParameters, OpwSolver};
+    use arkad::ik::{AnalyticSolutions, AnalyticSolver, IkSettings, IkSolver};
+    use arkad::kinematics::ee_pose;
+    use arkad::spatial::Transform;
+    let targets = |model: &Model| -> Vec<Transform> {
+        let mut data = model.data();
+        pool(model)
+            .iter()
+            .map(|q| ee_pose(model, &mut data, q).unwrap())
+            .collect()
+    };
+    let mut group = c.benchmark_group("ik_dls");
+    for name in ["panda", "ur5", "iiwa"] {
+        let model = builtin(name).unwrap();
+        let poses = targets(&model);
+        let seed: Vec<f64> = model.neutral().iter().copied().collect();
+        let mut solver =
+            IkSolver::new(&model, IkSettings::with_method(arkad::ik::Method::Dls)).unwrap();
+        let mut i = 0;
+        group.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| {
+                i = (i + 1) % poses.len();
+                black_box(solver.solve(black_box(&poses[i]), Some(&seed)).unwrap());
+            })
+        });
+    }
+    group.finish();
+    let mut group = c.benchmark_group("ik_analytic");
+    for name in ["puma560", "kr5", "ur5"] {
+        let model = builtin(name).unwrap();
+        let poses = targets(&model);
+        let solver = AnalyticSolver::detect(&model).unwrap();
+        let mut data = model.data();
+        let mut out = AnalyticSolutions::new(6);
+        let mut i = 0;
+        group.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| {
+                i = (i + 1) % poses.len();
+                solver
+                    .solve(&model, &mut data, black_box(&poses[i]), &[0.0; 6], &mut out)
+                    .unwrap();
+                black_box(&out);
+            })
+        });
+    }
+    group.finish();
+    let opw = OpwSolver::new(
+        OpwParameters::kuka_kr6_r700_sixx(),
+        Transform::identity(),
+        Transform::identity(),
+    )
+    .unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+    let poses: Vec<Transform> = (0..1000)
+        .map(|_| {
+            let q: [f64; 6] = std::array::from_fn(|_| rng.random_range(-2.5..2.5));
+            opw.forward(&q)
+        })
+        .collect();
+    let mut out = AnalyticSolutions::new(6);
+    let mut i = 0;
+    c.bench_function("ik_opw_raw/kr6_r700_sixx", |b| {
+        b.iter(|| {
+            i = (i + 1) % poses.len();
+            opw.inverse(black_box(&poses[i]), &[0.0; 6], &mut out)
+                .unwrap();
+            black_box(&out);
+        })
+    });
+}
+
+criterion_group!(benches, fk, jacobian, ik);
 criterion_main!(benches);

@@ -322,18 +322,34 @@ fn detection_uses_geometry_not_names() {
 
 #[test]
 fn opw_parameters_of_published_robots_round_trip() {
+    // The parameter sets of the `opw_kinematics` / `rs-opw-kinematics` suites, with a base
+    // and a tool: every solution reproduces the pose, the generating q is among the eight.
+    let base = Transform::from_xyz_rpy([0.1, -0.2, 0.3], [0.0, 0.0, 0.4]);
+    let tool = Transform::from_xyz_rpy([0.0, 0.0, 0.12], [0.1, 0.0, 0.0]);
     for p in [
         OpwParameters::kuka_kr6_r700_sixx(),
         OpwParameters::abb_irb2400_10(),
     ] {
-        let solver = OpwSolver::new(p, Transform::identity(), Transform::identity()).unwrap();
-        let q = [0.2, 0.3, -0.4, 1.0, -0.7, 0.5];
-        let target = solver.forward(&q);
+        let solver = OpwSolver::new(p, base, tool).unwrap();
+        let mut out = AnalyticSolutions::new(6);
+        for q in [
+            [0.2, 0.3, -0.4, 1.0, -0.7, 0.5],
+            [-1.1, -0.2, 0.9, -2.0, 1.2, -0.3],
+        ] {
+            let target = solver.forward(&q);
+            solver.inverse(&target, &[0.0; 6], &mut out).unwrap();
+            assert_eq!(out.len(), 8);
+            for s in out.iter() {
+                let back = solver.forward(&s.q().try_into().unwrap());
+                assert!((back.translation.vector - target.translation.vector).norm() < 1e-12);
+                assert!((back.rotation.matrix() - target.rotation.matrix()).norm() < 1e-12);
+            }
+            assert!(out.iter().any(|s| wrapped_equal(s.q(), &q, 1e-9)));
+        }
         let mut bad = p;
         bad.signs[2] = 0.5;
         assert!(bad.validate().is_err());
-        let back = solver.forward(&q);
-        assert!((back.translation.vector - target.translation.vector).norm() < 1e-15);
+        assert!(OpwSolver::new(bad, base, tool).is_err());
     }
 }
 

@@ -172,13 +172,15 @@ fn unreachable_targets_are_not_reported_converged() {
 #[test]
 fn dls_converges_from_singular_seeds() {
     // One attempt, no restart: damped least squares must leave the singular seed itself.
+    use std::f64::consts::FRAC_PI_2;
     let cases: [(&str, Vec<f64>); 4] = [
-        // UR5 at zero: arm stretched and wrist axes 4 and 6 ... aligned with the shoulder.
+        // UR5 at zero: arm stretched (q3 = 0, elbow singularity) and q5 = 0 (axes 4 and 6
+        // parallel, wrist singularity).
         ("ur5", vec![0.0; 6]),
-        // Puma stretched upright (elbow singularity) with the wrist aligned (q5 = 0).
-        ("puma560", vec![0.0, 1.5708, -1.5708, 0.0, 0.0, 0.0]),
-        // Panda with joints 5 and 7 aligned (q6 = 0 is outside, so near the limit) and
-        // iiwa stretched straight up (every joint zero: axes 1, 3, 5, 7 aligned).
+        // Puma straight up (Robotics Toolbox's `qr`: elbow singularity) with q5 = 0 (wrist).
+        ("puma560", vec![0.0, FRAC_PI_2, -FRAC_PI_2, 0.0, 0.0, 0.0]),
+        // Panda with the elbow at its straightest (q4 at its upper limit) and iiwa stretched
+        // straight up (every joint zero: axes 1, 3, 5 and 7 aligned).
         ("panda", vec![0.0, 0.0, 0.0, -0.0698, 0.0, 0.0, 0.0]),
         ("iiwa", vec![0.0; 7]),
     ];

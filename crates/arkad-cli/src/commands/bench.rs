@@ -7,6 +7,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use arkad::ik::{AnalyticSolutions, AnalyticSolver, Method};
 use arkad::kinematics::forward_kinematics;
 use arkad::kinematics::{compute_ee_jacobian, compute_ee_jacobian_dot};
 use arkad::Model;
@@ -28,6 +29,9 @@ pub struct Args {
     /// Timed loops; the median is reported.
     #[arg(long, default_value_t = 5)]
     reps: usize,
+    /// IK targets for the solve-rate statistics (0 to skip them).
+    #[arg(long, default_value_t = 10_000)]
+    ik_targets: usize,
     /// Machine-readable output: {"robot": …, "ns_per_call": {"fk": …, …}}.
     #[arg(long)]
     json: bool,
@@ -126,6 +130,46 @@ pub fn run(args: Args) -> CliResult {
             time(args.iters, args.reps, &states, |x| f(&model, &mut data, x)),
         ));
     }
+    let ik_targets = super::ik_bench::targets(&model, &pool)?;
+    if let Some(analytic) = AnalyticSolver::detect(&model) {
+        let seed: Vec<f64> = model.neutral().iter().copied().collect();
+        let mut out = AnalyticSolutions::new(model.nq());
+        let mut i = 0;
+        let all = time(args.iters, args.reps, &pool, |_| {
+            i = (i + 1) % ik_targets.len();
+            analytic
+                .solve(&model, &mut data, &ik_targets[i], &seed, &mut out)
+                .expect("pool targets are valid");
+            black_box(&out);
+        });
+        results.push((
+            "ik_analytic",
+            "every analytic IK solution, wrapped, with residuals and limit status",
+            all,
+        ));
+        let raw = time(args.iters, args.reps, &pool, |_| {
+            i = (i + 1) % ik_targets.len();
+            analytic
+                .solve_raw(&ik_targets[i], &seed, &mut out)
+                .expect("pool targets are valid");
+            black_box(&out);
+        });
+        results.push((
+            "ik_analytic_raw",
+            "every analytic IK solution, closed form alone",
+            raw,
+        ));
+    }
+    let mut ik_stats = Vec::new();
+    if args.ik_targets > 0 {
+        let configurations = super::ik_bench::configurations(&model, args.ik_targets, 3);
+        let targets = super::ik_bench::targets(&model, &configurations)?;
+        ik_stats.push(super::ik_bench::stats(&model, &targets, Method::Dls)?);
+        if AnalyticSolver::detect(&model).is_some() {
+            ik_stats.push(super::ik_bench::stats(&model, &targets, Method::Analytic)?);
+        }
+    }
+    let ik_peers = super::ik_bench::peers(model.name());
     if args.json {
         let ns: Map<String, Value> = results
             .iter()
@@ -138,7 +182,14 @@ pub fn run(args: Args) -> CliResult {
                     .map(|p| (k.to_string(), json!({"ns_per_call": p, "ratio": v / p})))
             })
             .collect();
-        return print_json(&json!({"robot": model.name(), "ns_per_call": ns, "pinocchio": peer}));
+        let mut v = json!({"robot": model.name(), "ns_per_call": ns, "pinocchio": peer});
+        if !ik_stats.is_empty() {
+            v["ik"] = Value::Array(ik_stats.iter().map(|s| s.to_json()).collect());
+        }
+        if let Some((_, p)) = ik_peers {
+            v["ik_peers"] = p;
+        }
+        return print_json(&v);
     }
     outln!(
         "{} ({} joints): median of {} loops of {} calls",
@@ -160,6 +211,17 @@ pub fn run(args: Args) -> CliResult {
             None => ("-".into(), "-".into()),
         };
         outln!("{k:<16} {v:>10.1} {peer:>10} {ratio:>7}  {what}")?;
+    }
+    if !ik_stats.is_empty() {
+        outln!("IK from the middle of the limits to the poses of random configurations within them, limits enforced; solved = FK residual < 1e-6 m and 1e-6 rad, inside the limits:")?;
+    }
+    for s in &ik_stats {
+        outln!("{}", s.to_text())?;
+    }
+    if let Some((lines, _)) = ik_peers {
+        for l in lines {
+            outln!("{l}")?;
+        }
     }
     Ok(())
 }

@@ -76,9 +76,11 @@ fn settings(args: &Args) -> Result<IkSettings, CliError> {
         "quaternion" => OrientationError::Quaternion,
         "rpy" => OrientationError::Euler(EulerSequence::Xyz, EulerKind::Extrinsic),
         "zyz" => OrientationError::Euler(EulerSequence::Zyz, EulerKind::Intrinsic),
-        other => return Err(CliError::Input(format!(
+        other => {
+            return Err(CliError::Input(format!(
             "--error: unknown orientation error '{other}' (expected log, quaternion, rpy or zyz)"
-        ))),
+        )))
+        }
     };
     if args.no_limits {
         s.numeric.limits = LimitHandling::Ignore;

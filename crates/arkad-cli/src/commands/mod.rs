@@ -6,6 +6,7 @@ pub mod eval;
 pub mod fd;
 pub mod fk;
 pub mod ik;
+pub mod ik_bench;
 pub mod info;
 pub mod jacobian;
 pub mod manipulability;

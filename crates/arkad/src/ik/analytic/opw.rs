@@ -352,6 +352,27 @@ impl OpwSolver {
         let flange = self.world_from_base.inverse() * target * self.flange_from_ee.inverse();
         self.params.inverse(&flange, fallback, out);
     }
+
+    /// Every solution (up to eight) for the end-effector pose `target` (world frame) into `out`,
+    /// as the closed form gives them: joint values not wrapped, no residuals (those come with
+    /// [`AnalyticSolver::solve`](super::AnalyticSolver::solve)). `seed` (length 6) fills the
+    /// free angles of singular cases. Allocates nothing.
+    pub fn inverse(
+        &self,
+        target: &Transform,
+        seed: &[f64],
+        out: &mut super::AnalyticSolutions,
+    ) -> Result<()> {
+        crate::error::check_len("seed", seed.len(), 6)?;
+        check_finite("seed", seed)?;
+        super::check_target(target)?;
+        if out.nq != 6 {
+            *out = super::AnalyticSolutions::new(6);
+        }
+        out.clear();
+        self.solve(target, seed, out);
+        Ok(())
+    }
 }
 
 #[cfg(test)]
