@@ -270,8 +270,154 @@ fn robots_and_info_list_the_models() {
 #[test]
 fn bench_json_has_the_project_keys() {
     let v = json(&arkad(&[
-        "bench", "planar2r", "--iters", "200", "--reps", "3", "--json",
+        "bench",
+        "planar2r",
+        "--iters",
+        "200",
+        "--reps",
+        "3",
+        "--ik-targets",
+        "40",
+        "--json",
     ]));
     assert_eq!(v["robot"], "planar2r");
     assert!(v["ns_per_call"]["fk"].as_f64().unwrap() > 0.0);
+    assert!(v["ns_per_call"]["ik_analytic"].as_f64().unwrap() > 0.0);
+    let ik = v["ik"].as_array().unwrap();
+    assert_eq!(ik[0]["method"], "dls");
+    assert_eq!(ik[1]["method"], "analytic");
+    for s in ik {
+        assert_eq!(s["targets"], 40);
+        for key in ["solve_rate", "mean_us", "median_us", "p99_us"] {
+            assert!(s[key].as_f64().is_some(), "{key}");
+        }
+    }
+}
+
+#[test]
+fn ik_prints_every_puma_solution_and_exits_3_without_one() {
+    let v = json(&arkad(&[
+        "ik",
+        "puma560",
+        "--pose",
+        "0.5,0.2,0.6,0,3.0,0",
+        "--all",
+        "--json",
+    ]));
+    assert_eq!(v["status"], "converged");
+    for key in ["q", "residual_pos", "residual_rot", "iterations", "time_us"] {
+        assert!(!v[key].is_null(), "{key}");
+    }
+    let sols = v["solutions"].as_array().unwrap();
+    assert_eq!(sols.len(), 8);
+    let mut labels: Vec<&str> = sols.iter().map(|s| s["label"].as_str().unwrap()).collect();
+    labels.sort();
+    assert_eq!(
+        labels,
+        ["ldf", "ldn", "luf", "lun", "rdf", "rdn", "ruf", "run"]
+    );
+    for s in sols {
+        assert!(s["within_limits"].is_boolean());
+        assert!(s["residual_pos"].as_f64().unwrap() < 1e-12);
+        assert!(s["residual_rot"].as_f64().unwrap() < 1e-12);
+        assert_eq!(s["q"].as_array().unwrap().len(), 6);
+    }
+    // The same target as a matrix, numerically, in degrees.
+    let text = arkad(&[
+        "ik",
+        "ur5",
+        "--pose",
+        "0.3,0.2,0.4,180,0,30",
+        "--deg",
+        "--method",
+        "dls",
+        "--seed",
+        "0,-90,90,-90,-90,0",
+    ]);
+    assert!(
+        text.status.success(),
+        "{}",
+        String::from_utf8_lossy(&text.stderr)
+    );
+    assert!(String::from_utf8_lossy(&text.stdout).contains("converged"));
+    let far = arkad(&["ik", "ur5", "--pose", "5,0,0,0,0,0", "--method", "newton"]);
+    assert_eq!(far.status.code(), Some(3));
+    assert!(stderr_line(&far).contains("unreachable"));
+    let bad = arkad(&["ik", "ur5", "--pose", "1,2,3"]);
+    assert_eq!(bad.status.code(), Some(2));
+    stderr_line(&bad);
+    let bad = arkad(&[
+        "ik",
+        "panda",
+        "--pose",
+        "0.3,0,0.5,0,0,0",
+        "--method",
+        "analytic",
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+    stderr_line(&bad);
+    // Planar 2R with 1 m links: (0.5, 0.3) has the elbow-up and elbow-down solutions.
+    let m = json(&arkad(&[
+        "ik",
+        "planar2r",
+        "--matrix",
+        "1,0,0,0.5, 0,1,0,0.3, 0,0,1,0, 0,0,0,1",
+        "--all",
+        "--json",
+    ]));
+    assert_eq!(m["status"], "converged");
+    assert_eq!(m["solutions"].as_array().unwrap().len(), 2);
+    assert_eq!(m["residual_rot"].as_f64(), Some(0.0));
+}
+
+#[test]
+fn ik_batch_answers_every_line_with_its_status() {
+    let reachable = "{\"pose\": [[1,0,0,0.4],[0,-1,0,0.1],[0,0,-1,0.3],[0,0,0,1]]}";
+    let seeded = "{\"pose\": [[1,0,0,0.4],[0,-1,0,0.1],[0,0,-1,0.3],[0,0,0,1]], \"seed\": [0,0,0,-1.5,0,1.5,0]}";
+    let far = "{\"pose\": [[1,0,0,4],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}";
+    let input = format!("{reachable}\n{seeded}\n{far}\nnot json\n{{\"pose\": [[1,0,0,0]]}}\n");
+    for all in [false, true] {
+        let mut args = vec!["ik", "panda", "--ee", "panda_hand_tcp", "--batch"];
+        if all {
+            args.push("--all");
+        }
+        let out = arkad_stdin(&args, &input);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let lines: Vec<Value> = String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+        assert_eq!(lines.len(), 5);
+        for v in &lines[..2] {
+            assert_eq!(v["status"], "converged", "{v}");
+            assert_eq!(v["q"].as_array().unwrap().len(), 7);
+            for key in ["residual_pos", "residual_rot", "iterations", "time_us"] {
+                assert!(v[key].as_f64().is_some(), "{key}");
+            }
+            if all {
+                let sols = v["solutions"].as_array().unwrap();
+                assert!(!sols.is_empty());
+                for s in sols {
+                    for key in [
+                        "q",
+                        "label",
+                        "within_limits",
+                        "residual_pos",
+                        "residual_rot",
+                    ] {
+                        assert!(!s[key].is_null(), "{key}");
+                    }
+                }
+            } else {
+                assert!(v.get("solutions").is_none());
+            }
+        }
+        assert_eq!(lines[2]["status"], "unreachable");
+        assert!(lines[3]["error"].is_string());
+        assert!(lines[4]["error"].is_string());
+    }
 }

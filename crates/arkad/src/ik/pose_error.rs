@@ -180,14 +180,13 @@ impl Task {
             }
             Task::Rows(t) => {
                 let w = log_so3(&(target.rotation * current.rotation.transpose()));
-                let pos: f64 = (0..3)
+                // Folded from +0 (an empty f64 `sum` is −0, which would print as "-0").
+                let pos = (0..3)
                     .filter(|&r| t.contains(r))
-                    .map(|r| dp[r] * dp[r])
-                    .sum();
-                let rot: f64 = (0..3)
+                    .fold(0.0, |acc, r| acc + dp[r] * dp[r]);
+                let rot = (0..3)
                     .filter(|&r| t.contains(r + 3))
-                    .map(|r| w[r] * w[r])
-                    .sum();
+                    .fold(0.0, |acc, r| acc + w[r] * w[r]);
                 (pos.sqrt(), rot.sqrt())
             }
         }
