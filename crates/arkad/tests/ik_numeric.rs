@@ -429,3 +429,82 @@ fn clik_rejects_an_unstable_gain_and_bad_input() {
     )
     .is_err());
 }
+
+#[test]
+fn error_weights_k_are_honoured() {
+    // K = diag(weights) in every method (the course's K of the transpose method): weighted
+    // problems converge to the same tolerances; all-zero weights are rejected.
+    let model = builtin("ur5").unwrap();
+    let (lo, hi) = limits(&model);
+    let mut data = model.data();
+    let mut r = rng(31);
+    for (method, weights) in [
+        (Method::Dls, [1.0, 1.0, 1.0, 0.1, 0.1, 0.1]),
+        (Method::Newton, [4.0, 4.0, 4.0, 1.0, 1.0, 1.0]),
+        (Method::Transpose, [10.0, 10.0, 10.0, 1.0, 1.0, 1.0]),
+    ] {
+        let mut s = settings(method, 20);
+        s.numeric.weights = weights;
+        if method == Method::Transpose {
+            s.numeric.position_tolerance = 1e-6;
+            s.numeric.rotation_tolerance = 1e-6;
+        }
+        let mut solver = IkSolver::new(&model, s).unwrap();
+        for c in 0..5 {
+            let q = random_in_limits(&mut r, &lo, &hi);
+            let target = ee_pose(&model, &mut data, q.as_slice()).unwrap();
+            let seed: Vec<f64> = q.iter().map(|v| v + 0.03).collect();
+            let report = solver.solve(&target, Some(&seed)).unwrap();
+            let what = format!("{method} {weights:?} case {c}");
+            assert_eq!(report.status, IkStatus::Converged, "{what}");
+            check_converged(&model, &solver, &target, &what);
+        }
+    }
+    let mut bad = settings(Method::Dls, 1);
+    bad.numeric.weights = [0.0; 6];
+    assert!(IkSolver::new(&model, bad).is_err());
+}
+
+#[test]
+fn clik_null_space_term_keeps_tracking() {
+    // q̇₀ = k₀·∇w toward a preferred posture on the redundant Panda: the task is still tracked,
+    // and the posture ends nearer the preferred one than without the term.
+    let dt = 1e-3;
+    let model = builtin("panda").unwrap();
+    let mut data = model.data();
+    let q0 = vec![0.1, -0.3, 0.2, -2.0, 0.1, 1.8, 0.6];
+    let preferred = DVector::from_vec(vec![0.6, -0.1, -0.3, -1.8, 0.4, 1.6, 0.2]);
+    let poses = circle(&model, &q0, dt, 2.0);
+    let plain = clik(
+        &model,
+        &mut data,
+        &q0,
+        &poses,
+        None,
+        dt,
+        &ClikSettings::default(),
+    )
+    .unwrap();
+    let with_goal = ClikSettings {
+        secondary: Some(SecondaryGoal {
+            gain: 5.0,
+            ..SecondaryGoal::posture(preferred.clone())
+        }),
+        ..ClikSettings::default()
+    };
+    let goal = clik(&model, &mut data, &q0, &poses, None, dt, &with_goal).unwrap();
+    assert!(
+        goal.max_position_error() < 1e-5 && goal.max_rotation_error() < 1e-4,
+        "{} m, {} rad",
+        goal.max_position_error(),
+        goal.max_rotation_error()
+    );
+    let last = |r: &arkad::ik::ClikReport| (r.q.last().unwrap() - &preferred).norm();
+    // Only the null-space part of the distance can shrink (here about 0.12 rad of 0.87).
+    assert!(
+        last(&goal) < last(&plain) - 0.05,
+        "{} vs {}",
+        last(&goal),
+        last(&plain)
+    );
+}

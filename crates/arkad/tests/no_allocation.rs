@@ -49,6 +49,30 @@ fn hot_paths_do_not_allocate() {
             b.name
         );
         differential_kinematics_does_not_allocate(&model, &mut data, q);
+        ik_does_not_allocate(&model, &mut data, q);
+    }
+}
+
+/// `IkSolver::solve` (analytic where the structure has a closed form, and every numeric method)
+/// with its buffers sized by `IkSolver::new`, on a reachable target near `neutral`.
+fn ik_does_not_allocate(model: &arkad::Model, data: &mut arkad::Data, neutral: &[f64]) {
+    use arkad::ik::{IkSettings, IkSolver, Method};
+    let q: Vec<f64> = (0..model.nq())
+        .map(|k| {
+            let l = &model.dof_joint(k).limits;
+            (neutral[k] + 0.3 - 0.05 * k as f64).clamp(l.lower, l.upper)
+        })
+        .collect();
+    let target = arkad::kinematics::ee_pose(model, data, &q).unwrap();
+    for method in [Method::Auto, Method::Dls, Method::Newton, Method::Transpose] {
+        let mut solver = IkSolver::new(model, IkSettings::with_method(method)).unwrap();
+        solver.solve(&target, Some(neutral)).unwrap();
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        for _ in 0..3 {
+            solver.solve(&target, Some(neutral)).unwrap();
+        }
+        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        assert_eq!(after - before, 0, "{} {method}: IK allocated", model.name());
     }
 }
 
