@@ -172,13 +172,15 @@ fn unreachable_targets_are_not_reported_converged() {
 #[test]
 fn dls_converges_from_singular_seeds() {
     // One attempt, no restart: damped least squares must leave the singular seed itself.
+    use std::f64::consts::FRAC_PI_2;
     let cases: [(&str, Vec<f64>); 4] = [
-        // UR5 at zero: arm stretched and wrist axes 4 and 6 ... aligned with the shoulder.
+        // UR5 at zero: arm stretched (q3 = 0, elbow singularity) and q5 = 0 (axes 4 and 6
+        // parallel, wrist singularity).
         ("ur5", vec![0.0; 6]),
-        // Puma stretched upright (elbow singularity) with the wrist aligned (q5 = 0).
-        ("puma560", vec![0.0, 1.5708, -1.5708, 0.0, 0.0, 0.0]),
-        // Panda with joints 5 and 7 aligned (q6 = 0 is outside, so near the limit) and
-        // iiwa stretched straight up (every joint zero: axes 1, 3, 5, 7 aligned).
+        // Puma straight up (Robotics Toolbox's `qr`: elbow singularity) with q5 = 0 (wrist).
+        ("puma560", vec![0.0, FRAC_PI_2, -FRAC_PI_2, 0.0, 0.0, 0.0]),
+        // Panda with the elbow at its straightest (q4 at its upper limit) and iiwa stretched
+        // straight up (every joint zero: axes 1, 3, 5 and 7 aligned).
         ("panda", vec![0.0, 0.0, 0.0, -0.0698, 0.0, 0.0, 0.0]),
         ("iiwa", vec![0.0; 7]),
     ];
@@ -426,4 +428,83 @@ fn clik_rejects_an_unstable_gain_and_bad_input() {
         &ClikSettings::default()
     )
     .is_err());
+}
+
+#[test]
+fn error_weights_k_are_honoured() {
+    // K = diag(weights) in every method (the course's K of the transpose method): weighted
+    // problems converge to the same tolerances; all-zero weights are rejected.
+    let model = builtin("ur5").unwrap();
+    let (lo, hi) = limits(&model);
+    let mut data = model.data();
+    let mut r = rng(31);
+    for (method, weights) in [
+        (Method::Dls, [1.0, 1.0, 1.0, 0.1, 0.1, 0.1]),
+        (Method::Newton, [4.0, 4.0, 4.0, 1.0, 1.0, 1.0]),
+        (Method::Transpose, [10.0, 10.0, 10.0, 1.0, 1.0, 1.0]),
+    ] {
+        let mut s = settings(method, 20);
+        s.numeric.weights = weights;
+        if method == Method::Transpose {
+            s.numeric.position_tolerance = 1e-6;
+            s.numeric.rotation_tolerance = 1e-6;
+        }
+        let mut solver = IkSolver::new(&model, s).unwrap();
+        for c in 0..5 {
+            let q = random_in_limits(&mut r, &lo, &hi);
+            let target = ee_pose(&model, &mut data, q.as_slice()).unwrap();
+            let seed: Vec<f64> = q.iter().map(|v| v + 0.03).collect();
+            let report = solver.solve(&target, Some(&seed)).unwrap();
+            let what = format!("{method} {weights:?} case {c}");
+            assert_eq!(report.status, IkStatus::Converged, "{what}");
+            check_converged(&model, &solver, &target, &what);
+        }
+    }
+    let mut bad = settings(Method::Dls, 1);
+    bad.numeric.weights = [0.0; 6];
+    assert!(IkSolver::new(&model, bad).is_err());
+}
+
+#[test]
+fn clik_null_space_term_keeps_tracking() {
+    // q̇₀ = k₀·∇w toward a preferred posture on the redundant Panda: the task is still tracked,
+    // and the posture ends nearer the preferred one than without the term.
+    let dt = 1e-3;
+    let model = builtin("panda").unwrap();
+    let mut data = model.data();
+    let q0 = vec![0.1, -0.3, 0.2, -2.0, 0.1, 1.8, 0.6];
+    let preferred = DVector::from_vec(vec![0.6, -0.1, -0.3, -1.8, 0.4, 1.6, 0.2]);
+    let poses = circle(&model, &q0, dt, 2.0);
+    let plain = clik(
+        &model,
+        &mut data,
+        &q0,
+        &poses,
+        None,
+        dt,
+        &ClikSettings::default(),
+    )
+    .unwrap();
+    let with_goal = ClikSettings {
+        secondary: Some(SecondaryGoal {
+            gain: 5.0,
+            ..SecondaryGoal::posture(preferred.clone())
+        }),
+        ..ClikSettings::default()
+    };
+    let goal = clik(&model, &mut data, &q0, &poses, None, dt, &with_goal).unwrap();
+    assert!(
+        goal.max_position_error() < 1e-5 && goal.max_rotation_error() < 1e-4,
+        "{} m, {} rad",
+        goal.max_position_error(),
+        goal.max_rotation_error()
+    );
+    let last = |r: &arkad::ik::ClikReport| (r.q.last().unwrap() - &preferred).norm();
+    // Only the null-space part of the distance can shrink (here about 0.12 rad of 0.87).
+    assert!(
+        last(&goal) < last(&plain) - 0.05,
+        "{} vs {}",
+        last(&goal),
+        last(&plain)
+    );
 }

@@ -8,6 +8,7 @@ pub mod fd;
 pub mod fk;
 pub mod identify;
 pub mod ik;
+pub mod ik_bench;
 pub mod info;
 pub mod jacobian;
 pub mod manipulability;
