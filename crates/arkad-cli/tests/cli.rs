@@ -341,6 +341,23 @@ fn workspace_reports_volume_dexterity_and_draws_sections() {
 }
 
 #[test]
+fn bench_leaves_out_dynamics_of_a_model_without_inertia() {
+    let v = json(&arkad(&[
+        "bench",
+        "kr5",
+        "--iters",
+        "2",
+        "--reps",
+        "1",
+        "--ik-targets",
+        "0",
+        "--json",
+    ]));
+    assert!(v["ns_per_call"]["fk"].as_f64().unwrap() > 0.0);
+    assert!(v["ns_per_call"].get("rnea").is_none());
+}
+
+#[test]
 fn bench_json_has_the_project_keys() {
     let v = json(&arkad(&[
         "bench",

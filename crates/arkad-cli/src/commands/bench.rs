@@ -123,12 +123,18 @@ pub fn run(args: Args) -> CliResult {
         jacobian_dot,
     ));
     let states = crate::commands::dynamics::bench_states(&model, &pool);
-    for (key, what, f) in crate::commands::dynamics::bench_cases() {
-        results.push((
-            key,
-            what,
-            time(args.iters, args.reps, &states, |x| f(&model, &mut data, x)),
-        ));
+    // A model without inertia (kr5 is kinematics only) has a singular M: its forward dynamics
+    // are undefined, so the dynamics entries are left out rather than timed on errors.
+    let rigid = arkad::dynamics::DynamicsOptions::RIGID;
+    let has_dynamics = arkad::dynamics::minv(&model, &mut data, &pool[0], &rigid).is_ok();
+    if has_dynamics {
+        for (key, what, f) in crate::commands::dynamics::bench_cases() {
+            results.push((
+                key,
+                what,
+                time(args.iters, args.reps, &states, |x| f(&model, &mut data, x)),
+            ));
+        }
     }
     let ik_targets = super::ik_bench::targets(&model, &pool)?;
     if let Some(analytic) = AnalyticSolver::detect(&model) {
@@ -205,6 +211,9 @@ pub fn run(args: Args) -> CliResult {
         "pinocchio",
         "ratio"
     )?;
+    if !has_dynamics {
+        outln!("(no dynamics entries: the model has no inertia, so M is singular)")?;
+    }
     for (k, what, v) in results {
         let (peer, ratio) = match pinocchio_ns(model.name(), k) {
             Some(p) => (format!("{p:.0}"), format!("{:.2}", v / p)),
