@@ -109,7 +109,7 @@ fn symmetric_poses_with_multiple_roots_keep_every_assembly() {
         stewart_fk_elimination(&platform, &lengths, &EliminationSettings::default()).unwrap();
     let hom = stewart_fk_homotopy(&platform, &lengths, &HomotopySettings::default()).unwrap();
     assert_eq!(hom.assemblies.len(), 16);
-    assert_eq!(elim.assemblies.len(), 16);
+    assert_eq!(elim.assemblies.len(), 16, "failed {}", elim.failed);
     assert_eq!(elim.failed, 0);
     for a in &hom.assemblies {
         assert!(elim

@@ -6,6 +6,9 @@ use super::homotopy::C64;
 
 /// Most Aberth-Ehrlich sweeps.
 const ABERTH_SWEEPS: usize = 500;
+/// A root has converged when `|p(z)| ≤ BACKWARD_ERROR·Σ|cᵢ|·|z|ⁱ` (a few ε: the rounding
+/// error of Horner's rule; Bini 1996, §2).
+const BACKWARD_ERROR: f64 = 8.0 * f64::EPSILON;
 
 /// `p(z)` and `p'(z)` by Horner's rule.
 pub fn eval_with_derivative(c: &[C64], z: C64) -> (C64, C64) {
@@ -67,7 +70,8 @@ pub fn circle_points(n: usize, radius: f64) -> Vec<C64> {
 /// finding all zeros of a polynomial simultaneously", *Math. Comp.* 27, 1973; D. A. Bini,
 /// "Numerical computation of polynomial zeros by means of Aberth's method", *Numer. Algorithms*
 /// 13, 1996): `zₖ ← zₖ − w/(1 − w·Σⱼ≠ₖ 1/(zₖ − zⱼ))`, `w = p(zₖ)/p'(zₖ)`, from points on a circle
-/// of the coefficients' geometric-mean root radius. Cubically convergent for simple roots.
+/// of the coefficients' geometric-mean root radius. Cubically convergent for simple roots; each
+/// root stops once its residual is at the rounding level of the evaluation ([`BACKWARD_ERROR`]).
 ///
 /// ```
 /// use arkad::parallel::homotopy::C64;
@@ -97,11 +101,21 @@ pub fn roots(c: &[C64]) -> Vec<C64> {
             C64::new(radius * a.cos(), radius * a.sin())
         })
         .collect();
+    let moduli: Vec<f64> = monic.iter().map(|a| a.norm()).collect();
+    let mut converged = vec![false; n];
     for _ in 0..ABERTH_SWEEPS {
         let mut largest: f64 = 0.0;
         for k in 0..n {
+            if converged[k] {
+                continue;
+            }
             let (p, dp) = eval_with_derivative(&monic, z[k]);
-            if p.norm() == 0.0 {
+            // Bini's stopping rule: |p(z)| within the rounding error of its evaluation,
+            // bounded by ε·Σ|cᵢ|·|z|ⁱ, means z is a root of a polynomial a few ulps away.
+            let r = z[k].norm();
+            let bound = moduli.iter().rev().fold(0.0, |acc, &m| acc * r + m);
+            if p.norm() <= BACKWARD_ERROR * bound {
+                converged[k] = true;
                 continue;
             }
             let w = p / dp;
@@ -115,7 +129,7 @@ pub fn roots(c: &[C64]) -> Vec<C64> {
                 largest = largest.max(step.norm() / (1.0 + z[k].norm()));
             }
         }
-        if largest < 1e-15 {
+        if largest < 1e-15 || converged.iter().all(|&c| c) {
             break;
         }
     }

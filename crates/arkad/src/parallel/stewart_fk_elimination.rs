@@ -65,9 +65,12 @@ const SAMPLES: usize = 32;
 /// Roots of `U` closer than this (relative) are one multiple root ([`cluster_means`]).
 const CLUSTER_RADIUS: f64 = 1e-3;
 
+/// A cluster's mean is a real candidate when `|Im t| ≤ CLUSTER_REAL_TOLERANCE·(1 + |t|)`.
+const CLUSTER_REAL_TOLERANCE: f64 = 1e-4;
+
 /// A pair `(t₁, t₂)` from the quadratics whose third side polynomial is below this (relative to
 /// its coefficients) is an assembly candidate; Newton's method on the six legs then decides.
-const BACK_SUBSTITUTION_TOLERANCE: f64 = 1e-6;
+const BACK_SUBSTITUTION_TOLERANCE: f64 = 1e-3;
 
 /// Interpolated coefficients below this fraction of the largest are round-off.
 const COEFFICIENT_NOISE: f64 = 1e-13;
@@ -340,10 +343,18 @@ pub fn stewart_fk_elimination(
     let mut assemblies = Vec::new();
     let mut failed = 0;
     let real_circles = circles.iter().all(|c| c.radius.im == 0.0);
-    // Each root, and the mean of each cluster of near-equal roots (a multiple root).
-    let candidates: Vec<C64> = t0s.iter().copied().chain(cluster_means(&t0s)).collect();
-    for t0 in candidates {
-        if t0.im.abs() > settings.real_tolerance * (1.0 + t0.norm()) || !real_circles {
+    // Each root, and the mean of each cluster of near-equal roots (a multiple root), which is
+    // real to fewer digits; Newton's method on the six legs then decides.
+    let candidates = t0s
+        .iter()
+        .map(|&z| (z, settings.real_tolerance, true))
+        .chain(
+            cluster_means(&t0s)
+                .into_iter()
+                .map(|z| (z, CLUSTER_REAL_TOLERANCE, false)),
+        );
+    for (t0, tolerance, simple) in candidates {
+        if t0.im.abs() > tolerance * (1.0 + t0.norm()) || !real_circles {
             continue;
         }
         let mut found = false;
@@ -354,7 +365,9 @@ pub fn stewart_fk_elimination(
                 found = true;
             }
         }
-        if !found {
+        // A cluster's mean is speculative (two complex roots close to the axis have a real
+        // mean too): only a real simple root that gives no assembly is a failure.
+        if !found && simple {
             failed += 1;
         }
     }
