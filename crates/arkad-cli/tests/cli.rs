@@ -782,4 +782,6 @@ fn identify_rejects_bad_logs_and_flags_with_one_line() {
     fails_with(&out, 2);
     let out = arkad(&["excite", "planar2r", "--harmonics", "1"]);
     fails_with(&out, 2);
+    let out = arkad(&["excite", "planar2r", "--json"]);
+    assert!(fails_with(&out, 2).contains("--out"));
 }

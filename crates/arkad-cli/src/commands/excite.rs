@@ -55,7 +55,7 @@ pub struct Args {
     /// The CSV file to write (standard output without it).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Print the summary as JSON.
+    /// Print the summary as JSON (with --out, so the CSV does not share standard output).
     #[arg(long)]
     json: bool,
 }
@@ -74,6 +74,11 @@ fn header(n: usize) -> String {
 
 /// Optimises the trajectory, writes the CSV and prints the condition number.
 pub fn run(args: Args) -> CliResult {
+    if args.json && args.out.is_none() {
+        return Err(CliError::Input(
+            "--json needs --out FILE: without it the CSV goes to standard output".into(),
+        ));
+    }
     let model = args.robot.load(false)?.model;
     let dyn_options = options(args.rigid);
     if !(args.dt > 0.0 && args.dt.is_finite()) {
