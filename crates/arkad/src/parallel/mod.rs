@@ -36,8 +36,8 @@
 //! | method | here | time per solve | complete | certified | real-time use |
 //! |---|---|---|---|---|---|
 //! | Newton-Raphson | [`stewart_fk_newton`] | 1.4–2.8 µs (3–4 iterations from a guess 3 mm and 1° away) | no: one assembly, the one whose basin holds the guess | no | yes: bounded cost, and the previous cycle's pose is a good guess |
-//! | elimination (6-3) | [`stewart_fk_elimination`] | ≈ 0.3 ms at opt-level 2 (32 determinant evaluations, 16 roots, back-substitution, Newton polish of each real one) | yes, 16 | no, but the degree is known | yes for special geometries; the eliminant must be derived per architecture |
-//! | continuation (6-6) | [`stewart_fk_homotopy`] | ≈ 170 ms (40 paths), plus the start system once per process | yes, 40 with probability one | no (path jumping is guarded against, not excluded) | no; off-line analysis, design, all-solutions checks |
+//! | elimination (6-3) | [`stewart_fk_elimination`] | ≈ 0.14 ms (32 determinant evaluations, 16 roots, back-substitution, Newton polish of each real one) | yes, 16 | no, but the degree is known | yes for special geometries; the eliminant must be derived per architecture |
+//! | continuation (6-6) | [`stewart_fk_homotopy`] | ≈ 130–170 ms (40 paths), plus the start system once per process | yes, 40 with probability one | no (path jumping is guarded against, not excluded) | no; off-line analysis, design, all-solutions checks |
 //! | Gröbner bases | not implemented | seconds and up with exact arithmetic (Faugère & Lazard, "Combinatorial classes of parallel manipulators", *Mech. Mach. Theory* 30(6), 1995; Rouillier 1995) | yes | yes (exact) | no |
 //! | interval analysis | not implemented | milliseconds to seconds, real solutions only (Merlet, "Solving the forward kinematics of a Gough-type parallel manipulator with interval analysis", *IJRR* 23(3), 2004) | yes within a box | yes | with a bounded search region, close to it |
 //!
