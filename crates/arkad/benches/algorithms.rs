@@ -70,5 +70,116 @@ fn jacobian(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, fk, jacobian);
+/// 7-joint trajectory cases of `../shared/peers` (`v_max ∈ [0.5, 3]`, `a_max ∈ [1, 5]`,
+/// `j_max ∈ [2, 20]`, positions in `[−3, 3]`, `|v| ≤ 0.8 v_max`, `|a| ≤ 0.8 a_max`), kept when
+/// both arkad and Ruckig accept them.
+fn otg_cases(rest: bool) -> Vec<arkad::trajectory::otg::OtgInput> {
+    use arkad::trajectory::otg::OtgInput;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let mut out = Vec::new();
+    while out.len() < 1000 {
+        let mut inp = OtgInput::default();
+        for _ in 0..7 {
+            let (vm, am, jm) = (
+                rng.random_range(0.5..3.0),
+                rng.random_range(1.0..5.0),
+                rng.random_range(2.0..20.0),
+            );
+            inp.max_velocity.push(vm);
+            inp.max_acceleration.push(am);
+            inp.max_jerk.push(jm);
+            for s in [&mut inp.current, &mut inp.target] {
+                let f: f64 = if rest { 0.0 } else { 1.0 };
+                s.position.push(rng.random_range(-3.0..3.0));
+                s.velocity.push(f * rng.random_range(-0.8..0.8) * vm);
+                s.acceleration.push(f * rng.random_range(-0.8..0.8) * am);
+            }
+        }
+        if inp.validate().is_ok() && ruckig_input(&inp).1 {
+            out.push(inp);
+        }
+    }
+    out
+}
+
+fn ruckig_input(
+    inp: &arkad::trajectory::otg::OtgInput,
+) -> (rsruckig::prelude::InputParameter<7>, bool) {
+    use rsruckig::prelude::*;
+    let mut r = InputParameter::new(None);
+    for k in 0..7 {
+        r.current_position[k] = inp.current.position[k];
+        r.current_velocity[k] = inp.current.velocity[k];
+        r.current_acceleration[k] = inp.current.acceleration[k];
+        r.target_position[k] = inp.target.position[k];
+        r.target_velocity[k] = inp.target.velocity[k];
+        r.target_acceleration[k] = inp.target.acceleration[k];
+        r.max_velocity[k] = inp.max_velocity[k];
+        r.max_acceleration[k] = inp.max_acceleration[k];
+        r.max_jerk[k] = inp.max_jerk[k];
+    }
+    let otg = Ruckig::<7, IgnoreErrorHandler>::new(None, 0.001);
+    let ok = otg.validate_input(&r, false, true).is_ok();
+    (r, ok)
+}
+
+/// Time-optimal jerk-limited motion of 7 joints: arkad's generator and rsruckig (the Rust
+/// port of Ruckig) on the same cases; and synchronised double-S laws rest to rest.
+fn trajectory(c: &mut Criterion) {
+    use arkad::trajectory::double_s::Move;
+    use arkad::trajectory::otg::{Otg, OtgTrajectory};
+    use arkad::trajectory::sync::{synchronise, LawKind, SyncOptions};
+    use arkad::trajectory::Limits;
+    use rsruckig::prelude::*;
+    let mut group = c.benchmark_group("trajectory");
+    for (rest, label) in [(false, "state_to_state"), (true, "rest_to_rest")] {
+        let cases = otg_cases(rest);
+        let mut otg = Otg::new(7);
+        let mut traj = OtgTrajectory::new(7);
+        let mut i = 0;
+        group.bench_function(BenchmarkId::new("otg_7dof", label), |b| {
+            b.iter(|| {
+                i = (i + 1) % cases.len();
+                black_box(otg.calculate(black_box(&cases[i]), &mut traj).unwrap())
+            })
+        });
+        let inputs: Vec<_> = cases.iter().map(|c| ruckig_input(c).0).collect();
+        let mut ruckig = Ruckig::<7, IgnoreErrorHandler>::new(None, 0.001);
+        let mut rtraj = Trajectory::new(None);
+        let mut i = 0;
+        group.bench_function(BenchmarkId::new("rsruckig_7dof", label), |b| {
+            b.iter(|| {
+                i = (i + 1) % inputs.len();
+                black_box(ruckig.calculate(black_box(&inputs[i]), &mut rtraj).unwrap())
+            })
+        });
+    }
+    let cases: Vec<(Vec<Move>, Vec<Limits>)> = otg_cases(true)
+        .iter()
+        .map(|c| {
+            (
+                (0..7)
+                    .map(|k| Move::rest(c.current.position[k], c.target.position[k]))
+                    .collect(),
+                (0..7)
+                    .map(|k| Limits::new(c.max_velocity[k], c.max_acceleration[k], c.max_jerk[k]))
+                    .collect(),
+            )
+        })
+        .collect();
+    let mut i = 0;
+    group.bench_function(
+        BenchmarkId::new("double_s_sync_7dof", "rest_to_rest"),
+        |b| {
+            b.iter(|| {
+                i = (i + 1) % cases.len();
+                let (m, l) = &cases[i];
+                black_box(synchronise(LawKind::DoubleS, m, l, SyncOptions::default()).unwrap())
+            })
+        },
+    );
+    group.finish();
+}
+
+criterion_group!(benches, fk, jacobian, trajectory);
 criterion_main!(benches);

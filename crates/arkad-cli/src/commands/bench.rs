@@ -138,7 +138,16 @@ pub fn run(args: Args) -> CliResult {
                     .map(|p| (k.to_string(), json!({"ns_per_call": p, "ratio": v / p})))
             })
             .collect();
-        return print_json(&json!({"robot": model.name(), "ns_per_call": ns, "pinocchio": peer}));
+        let traj: Map<String, Value> = super::traj_bench::results(args.iters, args.reps)
+            .iter()
+            .map(|(k, _, v, p)| {
+                let peer = p.map(|p| json!({"ns_per_call": p, "ratio": v / p}));
+                (k.to_string(), json!({"ns_per_call": v, "ruckig": peer}))
+            })
+            .collect();
+        return print_json(
+            &json!({"robot": model.name(), "ns_per_call": ns, "pinocchio": peer, "trajectory": traj}),
+        );
     }
     outln!(
         "{} ({} joints): median of {} loops of {} calls",
@@ -156,6 +165,20 @@ pub fn run(args: Args) -> CliResult {
     )?;
     for (k, what, v) in results {
         let (peer, ratio) = match pinocchio_ns(model.name(), k) {
+            Some(p) => (format!("{p:.0}"), format!("{:.2}", v / p)),
+            None => ("-".into(), "-".into()),
+        };
+        outln!("{k:<16} {v:>10.1} {peer:>10} {ratio:>7}  {what}")?;
+    }
+    outln!(
+        "{:<16} {:>10} {:>10} {:>7}  what (robot-independent)",
+        "key",
+        "ns/call",
+        "ruckig",
+        "ratio"
+    )?;
+    for (k, what, v, p) in super::traj_bench::results(args.iters, args.reps) {
+        let (peer, ratio) = match p {
             Some(p) => (format!("{p:.0}"), format!("{:.2}", v / p)),
             None => ("-".into(), "-".into()),
         };

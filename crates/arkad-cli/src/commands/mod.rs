@@ -21,5 +21,6 @@ pub mod simulate;
 pub mod singularity;
 pub mod statics;
 pub mod traj;
+pub mod traj_bench;
 pub mod traj_spline;
 pub mod traj_svg;

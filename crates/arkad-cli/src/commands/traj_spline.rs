@@ -88,8 +88,11 @@ impl TimingLaw for Multi {
     }
 }
 
+/// Knot times when the file has them, and one row of joint values per point.
+type Points = (Option<Vec<f64>>, Vec<Vec<f64>>);
+
 /// Reads the points file: optional times (shifted to start at 0) and rows of joint values.
-fn read_points(path: &PathBuf) -> Result<(Option<Vec<f64>>, Vec<Vec<f64>>), CliError> {
+fn read_points(path: &PathBuf) -> Result<Points, CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
     let mut lines = text

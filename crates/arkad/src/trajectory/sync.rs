@@ -143,6 +143,31 @@ pub fn synchronise(
     if let Some(pk) = poly_kind(kind) {
         return sync_poly(pk, moves, &limits, options.duration);
     }
+    if let (LawKind::Trapezoidal, Some(t)) = (kind, options.duration) {
+        if moves.iter().all(is_rest) {
+            // Duration and acceleration given: Siciliano eq. 4.9 names the failing bound.
+            let mut laws = Vec::with_capacity(n);
+            for (k, (m, l)) in moves.iter().zip(&limits).enumerate() {
+                let law = Trapezoidal::with_duration_acceleration(m.q0, m.q1, t, l.acceleration)
+                    .map_err(|e| joint_err(k, e))?;
+                if law.cruise_velocity().abs() > l.velocity * (1.0 + 1e-12) {
+                    return Err(Error::infeasible(
+                        "velocity",
+                        format!(
+                            "joint {}: in {t} s with |q̈| = {} the cruise velocity is {}, above the \
+                             limit {}",
+                            k + 1,
+                            l.acceleration,
+                            law.cruise_velocity().abs(),
+                            l.velocity
+                        ),
+                    ));
+                }
+                laws.push(JointLaw::Trapezoidal(law));
+            }
+            return Ok(JointLaws { laws });
+        }
+    }
     // Feasible duration sets.
     let mut sets = Vec::with_capacity(n);
     for (k, (m, l)) in moves.iter().zip(&limits).enumerate() {
