@@ -10,6 +10,7 @@ use arkad::kinematics::ee_pose;
 use arkad::model::robots::builtin;
 use arkad::spatial::quaternion::slerp;
 use arkad::trajectory::arc::Arc;
+use arkad::trajectory::composite::BlendedPolyline;
 use arkad::trajectory::double_s::{DoubleS, Move};
 use arkad::trajectory::frenet::{frames_along, frenet};
 use arkad::trajectory::line::Line;
@@ -235,4 +236,55 @@ fn cartesian_trajectory_and_joint_space() {
             .fold(0.0, f64::max);
         assert!(d < 0.1, "jump of {d} rad between samples");
     }
+}
+
+#[test]
+fn blended_polyline() {
+    let pts = [
+        Vector3::new(0.0, 0.0, 0.0),
+        Vector3::new(1.0, 0.0, 0.0),
+        Vector3::new(1.0, 1.0, 0.5),
+        Vector3::new(2.0, 1.0, 0.5),
+        Vector3::new(3.0, 1.0, 0.5),
+    ];
+    let rho = 0.2;
+    let path = BlendedPolyline::new(&pts, rho).unwrap();
+    // line, arc, line, arc, line, line: the collinear via point needs no blend.
+    assert_eq!(path.pieces().len(), 6);
+    assert!((path.at(0.0).p - pts[0]).norm() < 1e-15);
+    assert!((path.at(path.length()).p - pts[4]).norm() < 1e-12);
+    // C¹: position and tangent continuous at every junction.
+    let mut s0 = 0.0;
+    for piece in path.pieces() {
+        let len = match piece {
+            arkad::trajectory::composite::Piece::Line(l) => l.length(),
+            arkad::trajectory::composite::Piece::Arc(a) => {
+                assert!((a.radius() - rho).abs() < 1e-12);
+                a.length()
+            }
+        };
+        s0 += len;
+        if s0 < path.length() - 1e-9 {
+            let (l, r) = (path.at(s0 - 1e-9), path.at(s0 + 1e-9));
+            assert!(
+                (l.p - r.p).norm() < 1e-8 && (l.dp - r.dp).norm() < 1e-7,
+                "junction at {s0}"
+            );
+        }
+    }
+    // Within ρ(1/cos(θ/2) − 1) of each corner.
+    for (k, theta) in [
+        (1usize, std::f64::consts::FRAC_PI_2),
+        (2, std::f64::consts::FRAC_PI_2),
+    ] {
+        let bound = rho * (1.0 / (theta / 2.0).cos() - 1.0);
+        let best = (0..=20000)
+            .map(|i| (path.at(path.length() * i as f64 / 20000.0).p - pts[k]).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!((best - bound).abs() < 1e-4, "corner {k}: {best} vs {bound}");
+    }
+    assert!(matches!(
+        BlendedPolyline::new(&pts, 0.8),
+        Err(Error::InvalidArgument { .. })
+    ));
 }

@@ -8,6 +8,7 @@ use std::path::PathBuf;
 use arkad::kinematics::ee_pose;
 use arkad::spatial::euler::{rotation_to_rpy, rpy_to_rotation};
 use arkad::trajectory::arc::Arc;
+use arkad::trajectory::composite::BlendedPolyline;
 use arkad::trajectory::double_s::Move;
 use arkad::trajectory::line::Line;
 use arkad::trajectory::operational::{
@@ -27,7 +28,7 @@ use crate::{CliError, CliResult};
 /// The path primitive.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
 pub enum Kind {
-    /// Straight segment through two points.
+    /// Straight segment through two points; through more, a polyline with --blend arcs.
     Line,
     /// Circular arc through three points.
     Arc,
@@ -83,6 +84,9 @@ pub struct Args {
     /// Duration (s) instead of the minimum time.
     #[arg(long)]
     duration: Option<f64>,
+    /// Blend radius at the via points of a line through more than two points (m).
+    #[arg(long, default_value_t = 0.0)]
+    blend: f64,
     /// IK seed for the first sample (default: the middle of the joint limits).
     #[arg(long, allow_hyphen_values = true)]
     seed: Option<String>,
@@ -126,7 +130,7 @@ pub fn run(a: Args) -> CliResult {
     let model = a.robot.load(false)?.model;
     let pts = parse_points(&a.points)?;
     let need = match a.kind {
-        Kind::Line => Some(2),
+        Kind::Line => None,
         Kind::Arc => Some(3),
         Kind::Spline => None,
     };
@@ -153,7 +157,16 @@ pub fn run(a: Args) -> CliResult {
     };
     let orientation = OrientationInterp::new(r_start, r_end);
     match a.kind {
-        Kind::Line => finish(&a, &model, &seed, Line::new(pts[0], pts[1])?, orientation),
+        Kind::Line if pts.len() == 2 => {
+            finish(&a, &model, &seed, Line::new(pts[0], pts[1])?, orientation)
+        }
+        Kind::Line => finish(
+            &a,
+            &model,
+            &seed,
+            BlendedPolyline::new(&pts, a.blend)?,
+            orientation,
+        ),
         Kind::Arc => finish(
             &a,
             &model,

@@ -17,6 +17,7 @@
 //! | [`spline`] | cubic splines (natural, clamped, virtual points), O(N) |
 //! | [`knots`] | time allocation of the knots: uniform, chord length, centripetal |
 //! | [`path`], [`line`], [`arc`], [`spline_path`] | operational-space paths by arc length |
+//! | [`composite`] | segments through via points with circular blends |
 //! | [`frenet`] | Frenet frames, rotation-minimising where undefined |
 //! | [`orientation`] | orientation interpolation (axis-angle, = slerp) |
 //! | [`operational`] | path + timing law + orientation, sampled; joint space by IK with violations |
@@ -27,6 +28,7 @@
 //! state (positions continue with the boundary velocity only where a type says so).
 
 pub mod arc;
+pub mod composite;
 pub mod double_s;
 pub mod frenet;
 pub mod knots;
