@@ -284,6 +284,14 @@ impl DoubleS {
                 peak_acceleration: 0.0,
             });
         }
+        if f.v0 == 0.0 && f.v1 == 0.0 {
+            // Rest to rest: T(v) = h/v + T_{0→v} is monotone and T(h/T) ≥ T, so one bisection
+            // on [h/T, v*] suffices.
+            let vc = bisect((f.h / duration).min(vstar), vstar, |v| {
+                f.time(v) >= duration
+            });
+            return Ok(Self::build(&m, s, &f, vc));
+        }
         for (hi, lo) in cells(&f, vstar) {
             let (th, tl) = (f.time(hi), f.time(lo));
             if th <= duration && duration <= tl {
