@@ -197,6 +197,30 @@ fn traj_spline_from_csv() {
         let last = v["samples"].as_array().unwrap().last().unwrap().clone();
         assert!((last["q"][0].as_f64().unwrap() - 2.0).abs() < 1e-12, "{bc}");
     }
+    let svg = tmp("cmp.svg");
+    let out = arkad(&[
+        "traj",
+        "spline",
+        "--points",
+        pts.to_str().unwrap(),
+        "--bc",
+        "virtual",
+        "--times",
+        "uniform",
+        "--duration",
+        "3",
+        "--compare-polynomial",
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(std::fs::read_to_string(&svg)
+        .unwrap()
+        .contains("degree N+3"));
     let out = arkad(&["traj", "spline", "--points", pts.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     std::fs::write(&pts, "t,q1\n0,0\n2,1\n1,2\n").unwrap();

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use arkad::trajectory::knots::{allocate, TimeAllocation};
 use arkad::trajectory::multipoint::CubicSegments;
-use arkad::trajectory::spline::{CubicSpline, EndConditions};
+use arkad::trajectory::spline::{global_polynomial, CubicSpline, EndConditions};
 use arkad::trajectory::{JointLaws, TimingLaw};
 
 use crate::commands::traj::{emit, per_joint, OutputArgs};
@@ -62,6 +62,10 @@ pub struct Args {
     /// End acceleration (virtual end conditions).
     #[arg(long, allow_hyphen_values = true)]
     a1: Option<String>,
+    /// With --svg: plot instead the spline against the single polynomial of degree N + 3
+    /// through the same points with the same end velocities and accelerations.
+    #[arg(long, requires = "svg")]
+    compare_polynomial: bool,
     #[command(flatten)]
     out: OutputArgs,
 }
@@ -192,5 +196,82 @@ pub fn run(a: Args) -> CliResult {
         };
         laws.push(Multi::Spline(CubicSpline::new(&t, &q, bc)?));
     }
-    emit(&JointLaws { laws }, &a.out, None)
+    let traj = JointLaws { laws };
+    if a.compare_polynomial {
+        let mut out = a.out.clone();
+        let svg = out.svg.take().unwrap_or_default();
+        emit(&traj, &out, None)?;
+        let polys: Vec<Vec<f64>> = (0..n)
+            .map(|j| {
+                let q: Vec<f64> = rows.iter().map(|r| r[j]).collect();
+                global_polynomial(&t, &q, (v0[j], v1[j]), (a0[j], a1[j]))
+            })
+            .collect::<Result<_, _>>()?;
+        return compare_plot(&svg, &t, &rows, &traj, &polys)
+            .map_err(|e| CliError::Output(format!("{}: {e}", svg.display())));
+    }
+    emit(&traj, &a.out, None)
+}
+
+/// Positions of the spline (solid) and of the degree N + 3 polynomial (dashed), with the points.
+fn compare_plot(
+    path: &std::path::Path,
+    t: &[f64],
+    rows: &[Vec<f64>],
+    traj: &JointLaws<Multi>,
+    polys: &[Vec<f64>],
+) -> Result<(), Box<dyn std::error::Error>> {
+    use plotters::prelude::*;
+    let span = t[t.len() - 1] - t[0];
+    let xs: Vec<f64> = (0..=1000)
+        .map(|k| t[0] + span * k as f64 / 1000.0)
+        .collect();
+    let poly = |c: &[f64], x: f64| {
+        c.iter()
+            .rev()
+            .fold(0.0, |acc, ck| acc * ((x - t[0]) / span) + ck)
+    };
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for (j, c) in polys.iter().enumerate() {
+        for &x in &xs {
+            for v in [poly(c, x), traj.laws[j].eval(x).q] {
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+        }
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-9);
+    let root = SVGBackend::new(path, (960, 480)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "cubic spline (solid) vs degree N+3 polynomial (dashed)",
+            ("sans-serif", 18),
+        )
+        .margin(10)
+        .x_label_area_size(30)
+        .y_label_area_size(60)
+        .build_cartesian_2d(t[0]..t[t.len() - 1], lo - pad..hi + pad)?;
+    chart.configure_mesh().x_desc("t (s)").y_desc("q").draw()?;
+    for (j, c) in polys.iter().enumerate() {
+        let color = Palette99::pick(j).to_rgba();
+        chart.draw_series(LineSeries::new(
+            xs.iter().map(|&x| (x, traj.laws[j].eval(x).q)),
+            color.stroke_width(2),
+        ))?;
+        chart.draw_series(DashedLineSeries::new(
+            xs.iter().map(|&x| (x, poly(c, x))),
+            6,
+            4,
+            color.stroke_width(1),
+        ))?;
+        chart.draw_series(
+            t.iter()
+                .zip(rows)
+                .map(|(&x, r)| Circle::new((x, r[j]), 3, color.filled())),
+        )?;
+    }
+    root.present()?;
+    Ok(())
 }
