@@ -188,7 +188,14 @@ pub fn run(args: Args) -> CliResult {
                     .map(|p| (k.to_string(), json!({"ns_per_call": p, "ratio": v / p})))
             })
             .collect();
-        let mut v = json!({"robot": model.name(), "ns_per_call": ns, "pinocchio": peer});
+        let traj: Map<String, Value> = super::traj_bench::results(args.iters, args.reps)
+            .iter()
+            .map(|(k, _, v, p)| {
+                let peer = p.map(|p| json!({"ns_per_call": p, "ratio": v / p}));
+                (k.to_string(), json!({"ns_per_call": v, "ruckig": peer}))
+            })
+            .collect();
+        let mut v = json!({"robot": model.name(), "ns_per_call": ns, "pinocchio": peer, "trajectory": traj});
         if !ik_stats.is_empty() {
             v["ik"] = Value::Array(ik_stats.iter().map(|s| s.to_json()).collect());
         }
@@ -231,6 +238,20 @@ pub fn run(args: Args) -> CliResult {
         for l in lines {
             outln!("{l}")?;
         }
+    }
+    outln!(
+        "{:<16} {:>10} {:>10} {:>7}  what (robot-independent)",
+        "key",
+        "ns/call",
+        "ruckig",
+        "ratio"
+    )?;
+    for (k, what, v, p) in super::traj_bench::results(args.iters, args.reps) {
+        let (peer, ratio) = match p {
+            Some(p) => (format!("{p:.0}"), format!("{:.2}", v / p)),
+            None => ("-".into(), "-".into()),
+        };
+        outln!("{k:<16} {v:>10.1} {peer:>10} {ratio:>7}  {what}")?;
     }
     Ok(())
 }

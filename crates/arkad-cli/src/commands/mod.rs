@@ -26,6 +26,7 @@ pub mod simulate;
 pub mod singularity;
 pub mod statics;
 pub mod traj;
+pub mod traj_bench;
 pub mod traj_spline;
 pub mod traj_svg;
 pub mod workspace;
