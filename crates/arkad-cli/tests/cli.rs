@@ -1,56 +1,11 @@
 //! The `arkad` binary as scripts use it: exit codes, JSON keys, one line per error.
 
-use std::io::Write;
-use std::process::{Command, Output, Stdio};
+mod common;
 
+use std::process::Output;
+
+use common::*;
 use serde_json::Value;
-
-fn arkad(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_arkad"))
-        .args(args)
-        .output()
-        .expect("arkad runs")
-}
-
-fn arkad_stdin(args: &[&str], input: &str) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_arkad"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("arkad runs");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    child.wait_with_output().unwrap()
-}
-
-fn json(out: &Output) -> Value {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
-
-fn stderr_line(out: &Output) -> String {
-    let e = String::from_utf8_lossy(&out.stderr).to_string();
-    assert_eq!(
-        e.trim_end().lines().count(),
-        1,
-        "one readable line, got: {e}"
-    );
-    assert!(
-        !e.contains("panicked") && !e.contains("RUST_BACKTRACE"),
-        "{e}"
-    );
-    e
-}
 
 #[test]
 fn fk_json_has_every_representation() {

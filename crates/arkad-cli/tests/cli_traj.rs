@@ -1,43 +1,10 @@
 //! `arkad traj`, `arkad otg` and `arkad path` as scripts use them: the JSON keys, the CSV
 //! header, exit codes and one-line errors.
 
-use std::io::Write;
-use std::process::{Command, Output, Stdio};
+mod common;
 
+use common::*;
 use serde_json::Value;
-
-fn arkad(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_arkad"))
-        .args(args)
-        .output()
-        .expect("arkad runs")
-}
-
-fn arkad_stdin(args: &[&str], input: &str) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_arkad"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("arkad runs");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    child.wait_with_output().unwrap()
-}
-
-fn json(out: &Output) -> Value {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
 
 fn tmp(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("arkad-cli-traj-{}", std::process::id()));

@@ -1,0 +1,59 @@
+//! Helpers shared by the CLI test files: run the `arkad` binary, read its JSON, check its
+//! one-line errors.
+#![allow(dead_code)]
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+use serde_json::Value;
+
+/// Runs `arkad` with `args`.
+pub fn arkad(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_arkad"))
+        .args(args)
+        .output()
+        .expect("arkad runs")
+}
+
+/// Runs `arkad` with `args`, feeding `input` on standard input.
+pub fn arkad_stdin(args: &[&str], input: &str) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_arkad"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("arkad runs");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
+}
+
+/// The standard output of a successful run, as JSON.
+pub fn json(out: &Output) -> Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+/// The one readable line a failed run prints on standard error.
+pub fn stderr_line(out: &Output) -> String {
+    let e = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(
+        e.trim_end().lines().count(),
+        1,
+        "one readable line, got: {e}"
+    );
+    assert!(
+        !e.contains("panicked") && !e.contains("RUST_BACKTRACE"),
+        "{e}"
+    );
+    e
+}
