@@ -5,8 +5,14 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use std::hint::black_box;
+
 use arkad::kinematics::{forward_kinematics, update_frames};
 use arkad::model::robots::{builtin, BUILTINS};
+use arkad::parallel::{
+    delta_fk, delta_ik, delta_jacobian, pose_from_xyz_rpy, robots, stewart_fk_newton, stewart_ik,
+    stewart_jacobian, stewart_singularity, NewtonFkSettings,
+};
 
 struct Counting;
 
@@ -31,6 +37,7 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn hot_paths_do_not_allocate() {
+    parallel_hot_paths_do_not_allocate();
     for b in BUILTINS {
         let model = builtin(b.name).unwrap();
         let mut data = model.data();
@@ -256,4 +263,28 @@ fn ik_does_not_allocate(model: &arkad::Model, data: &mut arkad::Data, neutral: &
         let after = ALLOCATIONS.load(Ordering::SeqCst);
         assert_eq!(after - before, 0, "{} {method}: IK allocated", model.name());
     }
+}
+
+/// The parallel robots' hot paths: inverse kinematics, Newton's direct kinematics, the
+/// Jacobians and singularity measures of the Stewart platform, the delta robot's closed forms.
+fn parallel_hot_paths_do_not_allocate() {
+    let hexapod = robots::stewart("stewart-6-6").unwrap();
+    let delta = robots::delta("delta").unwrap();
+    let pose = pose_from_xyz_rpy([0.01, -0.02, 0.36, 0.03, 0.02, -0.05]);
+    let lengths = stewart_ik(&hexapod, &pose).unwrap().lengths;
+    let settings = NewtonFkSettings::default();
+    let p = *delta.home() + nalgebra::Vector3::new(0.05, -0.03, 0.02);
+    let angles = delta_ik(&delta, &p).unwrap().angles;
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for _ in 0..10 {
+        black_box(stewart_ik(&hexapod, &pose).unwrap());
+        black_box(stewart_jacobian(&hexapod, &pose).unwrap());
+        black_box(stewart_singularity(&hexapod, &pose).unwrap());
+        black_box(stewart_fk_newton(&hexapod, &lengths, hexapod.home(), &settings).unwrap());
+        black_box(delta_ik(&delta, &p).unwrap());
+        black_box(delta_fk(&delta, &angles).unwrap());
+        black_box(delta_jacobian(&delta, &angles, &p).unwrap());
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert_eq!(after - before, 0, "a parallel-robot hot path allocated");
 }
