@@ -1,17 +1,23 @@
 //! The joint-space inertia matrix by the composite rigid body algorithm (CRBA).
 //!
-//! Featherstone 2008, RBDA Table 6.2 (Walker & Orin 1982), in the world frame, where the
-//! composite inertias add without transforms:
+//! Featherstone 2008, RBDA Table 6.2 (Walker & Orin 1982), in body frames, with
+//! `x_i = λ(i)_X_i(q_i)` (parent ← child) and `S_i`, `I_i` constant in body i's frame:
 //!
 //! ```text
-//! (1) IC_i = I_i + Σ_{children c} IC_c          (tip to base; I_i the world inertia of body i)
-//! (2) α_i = IC_i·S_i
-//! (3) M_ij = M_ji = S_jᵀ·α_i   for every j on the path from i to the root (j ⪯ i)
+//! (1) IC_i = I_i + Σ_{children c} x_c*·IC_c·x_c⁻¹   (tip to base)
+//! (2) F = IC_i·S_i,  M_ii = S_iᵀ·F
+//! (3) for j = i, λ(i), ... while λ(j) exists:  F = x_j*·F,  j = λ(j),  M_ij = M_ji = S_jᵀ·F
 //! (4) M_ii += G_i²·Jm_i         (motor inertia, unless rigid)
 //! ```
 //!
-//! The full symmetric matrix is written (not a triangle). Mimic joints contract (3) into
-//! `M[k_i, k_j] += m_i·m_j·S_jᵀ·α_i`.
+//! No world poses are formed: each composite inertia moves one link up by its parent transform,
+//! and each force column `F` is carried up the chain by the same transforms (Pinocchio's
+//! `LOCAL` convention). The full symmetric matrix is written (not a triangle). Mimic joints
+//! contract (3) into `M[k_i, k_j] += m_i·m_j·S_jᵀ·F`.
+//!
+//! The world-frame variant (world inertias add without transforms, `α_i = IC_i·S_i`,
+//! `M_ij = S_jᵀ·α_i`) is kept for the algorithms that need world composites
+//! ([`coriolis`](super::coriolis), [`derivatives`](super::derivatives)).
 
 use nalgebra::DMatrix;
 
@@ -21,7 +27,8 @@ use crate::model::{Data, Model};
 
 /// The joint-space inertia matrix `M(q)` (nq × nq, kg·m² / kg), into
 /// `data.dynamics.mass_matrix`; with [`DynamicsOptions::RIGID`] without motor inertia.
-/// Also fills the kinematics blocks of `data`. Allocates nothing.
+/// Works in body frames (it fills `data.dynamics.body.x` and `.inertia`, not the kinematics
+/// blocks of `data`). Allocates nothing.
 ///
 /// ```
 /// use arkad::dynamics::{crba, DynamicsOptions};
@@ -38,11 +45,74 @@ pub fn crba<'a>(
 ) -> Result<&'a DMatrix<f64>> {
     model.check_q("q", q)?;
     options.validate()?;
-    world_bodies_from_q(model, data, q);
     let d = &mut data.dynamics;
-    composite_pass(model, d);
-    fill_mass_matrix(model, d, options);
+    local_composites(model, d, q);
+    fill_local(model, d, options);
     Ok(&d.mass_matrix)
+}
+
+/// Equation (1) in body frames: `body.x` the parent transforms, `body.inertia` the composite
+/// inertias.
+#[inline]
+fn local_composites(model: &Model, d: &mut DynamicsData, q: &[f64]) {
+    let (b, c) = (&mut d.body, &d.consts);
+    let joints = model.joints();
+    for (i, j) in joints.iter().enumerate() {
+        b.x[i] = j.parent_from_child(j.value(q));
+        b.inertia[i] = c.inertia[i];
+    }
+    for (i, j) in joints.iter().enumerate().rev() {
+        if let Some(p) = j.parent {
+            let moved = b.inertia[i].transform(&b.x[i]);
+            b.inertia[p] += moved;
+        }
+    }
+}
+
+/// Equations (2)–(4) from `body.inertia` and `body.x`.
+#[inline]
+fn fill_local(model: &Model, d: &mut DynamicsData, options: &DynamicsOptions) {
+    let (b, c, m) = (&d.body, &d.consts, &mut d.mass_matrix);
+    let joints = model.joints();
+    let armature = |i: usize| {
+        if options.motor_inertia {
+            c.armature[i]
+        } else {
+            0.0
+        }
+    };
+    if !c.has_mimic {
+        // One joint per column: write each entry once (zeros stay only between branches).
+        let n = joints.len();
+        let out = m.as_mut_slice();
+        out.fill(0.0);
+        for i in 0..n {
+            let mut f = c.axis[i].inertia_times(&b.inertia[i], &c.s[i]);
+            out[i * n + i] = c.axis[i].dot(&c.s[i], &f) + armature(i);
+            let mut j = i;
+            while let Some(k) = joints[j].parent {
+                f = f.transform(&b.x[j]);
+                let v = c.axis[k].dot(&c.s[k], &f);
+                out[i * n + k] = v;
+                out[k * n + i] = v;
+                j = k;
+            }
+        }
+        return;
+    }
+    m.fill(0.0);
+    for i in 0..joints.len() {
+        let mut f = c.axis[i].inertia_times(&b.inertia[i], &c.s[i]);
+        c.add(m, i, i, c.axis[i].dot(&c.s[i], &f) + armature(i));
+        let mut j = i;
+        while let Some(k) = joints[j].parent {
+            f = f.transform(&b.x[j]);
+            let v = c.axis[k].dot(&c.s[k], &f);
+            c.add(m, i, k, v);
+            c.add(m, k, i, v);
+            j = k;
+        }
+    }
 }
 
 /// Equations (1)–(2): `world.inertia` becomes the composite inertias, `world.alpha` the `α_i`.

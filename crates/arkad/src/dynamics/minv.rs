@@ -38,6 +38,8 @@ pub fn minv<'a>(
     options.validate()?;
     if data.dynamics.consts.has_mimic {
         crba(model, data, q, options)?;
+        // crba works in body frames; the kinematics blocks are part of this function's output.
+        crate::kinematics::forward::forward_pass(model, data, q);
         let d = &mut data.dynamics;
         factor(&d.mass_matrix, &mut d.cholesky).map_err(|k| singular_inertia(model, k, false))?;
         inverse(&d.cholesky, &mut d.minv);

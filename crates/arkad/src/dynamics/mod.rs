@@ -116,8 +116,8 @@ impl Default for DynamicsOptions {
 /// | block | filled by |
 /// |---|---|
 /// | `joint` | every algorithm (joint rates gathered from q̇, q̈, joint torques) |
-/// | `body` | [`rnea`](rnea::rnea), [`gravity`](rnea::gravity), [`nonlinear_effects`](rnea::nonlinear_effects), [`kinetic_energy`](energy::kinetic_energy) |
-/// | `world` | [`crba`](crba::crba), [`coriolis`](coriolis::coriolis), [`rnea_derivatives`](derivatives::rnea_derivatives), [`aba`](aba::aba), [`minv`](minv::minv), [`mass_matrix_derivatives`](coriolis::mass_matrix_derivatives) |
+/// | `body` | [`crba`](crba::crba) (`x`, `inertia`), [`rnea`](rnea::rnea), [`gravity`](rnea::gravity), [`nonlinear_effects`](rnea::nonlinear_effects), [`kinetic_energy`](energy::kinetic_energy) |
+/// | `world` | [`coriolis`](coriolis::coriolis), [`rnea_derivatives`](derivatives::rnea_derivatives), [`aba`](aba::aba), [`minv`](minv::minv), [`mass_matrix_derivatives`](coriolis::mass_matrix_derivatives) |
 /// | `articulated` | [`aba`](aba::aba), [`minv`](minv::minv) |
 /// | results | the algorithm named in each field's documentation |
 #[derive(Debug, Clone)]
@@ -168,6 +168,8 @@ pub struct DynamicsData {
 pub(crate) struct ModelConstants {
     /// Motion subspace of each joint in its body frame.
     pub s: Vec<Motion>,
+    /// Which of `s` are exactly a frame axis.
+    pub axis: Vec<AxisSubspace>,
     /// Each body's spatial inertia in its body frame (payload included).
     pub inertia: Vec<SpatialInertia>,
     /// Reflected motor inertia `G²·Jm` of each joint.
@@ -178,6 +180,70 @@ pub(crate) struct ModelConstants {
     pub multiplier: Vec<f64>,
     /// Whether the coupling is not the identity (`k_i = i`, `m_i = 1`): a mimic joint.
     pub has_mimic: bool,
+}
+
+/// A motion subspace that is exactly a frame axis, `[e_k; 0]` or `[0; e_k]`: its products
+/// with forces and inertias are read off rather than multiplied out (the same values, since
+/// the other terms are exact zeros).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum AxisSubspace {
+    /// `[e_k; 0]` (prismatic along frame axis k).
+    Linear(usize),
+    /// `[0; e_k]` (revolute about frame axis k).
+    Angular(usize),
+    /// Any other.
+    General,
+}
+
+impl AxisSubspace {
+    fn classify(s: &Motion) -> Self {
+        let unit = |v: &nalgebra::Vector3<f64>| {
+            (0..3).find(|&k| (0..3).all(|i| v[i] == if i == k { 1.0 } else { 0.0 }))
+        };
+        let zero = |v: &nalgebra::Vector3<f64>| v.iter().all(|&x| x == 0.0);
+        match (unit(&s.linear), unit(&s.angular)) {
+            (Some(k), None) if zero(&s.angular) => Self::Linear(k),
+            (None, Some(k)) if zero(&s.linear) => Self::Angular(k),
+            _ => Self::General,
+        }
+    }
+
+    /// `sᵀ·f`, with `s` the subspace this classifies.
+    #[inline]
+    pub(crate) fn dot(self, s: &Motion, f: &Force) -> f64 {
+        match self {
+            Self::Linear(k) => f.linear[k],
+            Self::Angular(k) => f.angular[k],
+            Self::General => s.dot(f),
+        }
+    }
+
+    /// `I·s = [m·v + ω × h; Ī·ω + h × v]`, with `s` the subspace this classifies.
+    #[inline]
+    pub(crate) fn inertia_times(self, i: &SpatialInertia, s: &Motion) -> Force {
+        let h = &i.first_moment;
+        // e_k × h has h[b] → −a-th and h[a] → b-th entries, (k, a, b) cyclic.
+        let cyclic = |k: usize| ((k + 1) % 3, (k + 2) % 3);
+        match self {
+            Self::Linear(k) => {
+                let (a, b) = cyclic(k);
+                let mut linear = nalgebra::Vector3::zeros();
+                linear[k] = i.mass;
+                let mut angular = nalgebra::Vector3::zeros();
+                angular[a] = h[b];
+                angular[b] = -h[a];
+                Force::new(linear, angular)
+            }
+            Self::Angular(k) => {
+                let (a, b) = cyclic(k);
+                let mut linear = nalgebra::Vector3::zeros();
+                linear[a] = -h[b];
+                linear[b] = h[a];
+                Force::new(linear, i.rotational.column(k).into_owned())
+            }
+            Self::General => i.mul_motion(s),
+        }
+    }
 }
 
 /// Joint-level rates and torques (one entry per joint; with mimic joints there are more joints
@@ -203,6 +269,9 @@ pub struct BodyBlock {
     pub a: Vec<Motion>,
     /// Body forces: `I·a + v ×* I·v`, then the whole subtree's after the backward pass.
     pub f: Vec<Force>,
+    /// Composite inertia `IC_i` of the subtree of body i, in body i's frame
+    /// ([`crba`](crba::crba)).
+    pub inertia: Vec<SpatialInertia>,
 }
 
 /// World-frame quantities (all spatial vectors at the world origin, in world axes).
@@ -276,7 +345,9 @@ impl DynamicsData {
                 }
             })
             .collect();
+        let s: Vec<Motion> = s;
         let consts = ModelConstants {
+            axis: s.iter().map(AxisSubspace::classify).collect(),
             s,
             inertia: model
                 .body_inertias()
@@ -307,6 +378,7 @@ impl DynamicsData {
                 v: motions(),
                 a: motions(),
                 f: forces(),
+                inertia: vec![SpatialInertia::zero(); n],
             },
             world: WorldBlock {
                 s: motions(),
