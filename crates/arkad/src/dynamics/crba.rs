@@ -91,8 +91,13 @@ fn fill_local(model: &Model, d: &mut DynamicsData, options: &DynamicsOptions) {
             out[i * n + i] = c.axis[i].dot(&c.s[i], &f) + armature(i);
             let mut j = i;
             while let Some(k) = joints[j].parent {
-                f = f.transform(&b.x[j]);
-                let v = c.axis[k].dot(&c.s[k], &f);
+                // At the root only the one entry S_kᵀ·F of the carried force is needed.
+                let v = if joints[k].parent.is_some() {
+                    f = f.transform(&b.x[j]);
+                    c.axis[k].dot(&c.s[k], &f)
+                } else {
+                    c.axis[k].dot_transformed(&c.s[k], &f, &b.x[j])
+                };
                 out[i * n + k] = v;
                 out[k * n + i] = v;
                 j = k;

@@ -68,7 +68,7 @@ pub use simulate::{
     SimulationStatus, TorqueLaw,
 };
 
-use nalgebra::{DMatrix, DVector, Matrix6xX};
+use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
 
 use crate::error::{check_finite, check_len, Error, Result};
 use crate::model::Model;
@@ -197,10 +197,10 @@ pub(crate) enum AxisSubspace {
 
 impl AxisSubspace {
     fn classify(s: &Motion) -> Self {
-        let unit = |v: &nalgebra::Vector3<f64>| {
+        let unit = |v: &Vector3<f64>| {
             (0..3).find(|&k| (0..3).all(|i| v[i] == if i == k { 1.0 } else { 0.0 }))
         };
-        let zero = |v: &nalgebra::Vector3<f64>| v.iter().all(|&x| x == 0.0);
+        let zero = |v: &Vector3<f64>| v.iter().all(|&x| x == 0.0);
         match (unit(&s.linear), unit(&s.angular)) {
             (Some(k), None) if zero(&s.angular) => Self::Linear(k),
             (None, Some(k)) if zero(&s.linear) => Self::Angular(k),
@@ -219,30 +219,58 @@ impl AxisSubspace {
     }
 
     /// `I·s = [m·v + ω × h; Ī·ω + h × v]`, with `s` the subspace this classifies.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn inertia_times(self, i: &SpatialInertia, s: &Motion) -> Force {
         let h = &i.first_moment;
-        // e_k × h has h[b] → −a-th and h[a] → b-th entries, (k, a, b) cyclic.
-        let cyclic = |k: usize| ((k + 1) % 3, (k + 2) % 3);
+        // With (k, a, b) cyclic, e_k × h = h[a]·e_b − h[b]·e_a.
         match self {
             Self::Linear(k) => {
                 let (a, b) = cyclic(k);
-                let mut linear = nalgebra::Vector3::zeros();
+                let mut linear = Vector3::zeros();
                 linear[k] = i.mass;
-                let mut angular = nalgebra::Vector3::zeros();
+                let mut angular = Vector3::zeros();
                 angular[a] = h[b];
                 angular[b] = -h[a];
                 Force::new(linear, angular)
             }
             Self::Angular(k) => {
                 let (a, b) = cyclic(k);
-                let mut linear = nalgebra::Vector3::zeros();
+                let mut linear = Vector3::zeros();
                 linear[a] = -h[b];
                 linear[b] = h[a];
                 Force::new(linear, i.rotational.column(k).into_owned())
             }
             Self::General => i.mul_motion(s),
         }
+    }
+
+    /// `sᵀ·(a_from_b*·f)` for a force `f` in frame B: only the entry of the transformed force
+    /// that `s` picks is formed.
+    #[inline(always)]
+    pub(crate) fn dot_transformed(self, s: &Motion, f: &Force, a_from_b: &Transform) -> f64 {
+        let r = a_from_b.rotation.matrix();
+        let row =
+            |k: usize, v: &Vector3<f64>| r[(k, 0)] * v[0] + r[(k, 1)] * v[1] + r[(k, 2)] * v[2];
+        match self {
+            Self::Linear(k) => row(k, &f.linear),
+            Self::Angular(k) => {
+                // n_A = R·n + p × (R·f), entry k.
+                let (a, b) = cyclic(k);
+                let p = &a_from_b.translation.vector;
+                row(k, &f.angular) + p[a] * row(b, &f.linear) - p[b] * row(a, &f.linear)
+            }
+            Self::General => s.dot(&f.transform(a_from_b)),
+        }
+    }
+}
+
+/// The other two axes `(a, b)` with `(k, a, b)` a cyclic permutation of `(0, 1, 2)`.
+#[inline(always)]
+fn cyclic(k: usize) -> (usize, usize) {
+    match k {
+        0 => (1, 2),
+        1 => (2, 0),
+        _ => (0, 1),
     }
 }
 
