@@ -72,7 +72,7 @@ fn local_composites(model: &Model, d: &mut DynamicsData, q: &[f64]) {
 /// Equations (2)–(4) from `body.inertia` and `body.x`.
 #[inline]
 fn fill_local(model: &Model, d: &mut DynamicsData, options: &DynamicsOptions) {
-    let (b, c, m) = (&d.body, &d.consts, &mut d.mass_matrix);
+    let (b, c, m) = (&mut d.body, &d.consts, &mut d.mass_matrix);
     let joints = model.joints();
     let armature = |i: usize| {
         if options.motor_inertia {
@@ -81,9 +81,42 @@ fn fill_local(model: &Model, d: &mut DynamicsData, options: &DynamicsOptions) {
             0.0
         }
     };
+    let n = joints.len();
+    let chain = joints
+        .iter()
+        .enumerate()
+        .all(|(i, j)| j.parent == i.checked_sub(1));
+    if !c.has_mimic && chain {
+        // A serial chain: all columns of the subtree move up together (independent transforms
+        // rather than one long dependency chain per column), each entry written once.
+        let (cols, out) = (&mut b.columns, m.as_mut_slice());
+        for j in (0..n).rev() {
+            cols[j] = c.axis[j].inertia_times(&b.inertia[j], &c.s[j]);
+            out[j * n + j] = c.axis[j].dot(&c.s[j], &cols[j]) + armature(j);
+            // Row 0 was written from frame 1 (below); the columns never reach frame 0.
+            for col in (j + 1..n).filter(|_| j > 0) {
+                let v = c.axis[j].dot(&c.s[j], &cols[col]);
+                out[col * n + j] = v;
+                out[j * n + col] = v;
+            }
+            if j == 1 {
+                // At the root only the one entry S_0ᵀ·F of each carried column is needed.
+                for col in 1..n {
+                    let v = c.axis[0].dot_transformed(&c.s[0], &cols[col], &b.x[1]);
+                    out[col * n] = v;
+                    out[col] = v;
+                }
+            } else if j > 1 {
+                let x = &b.x[j];
+                for f in &mut cols[j..n] {
+                    *f = f.transform(x);
+                }
+            }
+        }
+        return;
+    }
     if !c.has_mimic {
         // One joint per column: write each entry once (zeros stay only between branches).
-        let n = joints.len();
         let out = m.as_mut_slice();
         out.fill(0.0);
         for i in 0..n {

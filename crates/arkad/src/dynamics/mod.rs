@@ -300,6 +300,9 @@ pub struct BodyBlock {
     /// Composite inertia `IC_i` of the subtree of body i, in body i's frame
     /// ([`crba`](crba::crba)).
     pub inertia: Vec<SpatialInertia>,
+    /// The force columns `IC_c·S_c` of body i's subtree carried into body i's frame
+    /// ([`crba`](crba::crba) on a serial chain).
+    pub columns: Vec<Force>,
 }
 
 /// World-frame quantities (all spatial vectors at the world origin, in world axes).
@@ -407,6 +410,7 @@ impl DynamicsData {
                 a: motions(),
                 f: forces(),
                 inertia: vec![SpatialInertia::zero(); n],
+                columns: forces(),
             },
             world: WorldBlock {
                 s: motions(),
