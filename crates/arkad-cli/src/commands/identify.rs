@@ -476,18 +476,7 @@ fn plot(
                 .collect()
         };
         let (m, p) = (series(measured), series(predicted));
-        let (lo, hi) = m
-            .iter()
-            .chain(&p)
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (_, v)| {
-                (a.min(*v), b.max(*v))
-            });
-        let pad = ((hi - lo) * 0.05).max(1e-9);
-        let (lo, hi) = if lo.is_finite() {
-            (lo - pad, hi + pad)
-        } else {
-            (-1.0, 1.0)
-        };
+        let (lo, hi) = crate::output::plot_range(m.iter().chain(&p).map(|(_, v)| *v));
         let mut chart = ChartBuilder::on(area)
             .caption(
                 format!("{} torque, {what} data", model.dof_names()[j]),

@@ -451,15 +451,7 @@ fn plot(path: &Path, model: &Model, rows: &[Vec<f64>]) -> Result<(), Box<dyn std
         let values = rows
             .iter()
             .flat_map(|r| r[first..first + count].iter().copied());
-        let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        });
-        let pad = ((hi - lo) * 0.05).max(1e-9);
-        let (lo, hi) = if lo.is_finite() {
-            (lo - pad, hi + pad)
-        } else {
-            (-1.0, 1.0)
-        };
+        let (lo, hi) = crate::output::plot_range(values);
         let mut chart = ChartBuilder::on(area)
             .caption(title, ("sans-serif", 18))
             .margin(10)

@@ -231,17 +231,10 @@ fn compare_plot(
             .rev()
             .fold(0.0, |acc, ck| acc * ((x - t[0]) / span) + ck)
     };
-    let mut lo = f64::INFINITY;
-    let mut hi = f64::NEG_INFINITY;
-    for (j, c) in polys.iter().enumerate() {
-        for &x in &xs {
-            for v in [poly(c, x), traj.laws[j].eval(x).q] {
-                lo = lo.min(v);
-                hi = hi.max(v);
-            }
-        }
-    }
-    let pad = ((hi - lo) * 0.05).max(1e-9);
+    let (lo, hi) = crate::output::plot_range(polys.iter().enumerate().flat_map(|(j, c)| {
+        xs.iter()
+            .flat_map(move |&x| [poly(c, x), traj.laws[j].eval(x).q])
+    }));
     let root = SVGBackend::new(path, (960, 480)).into_drawing_area();
     root.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(&root)
@@ -252,7 +245,7 @@ fn compare_plot(
         .margin(10)
         .x_label_area_size(30)
         .y_label_area_size(60)
-        .build_cartesian_2d(t[0]..t[t.len() - 1], lo - pad..hi + pad)?;
+        .build_cartesian_2d(t[0]..t[t.len() - 1], lo..hi)?;
     chart.configure_mesh().x_desc("t (s)").y_desc("q").draw()?;
     for (j, c) in polys.iter().enumerate() {
         let color = Palette99::pick(j).to_rgba();

@@ -41,15 +41,7 @@ fn draw(
             .iter()
             .flat_map(|r| r.iter().map(get))
             .chain(bounds.iter().flat_map(|&b| [b, -b]));
-        let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        });
-        let pad = ((hi - lo) * 0.05).max(1e-9);
-        let (lo, hi) = if lo.is_finite() {
-            (lo - pad, hi + pad)
-        } else {
-            (-1.0, 1.0)
-        };
+        let (lo, hi) = crate::output::plot_range(values);
         let mut chart = ChartBuilder::on(area)
             .caption(title, ("sans-serif", 18))
             .margin(10)
