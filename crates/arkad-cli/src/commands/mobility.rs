@@ -140,18 +140,7 @@ fn mechanism(args: &Args) -> Result<Mechanism, CliError> {
     let model = robots::load(&args.model, args.ee.as_deref())?.model;
     let q = match &args.q {
         Some(text) => parse_q(&model, text, args.deg)?,
-        None => {
-            let (lo, hi) = model.position_limits();
-            (0..model.nq())
-                .map(|k| {
-                    if lo[k].is_finite() && hi[k].is_finite() {
-                        0.5 * (lo[k] + hi[k])
-                    } else {
-                        0.0
-                    }
-                })
-                .collect()
-        }
+        None => model.neutral().as_slice().to_vec(),
     };
     Ok(serial_mechanism(&model, &q)?)
 }
