@@ -3,8 +3,8 @@
 //! # What is here
 //!
 //! * **Reference data** ([`reference`](mod@reference)): typed loaders for the JSON files in
-//!   `shared/reference/` — [`load_pinocchio`] (URDF robots, [`PINOCCHIO_ROBOTS`]) and
-//!   [`load_rtb`] (DH robots, [`RTB_ROBOTS`]) — plus [`shared_dir`], [`reference_dir`] and
+//!   `tests/data/reference/` — [`load_pinocchio`] (URDF robots, [`PINOCCHIO_ROBOTS`]) and
+//!   [`load_rtb`] (DH robots, [`RTB_ROBOTS`]) — plus [`data_dir`], [`reference_dir`] and
 //!   [`urdf_path`] to find the data.
 //! * **Comparisons** ([`compare`]): [`max_abs_diff`] and [`assert_matrix_close`] for any
 //!   nalgebra matrix or vector, with informative failure messages.
@@ -15,9 +15,9 @@
 //!
 //! # Where the data is
 //!
-//! The `shared/` directory (with `reference/` and `robots/urdf/`) sits beside the repository:
-//! `<workspace root>/../shared`, found from this crate's `CARGO_MANIFEST_DIR`. Set
-//! `ARKAD_SHARED_DIR` to an absolute path of a `shared/` directory to use another copy.
+//! In the repository: `tests/data/` at the workspace root (with `reference/` and `robots/`),
+//! found from this crate's `CARGO_MANIFEST_DIR`. Nothing outside the repository is read, so a
+//! fresh clone passes its own tests; `tests/data/README.md` gives each file's provenance.
 //!
 //! # Conventions
 //!
@@ -31,7 +31,7 @@
 //!   6×n `DMatrix<f64>` with the **linear** rows 0–2 first and angular rows 3–5, in world axes.
 //! * SI units; gravity is `[0, 0, -9.81]` m/s² in the world/base frame.
 //! * Struct field names are exactly the JSON keys (so `M`, `C`, `I`, `Jm`, `M_rigid`, ...);
-//!   `shared/reference/README.md` defines each quantity.
+//!   `tests/data/reference/README.md` defines each quantity.
 //!
 //! # Example
 //!
@@ -58,7 +58,7 @@ pub use compare::{
     assert_close, assert_matrix_close, assert_matrix_close_rel, max_abs_diff, max_abs_diff_at,
 };
 pub use models::dh_table;
-pub use paths::{reference_dir, shared_dir, urdf_path, SHARED_DIR_ENV};
+pub use paths::{data_dir, reference_dir, urdf_path};
 pub use random::{random_in_limits, random_vector, rng, sampling_interval};
 pub use reference::{
     load_pinocchio, load_pinocchio_file, load_rtb, load_rtb_file, pinocchio_path, rtb_path,

@@ -1,50 +1,37 @@
-//! Locating the shared data directory (reference files and URDFs).
+//! Locating the test data vendored in the repository (reference files and robot descriptions).
+//!
+//! Everything the tests read lives in `tests/data/` at the workspace root, so a fresh clone
+//! passes its own tests with nothing beside it; `tests/data/README.md` gives each file's
+//! provenance and licence.
 
-use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
-/// Name of the environment variable that overrides the location of the `shared/` directory.
-///
-/// It must point at the `shared/` directory itself (the one holding `reference/` and
-/// `robots/`). Use an absolute path: cargo runs each test binary with the current directory
-/// set to the crate under test, so a relative path means something different in each crate.
-pub const SHARED_DIR_ENV: &str = "ARKAD_SHARED_DIR";
-
-/// The default `shared/` directory: `<workspace root>/../shared`, found from this crate's
-/// manifest directory (`crates/arkad-testkit` → `../../../shared`).
-fn default_shared_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared")
+/// The workspace root, found from this crate's manifest directory (`crates/arkad-testkit`).
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-fn shared_dir_from(env_value: Option<OsString>) -> PathBuf {
-    let dir = match env_value {
-        Some(v) if !v.is_empty() => PathBuf::from(v),
-        _ => default_shared_dir(),
-    };
-    // Clean up the `..` components for readable messages; keep the raw path if it does not
-    // exist, so that the eventual "file not found" panic names what was tried.
+/// The test data directory `<workspace root>/tests/data`, which holds `reference/` and
+/// `robots/`.
+///
+/// The path is canonicalised when it exists (readable messages, no `..`). Nothing is checked
+/// here; the loaders panic with the full path if a file is missing.
+pub fn data_dir() -> PathBuf {
+    let dir = workspace_root().join("tests").join("data");
+    // Keep the raw path if it does not exist, so the eventual "file not found" panic names
+    // what was tried.
     std::fs::canonicalize(&dir).unwrap_or(dir)
 }
 
-/// The `shared/` directory that holds `reference/` and `robots/urdf/`.
-///
-/// This is `$ARKAD_SHARED_DIR` if that variable is set and non-empty, and otherwise
-/// `<workspace root>/../shared` (the CI layout, with `shared/` cloned beside the repository).
-/// The path is canonicalised when it exists. Nothing is checked here; the loaders panic with
-/// the full path if a file is missing.
-pub fn shared_dir() -> PathBuf {
-    shared_dir_from(std::env::var_os(SHARED_DIR_ENV))
-}
-
-/// The directory of the reference JSON files: `shared_dir()/reference`.
+/// The directory of the reference JSON files: `data_dir()/reference`.
 pub fn reference_dir() -> PathBuf {
-    shared_dir().join("reference")
+    data_dir().join("reference")
 }
 
-/// The path of a robot's URDF: `shared_dir()/robots/urdf/<name>.urdf`, e.g.
+/// The path of a robot's URDF: `data_dir()/robots/urdf/<name>.urdf`, e.g.
 /// `urdf_path("panda")`.
 pub fn urdf_path(name: &str) -> PathBuf {
-    shared_dir()
+    data_dir()
         .join("robots")
         .join("urdf")
         .join(format!("{name}.urdf"))
@@ -55,17 +42,12 @@ mod tests {
     use super::*;
 
     #[test]
-    fn default_points_beside_the_workspace() {
-        let d = shared_dir_from(None);
-        assert!(d.ends_with("shared"), "{}", d.display());
-        // Same directory whether or not the variable is set to the empty string.
-        assert_eq!(shared_dir_from(Some(OsString::new())), d);
-    }
-
-    #[test]
-    fn env_override_is_used_verbatim_when_missing() {
-        let d = shared_dir_from(Some(OsString::from("/nonexistent/arkad/shared")));
-        assert_eq!(d, PathBuf::from("/nonexistent/arkad/shared"));
+    fn data_dir_is_inside_the_workspace() {
+        let d = data_dir();
+        assert!(d.ends_with("tests/data"), "{}", d.display());
+        let root = std::fs::canonicalize(workspace_root()).expect("the workspace root exists");
+        assert!(d.starts_with(&root), "{} not under {}", d.display(), root.display());
+        assert!(d.join("README.md").is_file(), "{} has no README.md", d.display());
     }
 
     #[test]

@@ -1,4 +1,4 @@
-//! Typed views of the reference JSON files in `shared/reference/`.
+//! Typed views of the reference JSON files in `tests/data/reference/`.
 //!
 //! * `pinocchio_<robot>.json` → [`PinocchioRef`] (URDF robots, values from Pinocchio 4.1.0),
 //!   robots listed in [`PINOCCHIO_ROBOTS`], loaded with [`load_pinocchio`].
@@ -6,7 +6,7 @@
 //!   Python 1.5.0), robots listed in [`RTB_ROBOTS`], loaded with [`load_rtb`].
 //!
 //! Field names are exactly the JSON keys (hence `M`, `C`, `I`, `Jm`, ...). The meaning of
-//! every quantity is in `shared/reference/README.md` and in each file's `conventions` map.
+//! every quantity is in `tests/data/reference/README.md` and in each file's `conventions` map.
 //! Matrices are converted from the files' row-major nested lists with [`crate::serde_nested`],
 //! so `sample.M[(i, j)]` is the file's `M[i][j]`. Vectors are `DVector<f64>` in joint order.
 //!
@@ -22,7 +22,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Deserializer};
 
-use crate::paths::{reference_dir, shared_dir, SHARED_DIR_ENV};
+use crate::paths::{data_dir, reference_dir};
 use crate::serde_nested as sn;
 
 /// Robots with a `pinocchio_<robot>.json` reference file.
@@ -58,7 +58,7 @@ pub struct Sampling {
 pub struct PinocchioRef {
     /// Robot name, e.g. `"panda"`.
     pub robot: String,
-    /// URDF path relative to `shared/`, e.g. `"robots/urdf/panda.urdf"`; see
+    /// URDF path relative to `tests/data/`, e.g. `"robots/urdf/panda.urdf"`; see
     /// [`PinocchioRef::urdf_path`].
     pub urdf: String,
     /// SHA-256 of the URDF file.
@@ -174,9 +174,9 @@ pub struct PinocchioSample {
 }
 
 impl PinocchioRef {
-    /// Absolute path of this robot's URDF (`shared_dir()/<urdf>`).
+    /// Absolute path of this robot's URDF (`data_dir()/<urdf>`).
     pub fn urdf_path(&self) -> PathBuf {
-        shared_dir().join(&self.urdf)
+        data_dir().join(&self.urdf)
     }
 
     /// Lower joint limits in joint order (as written in the URDF; see
@@ -542,10 +542,9 @@ fn read_json<T: DeserializeOwned>(path: &Path) -> T {
     let text = match std::fs::read_to_string(path) {
         Ok(text) => text,
         Err(e) => panic!(
-            "cannot read reference file {}: {e}\n(the shared data directory is {}; set \
-             {SHARED_DIR_ENV} to the shared/ directory if it is elsewhere)",
+            "cannot read reference file {}: {e}\n(the test data directory is {})",
             path.display(),
-            shared_dir().display()
+            data_dir().display()
         ),
     };
     match serde_json::from_str(&text) {

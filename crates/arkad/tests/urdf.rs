@@ -1,5 +1,5 @@
 //! URDF loading and export, checked against Pinocchio's reference values
-//! (`shared/reference/pinocchio_*.json`) and by round trips.
+//! (`tests/data/reference/pinocchio_*.json`) and by round trips.
 
 use std::path::PathBuf;
 
@@ -8,6 +8,7 @@ use arkad::model::urdf::{from_urdf_file, from_urdf_str, to_urdf_string, urdf_lea
 use arkad::model::{DhConvention, DhLink, DhTable, Drive, JointKind, JointLimits};
 use arkad::spatial::{rot_x, rot_y, rot_z, Inertia, Transform, TransformExt};
 use arkad::{Error, Model};
+use arkad_testkit::data_dir;
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -19,14 +20,8 @@ const ROBOTS: [&str; 4] = ["panda", "ur5", "iiwa", "double_pendulum"];
 // Reference data
 // ---------------------------------------------------------------------------------------
 
-fn shared_dir() -> PathBuf {
-    std::env::var_os("ARKAD_SHARED_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared")))
-}
-
 fn urdf_path(robot: &str) -> PathBuf {
-    shared_dir()
+    data_dir()
         .join("robots/urdf")
         .join(format!("{robot}.urdf"))
 }
@@ -61,7 +56,7 @@ struct Reference {
 }
 
 fn reference(robot: &str) -> Reference {
-    let path = shared_dir()
+    let path = data_dir()
         .join("reference")
         .join(format!("pinocchio_{robot}.json"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -76,7 +71,7 @@ fn matrix4(rows: &[Vec<f64>]) -> Matrix4<f64> {
 /// The model of the chain the reference was computed for.
 fn reference_model(robot: &str) -> (Reference, Model) {
     let r = reference(robot);
-    let full = from_urdf_file(&shared_dir().join(&r.urdf)).expect("the reference URDF loads");
+    let full = from_urdf_file(&data_dir().join(&r.urdf)).expect("the reference URDF loads");
     let model = full
         .reduced_to_chain(&r.ee_frame, None)
         .expect("the EE frame exists");
@@ -746,7 +741,7 @@ fn floating_joint_is_rejected() {
 
 #[test]
 fn missing_file_is_an_io_error() {
-    let path = shared_dir().join("robots/urdf/no_such_robot.urdf");
+    let path = data_dir().join("robots/urdf/no_such_robot.urdf");
     match from_urdf_file(&path) {
         Err(e @ Error::Io { .. }) => assert!(e.to_string().contains("no_such_robot.urdf"), "{e}"),
         other => panic!("expected an Io error, got {other:?}"),
