@@ -26,8 +26,13 @@ pub mod workspace;
 
 pub use error::{Error, Result};
 pub use model::{Data, Model};
+/// The nalgebra version arkad's API is written in (poses, vectors, matrices), so users need
+/// no separate, possibly mismatched, dependency on it.
+pub use nalgebra;
 
-/// The README's Rust example, compiled and run as a doctest.
-#[doc = include_str!("../../../README.md")]
+/// The crate README's Rust example, compiled and run as a doctest. It is the crate's own
+/// README (inside the package, so the published crate's doctests still build);
+/// `tests/readme.rs` checks that the workspace README shows the same example.
+#[doc = include_str!("../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
