@@ -285,7 +285,9 @@ def recompute_ikine_a(robot, ikine):
         for s in p["solutions"]:
             sol = robot.ikine_a(pose, config=s["config"])
             q = np.asarray(sol.q, dtype=float)
-            q = (q + math.pi) % (2 * math.pi) - math.pi
+            # Wrap only what lies outside [-pi, pi): a modulo would move in-range values by an ulp.
+            q = np.where(q >= math.pi, q - 2 * math.pi, np.where(q < -math.pi, q + 2 * math.pi, q))
+            # Sum of squared differences of the 4x4 matrices: a check, not compared.
             residual = float(np.sum((robot.fkine(q).A - pose.A) ** 2))
             qlim = robot.qlim
             within = bool(np.all((q >= qlim[0]) & (q <= qlim[1])))
@@ -329,11 +331,16 @@ def compare(old, new):
         worst = max(worst, rel)
         print(f"  {k:16s} max |diff| {float(np.max(diff)):.3e}   max |diff|/max(1,|x|) {rel:.3e}")
     if "ikine_a" in old:
+        ik_worst = 0.0
         for po, pn in zip(old["ikine_a"]["poses"], new["ikine_a"]["poses"]):
             for so, sn in zip(po["solutions"], pn["solutions"]):
-                d = float(np.max(np.abs(np.array(so["q"]) - np.array(sn["q"]))))
-                worst = max(worst, d)
-        print(f"  ikine_a          max |diff| over every solution's q (see worst)")
+                # Modulo 2*pi: the committed files hold some angles of exactly +pi, the wrap
+                # here gives -pi for them; both are the same joint position.
+                e = np.array(so["q"]) - np.array(sn["q"])
+                d = float(np.max(np.abs(np.arctan2(np.sin(e), np.cos(e)))))
+                ik_worst = max(ik_worst, d)
+        worst = max(worst, ik_worst)
+        print(f"  ikine_a q        max |diff| modulo 2 pi {ik_worst:.3e}")
     return worst
 
 
