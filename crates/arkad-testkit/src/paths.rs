@@ -46,8 +46,17 @@ mod tests {
         let d = data_dir();
         assert!(d.ends_with("tests/data"), "{}", d.display());
         let root = std::fs::canonicalize(workspace_root()).expect("the workspace root exists");
-        assert!(d.starts_with(&root), "{} not under {}", d.display(), root.display());
-        assert!(d.join("README.md").is_file(), "{} has no README.md", d.display());
+        assert!(
+            d.starts_with(&root),
+            "{} not under {}",
+            d.display(),
+            root.display()
+        );
+        assert!(
+            d.join("README.md").is_file(),
+            "{} has no README.md",
+            d.display()
+        );
     }
 
     #[test]

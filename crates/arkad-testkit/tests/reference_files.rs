@@ -35,7 +35,11 @@ fn every_pinocchio_file_parses_and_is_listed() {
     for robot in &files {
         let r = load_pinocchio_file(&reference_dir().join(format!("pinocchio_{robot}.json")));
         assert_eq!(&r.robot, robot);
-        assert!(r.urdf_path().is_file(), "{robot}: {}", r.urdf_path().display());
+        assert!(
+            r.urdf_path().is_file(),
+            "{robot}: {}",
+            r.urdf_path().display()
+        );
         assert!(!r.samples.is_empty(), "{robot}: no samples");
     }
 }
@@ -55,15 +59,12 @@ fn every_rtb_file_parses_and_is_listed() {
 #[test]
 fn the_collision_file_parses_and_names_vendored_files() {
     let path = reference_dir().join("collision_panda.json");
-    let text =
-        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let v: serde_json::Value = serde_json::from_str(&text).expect("collision_panda.json parses");
     // Its paths are relative to shared/robots, vendored as tests/data/robots.
     let robots = data_dir().join("robots");
     for key in ["urdf", "srdf"] {
-        let rel = v[key]
-            .as_str()
-            .unwrap_or_else(|| panic!("no {key} field"));
+        let rel = v[key].as_str().unwrap_or_else(|| panic!("no {key} field"));
         assert!(
             robots.join(rel).is_file(),
             "{key}: {rel} not in {}",

@@ -11,7 +11,9 @@ use arkad::kinematics::ee_pose;
 use arkad::model::robots;
 
 fn main() -> Result<(), arkad::Error> {
-    let name = std::env::args().nth(1).unwrap_or_else(|| "panda".to_string());
+    let name = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "panda".to_string());
     let model = robots::builtin(&name)?;
     let mut data = model.data();
     let n = model.nq();
@@ -47,11 +49,22 @@ fn main() -> Result<(), arkad::Error> {
     let reached = ee_pose(&model, &mut data, &q_ik)?;
     let err = (reached.to_homogeneous() - target.to_homogeneous()).amax();
     println!("  FK(IK(pose)) differs from the pose by {err:.2e}");
-    assert!(err < 1e-8, "FK of the IK solution is {err:e} from the target");
+    assert!(
+        err < 1e-8,
+        "FK of the IK solution is {err:e} from the target"
+    );
 
     let qd = vec![0.1; n];
     let qdd = vec![0.5; n];
-    let tau = rnea(&model, &mut data, &q_ik, &qd, &qdd, &DynamicsOptions::default())?.clone();
+    let tau = rnea(
+        &model,
+        &mut data,
+        &q_ik,
+        &qd,
+        &qdd,
+        &DynamicsOptions::default(),
+    )?
+    .clone();
     println!("  RNEA torques at the solution: {:.4?} N·m", tau.as_slice());
     assert!(tau.iter().all(|t| t.is_finite()));
     Ok(())

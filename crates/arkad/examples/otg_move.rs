@@ -24,9 +24,13 @@ fn main() -> Result<(), arkad::Error> {
     let mut traj = OtgTrajectory::new(n);
     let status = otg.calculate(&input, &mut traj)?;
     assert_eq!(status, OtgStatus::Solved);
-    println!("duration {:.6} s (every joint arrives together)", traj.duration);
+    println!(
+        "duration {:.6} s (every joint arrives together)",
+        traj.duration
+    );
 
-    let (mut q, mut qd, mut qdd, mut qddd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let (mut q, mut qd, mut qdd, mut qddd) =
+        (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     // Round-off margin on the limit checks.
     let eps = 1e-9;
     let steps = 10;
@@ -35,13 +39,22 @@ fn main() -> Result<(), arkad::Error> {
         traj.eval_into(t, &mut q, &mut qd, &mut qdd, &mut qddd);
         println!("  t = {t:.4}  q = {q:+.4?}  qd = {qd:+.4?}");
         for j in 0..n {
-            assert!(qd[j].abs() <= input.max_velocity[j] + eps, "joint {j} too fast at {t}");
-            assert!(qdd[j].abs() <= input.max_acceleration[j] + eps, "joint {j} at {t}");
+            assert!(
+                qd[j].abs() <= input.max_velocity[j] + eps,
+                "joint {j} too fast at {t}"
+            );
+            assert!(
+                qdd[j].abs() <= input.max_acceleration[j] + eps,
+                "joint {j} at {t}"
+            );
             assert!(qddd[j].abs() <= input.max_jerk[j] + eps, "joint {j} at {t}");
         }
     }
     for j in 0..n {
-        assert!((q[j] - input.target.position[j]).abs() < 1e-9, "joint {j} misses the target");
+        assert!(
+            (q[j] - input.target.position[j]).abs() < 1e-9,
+            "joint {j} misses the target"
+        );
         assert!(qd[j].abs() < 1e-9, "joint {j} still moving");
     }
     Ok(())

@@ -19,7 +19,9 @@ fn main() -> Result<(), arkad::Error> {
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         if arg == "--ee" {
-            ee = args.next().ok_or_else(|| arkad::Error::invalid("--ee", "needs a frame name"))?;
+            ee = args
+                .next()
+                .ok_or_else(|| arkad::Error::invalid("--ee", "needs a frame name"))?;
         } else {
             file = PathBuf::from(arg);
         }
@@ -34,7 +36,10 @@ fn main() -> Result<(), arkad::Error> {
         chain.nq()
     );
     for j in chain.joints() {
-        println!("  {:24} [{:.4}, {:.4}]", j.name, j.limits.lower, j.limits.upper);
+        println!(
+            "  {:24} [{:.4}, {:.4}]",
+            j.name, j.limits.lower, j.limits.upper
+        );
     }
     assert!(chain.nq() <= full.nq());
 
@@ -53,7 +58,10 @@ fn main() -> Result<(), arkad::Error> {
     let mut data = chain.data();
     let pose = ee_pose(&chain, &mut data, &q)?;
     let p = pose.translation.vector;
-    println!("  {ee} at the middle of the limits: [{:.4}, {:.4}, {:.4}] m", p.x, p.y, p.z);
+    println!(
+        "  {ee} at the middle of the limits: [{:.4}, {:.4}, {:.4}] m",
+        p.x, p.y, p.z
+    );
     assert!(p.iter().all(|v| v.is_finite()));
     Ok(())
 }

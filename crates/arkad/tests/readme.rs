@@ -17,5 +17,8 @@ fn workspace_and_crate_readmes_show_the_same_example() {
     let krate = include_str!("../README.md");
     let a = first_rust_block(workspace).expect("the workspace README has a Rust example");
     let b = first_rust_block(krate).expect("the crate README has a Rust example");
-    assert_eq!(a, b, "README.md and crates/arkad/README.md differ in their Rust example");
+    assert_eq!(
+        a, b,
+        "README.md and crates/arkad/README.md differ in their Rust example"
+    );
 }

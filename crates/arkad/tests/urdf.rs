@@ -21,9 +21,7 @@ const ROBOTS: [&str; 4] = ["panda", "ur5", "iiwa", "double_pendulum"];
 // ---------------------------------------------------------------------------------------
 
 fn urdf_path(robot: &str) -> PathBuf {
-    data_dir()
-        .join("robots/urdf")
-        .join(format!("{robot}.urdf"))
+    data_dir().join("robots/urdf").join(format!("{robot}.urdf"))
 }
 
 #[derive(Deserialize)]

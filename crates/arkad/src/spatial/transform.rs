@@ -174,7 +174,10 @@ mod tests {
             let t = Transform::from_xyz_rpy(xyz, rpy);
             let back = Transform::from_isometry3(&t.to_isometry3());
             let err = (back.to_matrix4() - t.to_matrix4()).amax();
-            assert!(err < 1e-14, "xyz {xyz:?} rpy {rpy:?}: round trip off by {err:e}");
+            assert!(
+                err < 1e-14,
+                "xyz {xyz:?} rpy {rpy:?}: round trip off by {err:e}"
+            );
             let iso = t.to_isometry3();
             assert!((iso.to_homogeneous() - t.to_matrix4()).amax() < 1e-14);
         }
