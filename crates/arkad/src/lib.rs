@@ -19,6 +19,7 @@ pub mod ik;
 pub mod kinematics;
 pub mod mechanism;
 pub mod model;
+mod numeric;
 pub mod parallel;
 pub mod spatial;
 pub mod trajectory;

@@ -2,7 +2,7 @@
 //! the conditioning near singularities, the Jacobian against finite differences, statics,
 //! the workspace and the TOML description.
 
-use arkad::parallel::delta_fk::DELTA_SINGULAR_CONDITIONING;
+use arkad::parallel::delta::fk::DELTA_SINGULAR_CONDITIONING;
 use arkad::parallel::{
     delta_fk, delta_ik, delta_jacobian, delta_torques, delta_workspace, robots, DeltaFkStatus,
     DeltaIkStatus, DeltaRobot, WorkspaceSettings,

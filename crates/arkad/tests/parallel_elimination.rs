@@ -2,7 +2,7 @@
 //! random geometries (16 complex roots, the true pose among the real ones, every real one
 //! checked by inverse kinematics), mirror pairs, and bad input.
 
-use arkad::parallel::stewart_fk_elimination::SIX_THREE_SOLUTIONS;
+use arkad::parallel::stewart::fk::elimination::SIX_THREE_SOLUTIONS;
 use arkad::parallel::{
     pose_from_xyz_rpy, robots, stewart_fk_all, stewart_fk_elimination, stewart_fk_homotopy,
     stewart_ik, AllSolutionsMethod, AllSolutionsSettings, EliminationSettings, HomotopySettings,

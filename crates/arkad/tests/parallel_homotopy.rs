@@ -2,7 +2,7 @@
 //! platform with 40 real assemblies, random platforms (40 finite complex solutions, every
 //! real one checked by inverse kinematics), and agreement with elimination on a 6-3 platform.
 
-use arkad::parallel::stewart_fk_homotopy::{start_solutions, GENERIC_SOLUTIONS};
+use arkad::parallel::stewart::fk::homotopy::{start_solutions, GENERIC_SOLUTIONS};
 use arkad::parallel::{
     pose_from_xyz_rpy, robots, stewart_fk_elimination, stewart_fk_homotopy, stewart_ik,
     EliminationSettings, HomotopySettings, StewartAssemblies, StewartPlatform,

@@ -2,7 +2,7 @@
 //! singularities, workspace and the TOML description, on the built-ins and on random
 //! geometries (seeded; case counts from ARKAD_PROPTEST_CASES).
 
-use arkad::parallel::stewart_fk_newton::NEWTON_TOLERANCE;
+use arkad::parallel::stewart::fk::newton::NEWTON_TOLERANCE;
 use arkad::parallel::{
     leg_forces, platform_wrench, pose_from_xyz_rpy, pose_to_xyz_rpy, robots, stewart_fk_newton,
     stewart_ik, stewart_jacobian, stewart_singularity, stewart_workspace, LegJoint, LimitViolation,

@@ -2,8 +2,8 @@
 //! `delta ik|fk|jacobian|workspace` (see `parallel_stewart.rs` and `parallel_delta.rs`).
 //!
 //! Every subcommand takes `--model M`: a built-in (`stewart-6-6`, `stewart-6-3`, `delta`; see
-//! `arkad robots`) or a TOML description (`crates/arkad/src/parallel/stewart.rs` and
-//! `delta.rs` document the fields). Poses are `x,y,z,roll,pitch,yaw` with
+//! `arkad robots`) or a TOML description (`crates/arkad/src/parallel/stewart/mod.rs` and
+//! `delta/mod.rs` document the fields). Poses are `x,y,z,roll,pitch,yaw` with
 //! `R = Rz(yaw)·Ry(pitch)·Rx(roll)`; `--deg` reads and prints angles in degrees. A pose that
 //! needs a leg outside its limits, a position out of reach, or leg lengths with no assembly
 //! exit with status 3 and one line on standard error.

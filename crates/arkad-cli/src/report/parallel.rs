@@ -3,12 +3,15 @@
 //! points, and the timing; the trajectory and closed-loop sections say why they are empty
 //! (arkad models these robots' kinematics, not their dynamics).
 
+use arkad::analysis::{
+    delta_conditioning, delta_line, delta_round_trip, stewart_conditioning, stewart_line,
+    stewart_round_trip, LineProfile, RoundTrip,
+};
 use arkad::parallel::robots::{self, ParallelRobot};
 use arkad::parallel::{
-    delta_conditioning, delta_ik, delta_jacobian, delta_line, delta_round_trip, delta_workspace,
-    pose_to_xyz_rpy, stewart_conditioning, stewart_fk_all, stewart_ik, stewart_line,
-    stewart_round_trip, stewart_singularity, stewart_workspace, AllSolutionsSettings, DeltaRobot,
-    LineProfile, ParallelKind, RoundTrip, StewartPlatform, Workspace, WorkspaceSettings,
+    delta_ik, delta_jacobian, delta_workspace, pose_to_xyz_rpy, stewart_fk_all, stewart_ik,
+    stewart_singularity, stewart_workspace, AllSolutionsSettings, DeltaRobot, ParallelKind,
+    StewartPlatform, Workspace, WorkspaceSettings,
 };
 use nalgebra::{Rotation3, Vector3};
 

@@ -14,16 +14,16 @@ use nalgebra::{Rotation3, Translation3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::delta::DeltaRobot;
-use super::delta_fk::delta_fk;
-use super::delta_ik::delta_ik;
-use super::delta_jacobian::delta_jacobian;
-use super::stewart::{pose_from_xyz_rpy, pose_to_xyz_rpy, StewartPlatform};
-use super::stewart_fk_newton::{stewart_fk_newton, NewtonFkSettings};
-use super::stewart_ik::stewart_ik;
-use super::stewart_singularity::stewart_singularity;
-use super::workspace::Workspace;
 use crate::error::Result;
+use crate::parallel::delta_fk;
+use crate::parallel::delta_ik;
+use crate::parallel::delta_jacobian;
+use crate::parallel::stewart_ik;
+use crate::parallel::stewart_singularity;
+use crate::parallel::DeltaRobot;
+use crate::parallel::Workspace;
+use crate::parallel::{pose_from_xyz_rpy, pose_to_xyz_rpy, StewartPlatform};
+use crate::parallel::{stewart_fk_newton, NewtonFkSettings};
 use crate::spatial::Transform;
 
 /// The conditioning of each cell of `w` (index `ix + n·(iy + n·iz)`), NaN where unreachable:

@@ -9,14 +9,14 @@
 
 use nalgebra::{Translation3, Vector3, Vector6};
 
-use super::delta::DeltaRobot;
-use super::delta_ik::delta_ik;
-use super::delta_jacobian::delta_jacobian;
-use super::stewart::StewartPlatform;
-use super::stewart_ik::stewart_ik;
-use super::stewart_jacobian::stewart_jacobian;
-use super::stewart_singularity::measure;
 use crate::error::Result;
+use crate::parallel::delta_ik;
+use crate::parallel::delta_jacobian;
+use crate::parallel::stewart::singularity::measure;
+use crate::parallel::stewart_ik;
+use crate::parallel::stewart_jacobian;
+use crate::parallel::DeltaRobot;
+use crate::parallel::StewartPlatform;
 use crate::spatial::Transform;
 use crate::trajectory::double_s::Move;
 use crate::trajectory::line::Line;

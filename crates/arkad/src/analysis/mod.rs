@@ -8,14 +8,22 @@
 //! | [`demonstration`] | the home configuration, the demonstration moves and their limits |
 //! | [`profile`] | σ_min, manipulability and RNEA torques along sampled joint states |
 //! | [`tracking`] | computed-torque simulation along a reference, and its tracking error |
+//! | [`conditioning`] | parallel robots: conditioning over a sampled workspace, seeded IK/DK round trips |
+//! | [`line_profile`] | parallel robots: a straight platform motion, its actuator positions, rates and conditioning |
 
+pub mod conditioning;
 pub mod demonstration;
+pub mod line_profile;
 pub mod profile;
 pub mod tracking;
 
+pub use conditioning::{
+    delta_conditioning, delta_round_trip, stewart_conditioning, stewart_round_trip, RoundTrip,
+};
 pub use demonstration::{
     cartesian_line, has_dynamics, home_configuration, point_to_point, CartesianLine, PointToPoint,
     DEMO_DT,
 };
+pub use line_profile::{delta_line, stewart_line, LineProfile};
 pub use profile::{joint_profile, JointProfile};
 pub use tracking::{ctc_tracking, Tracking, TrackingSettings};

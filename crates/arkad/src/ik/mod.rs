@@ -7,7 +7,6 @@
 //! | [`analytic`] | closed forms returning every solution: OPW arms, the Puma 560, UR-type arms, Pieper's decoupling, SCARA, planar 2R/3R, Cartesian gantries; the structure is detected from the geometry ([`analytic::dispatch`]) |
 //! | [`pose_error`] | the task ([`Task`]: pose, position, 5-DOF axis alignment, world rows) and the orientation error ([`OrientationError`]: rotation vector, quaternion, Euler angles) |
 //! | [`numeric`] | Newton-Raphson, Jacobian transpose, damped least squares / Levenberg-Marquardt; steps that never leave the joint limits |
-//! | [`box_qp`] | the bounded damped-least-squares step: a small active-set QP |
 //! | [`restarts`] | [`IkSolver`]: analytic dispatch, or numeric attempts from the seed and from deterministic random restarts within a budget |
 //! | [`nullspace`] | secondary goals of redundant arms in the null space of the task |
 //! | [`clik`] | closed-loop IK along a sampled end-effector trajectory |
@@ -38,7 +37,6 @@
 
 pub mod algebraic;
 pub mod analytic;
-pub mod box_qp;
 pub mod clik;
 pub mod nullspace;
 pub mod numeric;

@@ -27,7 +27,7 @@
 //! With [`LimitHandling::Enforce`] (the default) every iterate lies inside the limits, so the
 //! solver never returns a configuration outside them:
 //!
-//! - DLS solves its step as the bounded QP of [`box_qp`](super::box_qp):
+//! - DLS solves its step as the bounded QP of `numeric/box_qp.rs` (crate-private):
 //!   `min ½δqᵀ(J_eᵀKJ_e + μI)δq − (J_eᵀKe)ᵀδq` subject to `q_min − q ≤ δq ≤ q_max − q` — the exact
 //!   constrained LM step, not a clamped one, so it slides along a limit instead of stalling.
 //! - Newton and the transpose method use projection: joints at a limit whose step points
@@ -39,13 +39,13 @@
 
 use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, SymmetricEigen, Vector6};
 
-use super::box_qp::BoxQp;
 use super::pose_error::{task_error, OrientationError, Task};
 use super::{DEFAULT_POSITION_TOLERANCE, DEFAULT_ROTATION_TOLERANCE};
 use crate::error::{Error, Result};
 use crate::kinematics::forward::forward_pass;
 use crate::kinematics::{ee_jacobian, ReferenceFrame};
 use crate::model::{Data, Model};
+use crate::numeric::box_qp::BoxQp;
 use crate::spatial::Transform;
 
 /// Newton's pseudo-inverse drops eigenvalues of `J_e·J_eᵀ` below this times the largest

@@ -24,7 +24,7 @@ use nalgebra::{DMatrix, DVector};
 
 /// Workspace of the bounded QP for n variables.
 #[derive(Debug, Clone)]
-pub struct BoxQp {
+pub(crate) struct BoxQp {
     n: usize,
     /// Per variable: 0 free, −1 at its lower bound, +1 at its upper bound.
     state: Vec<i8>,
@@ -43,16 +43,6 @@ impl BoxQp {
             chol: vec![0.0; n * n],
             rhs: vec![0.0; n],
         }
-    }
-
-    /// Number of variables.
-    pub fn len(&self) -> usize {
-        self.n
-    }
-
-    /// Whether there are no variables.
-    pub fn is_empty(&self) -> bool {
-        self.n == 0
     }
 
     /// Solves the QP of the module docs into `x` (length n); returns the number of active-set

@@ -28,15 +28,14 @@
 //!
 //! Everything is on the stack (`N` is a const generic): no allocation per path.
 
-use nalgebra::{Complex, SMatrix, SVector};
+use nalgebra::{SMatrix, SVector};
+
+use super::C64;
 
 use crate::error::{Error, Result};
 
-/// Complex double.
-pub type C64 = Complex<f64>;
-
 /// A homotopy `H: ℂᴺ × [0, 1] → ℂᴺ` with its partial derivatives.
-pub trait Homotopy<const N: usize> {
+pub(crate) trait Homotopy<const N: usize> {
     /// Writes `H(x, t)`, `∂H/∂x` and `∂H/∂t` at `(x, t)`.
     fn evaluate(
         &self,
@@ -136,7 +135,7 @@ impl TrackerSettings {
 
 /// How a path ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PathStatus {
+pub(crate) enum PathStatus {
     /// Reached `t = 0` at a nonsingular solution.
     Success,
     /// Reached `t = 0` at a singular endpoint (condition number above the threshold).
@@ -149,7 +148,7 @@ pub enum PathStatus {
 
 /// The end of one path.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PathResult<const N: usize> {
+pub(crate) struct PathResult<const N: usize> {
     /// The last point: the solution at `t = 0` when `status` is `Success`.
     pub x: SVector<C64, N>,
     /// Where tracking stopped (0 on success).
@@ -297,26 +296,8 @@ fn predict<H: Homotopy<N>, const N: usize>(
 
 /// Tracks one path of `hom` from the start solution `start` at `t = 1` to `t = 0`
 /// (module docs). `settings` must be valid ([`TrackerSettings::validate`]).
-///
-/// ```
-/// use arkad::parallel::homotopy::{track, Homotopy, PathStatus, TrackerSettings, C64};
-/// use nalgebra::{SMatrix, SVector};
-///
-/// // x² − (1 + 3(1 − t)) = 0: from x = 1 at t = 1 to x = 2 at t = 0.
-/// struct Square;
-/// impl Homotopy<1> for Square {
-///     fn evaluate(&self, x: &SVector<C64, 1>, t: f64, h: &mut SVector<C64, 1>,
-///                 hx: &mut SMatrix<C64, 1, 1>, ht: &mut SVector<C64, 1>) {
-///         h[0] = x[0] * x[0] - C64::new(4.0 - 3.0 * t, 0.0);
-///         hx[(0, 0)] = x[0] * 2.0;
-///         ht[0] = C64::new(3.0, 0.0);
-///     }
-/// }
-/// let end = track(&Square, &SVector::from([C64::new(1.0, 0.0)]), &TrackerSettings::default());
-/// assert_eq!(end.status, PathStatus::Success);
-/// assert!((end.x[0] - C64::new(2.0, 0.0)).norm() < 1e-13);
-/// ```
-pub fn track<H: Homotopy<N>, const N: usize>(
+/// Example: the unit test `square_root_path_is_tracked`.
+pub(crate) fn track<H: Homotopy<N>, const N: usize>(
     hom: &H,
     start: &SVector<C64, N>,
     settings: &TrackerSettings,
@@ -404,5 +385,40 @@ pub fn track<H: Homotopy<N>, const N: usize>(
         status,
         steps,
         condition,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::SMatrix;
+
+    /// `x² − (1 + 3(1 − t)) = 0`: from `x = 1` at `t = 1` to `x = 2` at `t = 0`.
+    struct Square;
+
+    impl Homotopy<1> for Square {
+        fn evaluate(
+            &self,
+            x: &SVector<C64, 1>,
+            t: f64,
+            h: &mut SVector<C64, 1>,
+            hx: &mut SMatrix<C64, 1, 1>,
+            ht: &mut SVector<C64, 1>,
+        ) {
+            h[0] = x[0] * x[0] - C64::new(4.0 - 3.0 * t, 0.0);
+            hx[(0, 0)] = x[0] * 2.0;
+            ht[0] = C64::new(3.0, 0.0);
+        }
+    }
+
+    #[test]
+    fn square_root_path_is_tracked() {
+        let end = track(
+            &Square,
+            &SVector::from([C64::new(1.0, 0.0)]),
+            &TrackerSettings::default(),
+        );
+        assert_eq!(end.status, PathStatus::Success);
+        assert!((end.x[0] - C64::new(2.0, 0.0)).norm() < 1e-13);
     }
 }

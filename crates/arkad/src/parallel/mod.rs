@@ -4,25 +4,27 @@
 //!
 //! | file | what |
 //! |---|---|
-//! | [`stewart`] | the Stewart model: attachment points, leg and joint limits, TOML, semi-regular 6-6 / 6-3 builders |
-//! | [`stewart_ik`] | leg vectors and lengths, closed form |
-//! | [`stewart_fk_newton`] | direct kinematics by Newton-Raphson from a guess (real time) |
-//! | [`homotopy`] | polynomial continuation: predictor-corrector path tracking in ℂⁿ |
-//! | [`stewart_fk_homotopy`] | all 40 assemblies of a general platform by a parameter homotopy |
-//! | [`polynomial`] | univariate roots (Aberth), interpolation on the unit circle |
-//! | [`stewart_fk_elimination`] | all 16 assemblies of a 6-3 platform from a degree-16 polynomial |
-//! | [`stewart_assemblies`] | the all-solutions result, and the choice between the two methods |
-//! | [`stewart_jacobian`] | `L̇ = J·(v, ω)`, statics `w = Jᵀτ` |
-//! | [`stewart_singularity`] | `det J`, distance to singularity |
-//! | [`stewart_workspace`] | constant-orientation workspace |
-//! | [`delta`] | the delta model and its TOML |
-//! | [`delta_ik`], [`delta_fk`] | closed-form inverse and direct kinematics |
-//! | [`delta_jacobian`] | Jacobian, statics, parallel and serial singularities |
-//! | [`delta_workspace`] | reachable workspace and its volume |
+//! | [`stewart`] (`stewart/mod.rs`) | the Stewart model: attachment points, leg and joint limits, TOML, semi-regular 6-6 / 6-3 builders |
+//! | [`stewart::ik`] | leg vectors and lengths, closed form |
+//! | [`stewart::fk`] | direct kinematics: the leg-length check the solvers share ([`stewart::fk`]'s module root) |
+//! | [`stewart::fk::newton`] | by Newton-Raphson from a guess (real time) |
+//! | [`stewart::fk::homotopy`] | all 40 assemblies of a general platform by a parameter homotopy |
+//! | [`stewart::fk::elimination`] | all 16 assemblies of a 6-3 platform from a degree-16 polynomial |
+//! | [`stewart::fk::assemblies`] | the all-solutions result, and the choice between the two methods |
+//! | [`stewart::jacobian`] | `L̇ = J·(v, ω)`, statics `w = Jᵀτ` |
+//! | [`stewart::singularity`] | `det J`, distance to singularity |
+//! | [`stewart::workspace`] | constant-orientation workspace |
+//! | [`delta`] (`delta/mod.rs`) | the delta model and its TOML |
+//! | [`delta::ik`], [`delta::fk`] | closed-form inverse and direct kinematics |
+//! | [`delta::jacobian`] | Jacobian, statics, parallel and serial singularities |
+//! | [`delta::workspace`] | reachable workspace and its volume |
 //! | [`workspace`] | the sampled-grid workspace shared by both |
-//! | [`conditioning`] | conditioning over a sampled workspace, seeded IK/DK round trips |
-//! | [`line_profile`] | a straight platform motion: actuator positions, rates and conditioning |
 //! | [`robots`] | built-ins `stewart-6-6`, `stewart-6-3`, `delta`, and loading of TOML files |
+//!
+//! The path tracker and the polynomial root finder behind the all-solutions methods are
+//! general numerics, crate-private in `numeric/`; the analyses over a sampled workspace and
+//! along a straight motion that `arkad report` shows are in [`crate::analysis`]
+//! ([`crate::analysis::conditioning`], [`crate::analysis::line_profile`]).
 //!
 //! Solver outcomes — a pose whose legs are outside their limits, a position out of reach,
 //! Newton not converging — are statuses inside `Ok`; malformed input is an [`crate::Error`].
@@ -37,9 +39,9 @@
 //!
 //! | method | here | time per solve | complete | certified | real-time use |
 //! |---|---|---|---|---|---|
-//! | Newton-Raphson | [`stewart_fk_newton`] | 1.4–2.8 µs (3–4 iterations from a guess 3 mm and 1° away) | no: one assembly, the one whose basin holds the guess | no | yes: bounded cost, and the previous cycle's pose is a good guess |
-//! | elimination (6-3) | [`stewart_fk_elimination`] | ≈ 0.14 ms (32 determinant evaluations, 16 roots, back-substitution, Newton polish of each real one) | yes, 16 | no, but the degree is known | yes for special geometries; the eliminant must be derived per architecture |
-//! | continuation (6-6) | [`stewart_fk_homotopy`] | ≈ 130–170 ms (40 paths), plus the start system once per process | yes, 40 with probability one | no (path jumping is guarded against, not excluded) | no; off-line analysis, design, all-solutions checks |
+//! | Newton-Raphson | [`stewart::fk::newton`] | 1.4–2.8 µs (3–4 iterations from a guess 3 mm and 1° away) | no: one assembly, the one whose basin holds the guess | no | yes: bounded cost, and the previous cycle's pose is a good guess |
+//! | elimination (6-3) | [`stewart::fk::elimination`] | ≈ 0.14 ms (32 determinant evaluations, 16 roots, back-substitution, Newton polish of each real one) | yes, 16 | no, but the degree is known | yes for special geometries; the eliminant must be derived per architecture |
+//! | continuation (6-6) | [`stewart::fk::homotopy`] | ≈ 130–170 ms (40 paths), plus the start system once per process | yes, 40 with probability one | no (path jumping is guarded against, not excluded) | no; off-line analysis, design, all-solutions checks |
 //! | Gröbner bases | not implemented | seconds and up with exact arithmetic (Faugère & Lazard, "Combinatorial classes of parallel manipulators", *Mech. Mach. Theory* 30(6), 1995; Rouillier 1995) | yes | yes (exact) | no |
 //! | interval analysis | not implemented | milliseconds to seconds, real solutions only (Merlet, "Solving the forward kinematics of a Gough-type parallel manipulator with interval analysis", *IJRR* 23(3), 2004) | yes within a box | yes | with a bounded search region, close to it |
 //!
@@ -61,49 +63,22 @@
 //! Stewart-Gough platform of general geometry can have 40 real postures", *Advances in Robot
 //! Kinematics: Analysis and Control*, Kluwer 1998, pp. 7–16.
 
-pub mod conditioning;
 pub mod delta;
-pub mod delta_fk;
-pub mod delta_ik;
-pub mod delta_jacobian;
-pub mod delta_workspace;
-pub mod homotopy;
-pub mod line_profile;
-pub mod polynomial;
 pub mod robots;
 pub mod stewart;
-pub mod stewart_assemblies;
-pub mod stewart_fk_elimination;
-pub mod stewart_fk_homotopy;
-pub mod stewart_fk_newton;
-pub mod stewart_ik;
-pub mod stewart_jacobian;
-pub mod stewart_singularity;
-pub mod stewart_workspace;
 pub mod workspace;
 
-pub use conditioning::{
-    delta_conditioning, delta_round_trip, stewart_conditioning, stewart_round_trip, RoundTrip,
+pub use delta::{
+    delta_fk, delta_ik, delta_jacobian, delta_torques, delta_workspace, delta_workspace_bounds,
+    DeltaFk, DeltaFkStatus, DeltaIk, DeltaIkStatus, DeltaJacobian, DeltaRobot,
 };
-pub use delta::DeltaRobot;
-pub use delta_fk::{delta_fk, DeltaFk, DeltaFkStatus};
-pub use delta_ik::{delta_ik, DeltaIk, DeltaIkStatus};
-pub use delta_jacobian::{delta_jacobian, delta_torques, DeltaJacobian};
-pub use delta_workspace::{delta_workspace, delta_workspace_bounds};
-pub use line_profile::{delta_line, stewart_line, LineProfile};
 pub use robots::{ParallelKind, ParallelRobot};
 pub use stewart::{
-    pose_from_xyz_rpy, pose_to_xyz_rpy, LegJoint, LimitViolation, SemiRegular, StewartJointLimits,
-    StewartPlatform,
+    leg_forces, platform_wrench, pose_from_xyz_rpy, pose_to_xyz_rpy, stewart_fk_all,
+    stewart_fk_elimination, stewart_fk_homotopy, stewart_fk_newton, stewart_ik, stewart_jacobian,
+    stewart_singularity, stewart_workspace, stewart_workspace_bounds, AllSolutionsMethod,
+    AllSolutionsSettings, Assembly, EliminationSettings, HomotopySettings, LegJoint,
+    LimitViolation, NewtonFk, NewtonFkSettings, NewtonFkStatus, SemiRegular, SingularityMeasure,
+    StewartAssemblies, StewartIk, StewartIkStatus, StewartJointLimits, StewartPlatform,
 };
-pub use stewart_assemblies::{
-    stewart_fk_all, AllSolutionsMethod, AllSolutionsSettings, Assembly, StewartAssemblies,
-};
-pub use stewart_fk_elimination::{stewart_fk_elimination, EliminationSettings};
-pub use stewart_fk_homotopy::{stewart_fk_homotopy, HomotopySettings};
-pub use stewart_fk_newton::{stewart_fk_newton, NewtonFk, NewtonFkSettings, NewtonFkStatus};
-pub use stewart_ik::{stewart_ik, StewartIk, StewartIkStatus};
-pub use stewart_jacobian::{leg_forces, platform_wrench, stewart_jacobian};
-pub use stewart_singularity::{stewart_singularity, SingularityMeasure};
-pub use stewart_workspace::{stewart_workspace, stewart_workspace_bounds};
 pub use workspace::{Workspace, WorkspaceSettings};

@@ -28,7 +28,7 @@
 //! (sα = 0) equation (2) becomes `cα·w₂ = h`: both give two roots, and the free one of u₁, u₂
 //! has two signs. Then `θ2 = atan2(u₂, u₁) − atan2(mᵀw, nᵀw)` and θ1 by subproblem 1. The quartic's
 //! coefficients come from five samples of the equation (a discrete Fourier transform, exact for
-//! degree 2) and its roots from the eigenvalues of the companion matrix, polished by Newton's
+//! degree 2) and its roots from Aberth's iteration (`numeric/polynomial.rs`), polished by Newton's
 //! method; roots that do not reproduce the wrist centre to 1e-6 of the arm's size are dropped.
 //!
 //! # Orientation
@@ -39,7 +39,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use nalgebra::{Matrix3, Matrix4, Point3, Vector3};
+use nalgebra::{Point3, Vector3};
 
 use super::geometry::{
     any_perpendicular, closest_points, distance_to_axis, intersection, parallel, ChainGeometry,
@@ -50,6 +50,8 @@ use super::subproblems::{
 };
 use super::RawSolutions;
 use crate::model::JointKind;
+use crate::numeric::polynomial::roots_into;
+use crate::numeric::C64;
 use crate::spatial::Transform;
 
 /// Which of equations (1)–(3) of the module docs determine the third joint.
@@ -411,8 +413,8 @@ fn poly_samples_deg4(f: impl Fn(f64) -> f64, scale: f64) -> [f64; 5] {
     [c[0], c[1], c[2], c[3], c[4]]
 }
 
-/// Real roots of a polynomial given highest coefficient first (degree ≤ 4), from the
-/// eigenvalues of its companion matrix.
+/// Real roots of a polynomial given highest coefficient first (degree ≤ 4): closed forms up to
+/// degree 2, Aberth's iteration ([`roots_into`]) above.
 fn real_roots(c: &[f64]) -> (usize, [f64; 4]) {
     let mut out = [0.0; 4];
     let big = c.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -422,6 +424,7 @@ fn real_roots(c: &[f64]) -> (usize, [f64; 4]) {
     }
     let c = &c[start..];
     let deg = c.len().saturating_sub(1);
+    debug_assert!(deg <= 4, "real_roots takes a quartic at most");
     if deg == 0 || big == 0.0 {
         return (0, out);
     }
@@ -448,20 +451,17 @@ fn real_roots(c: &[f64]) -> (usize, [f64; 4]) {
                 keep(-0.5 * b, 0.0, &mut out);
             }
         }
-        3 => {
-            let m = Matrix3::new(
-                -monic[0], -monic[1], -monic[2], 1.0, 0.0, 0.0, 0.0, 1.0, 0.0,
-            );
-            for e in m.complex_eigenvalues().iter() {
-                keep(e.re, e.im, &mut out);
-            }
-        }
         _ => {
-            let m = Matrix4::new(
-                -monic[0], -monic[1], -monic[2], -monic[3], 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0,
-                0.0, 0.0, 1.0, 0.0,
-            );
-            for e in m.complex_eigenvalues().iter() {
+            // Aberth's iteration, the crate's one general root finder, on the stack. Measured
+            // against the companion-matrix eigenvalues it replaced: the same solution counts
+            // and round-trip residuals in `ik_analytic` (both are polished by `newton_poly`).
+            let mut coeffs = [C64::new(0.0, 0.0); 5];
+            for (i, ci) in coeffs[..=deg].iter_mut().enumerate() {
+                *ci = C64::new(c[deg - i], 0.0);
+            }
+            let mut z = [C64::new(0.0, 0.0); 4];
+            let n = roots_into(&coeffs[..=deg], &mut z);
+            for e in &z[..n] {
                 keep(e.re, e.im, &mut out);
             }
         }

@@ -22,12 +22,12 @@
 //! nearly coplanar (the platform near the plane of the centres, `z → 0`) the intersection is
 //! ill-conditioned: an error `ε` in the centres moves `p` by about `κ·ε`, with `κ` the
 //! condition number of the matrix of those directions, the same matrix whose singularity is
-//! the robot's parallel singularity ([`super::delta_jacobian`]). [`DeltaFk::conditioning`]
+//! the robot's parallel singularity ([`super::jacobian`]). [`DeltaFk::conditioning`]
 //! reports `κ`; round trips hold to `κ·1e-16·b`.
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::delta::DeltaRobot;
+use super::DeltaRobot;
 use crate::error::{check_finite, Result};
 
 /// Conditioning `κ` above which the platform is reported as at a (parallel) singularity.

@@ -16,11 +16,11 @@
 //! elbow **outside** — the larger `R + a cos θ` — which is how delta robots are assembled;
 //! the other folds the upper arm in under the base. Where `|C| = √(A² + B²)` the two
 //! branches merge: the lower arm lies in the plane of the upper arm's motion (a serial
-//! singularity, see [`super::delta_jacobian`]), and `acos` loses half the digits there.
+//! singularity, see [`super::jacobian`]), and `acos` loses half the digits there.
 
 use nalgebra::Vector3;
 
-use super::delta::DeltaRobot;
+use super::DeltaRobot;
 use crate::error::{check_finite, Result};
 
 /// Whether a position can be reached.

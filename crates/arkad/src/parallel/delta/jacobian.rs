@@ -13,7 +13,7 @@
 //!
 //! - **parallel singularity** (type II), `det A = 0`: the three lower arms are coplanar or
 //!   parallel, the platform moves with the actuators locked and the sphere intersection of
-//!   [`super::delta_fk`] degenerates;
+//!   [`super::fk`] degenerates;
 //! - **serial singularity** (type I), some `sᵢ·E'ᵢ = 0`: a lower arm lies in the plane of its
 //!   upper arm's motion, fully stretched or folded, at the edge of the workspace.
 //!
@@ -27,7 +27,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::delta::DeltaRobot;
+use super::DeltaRobot;
 use crate::error::{check_finite, Result};
 
 /// Distance (inverse condition number, or `|cos|`) below which a configuration is reported
@@ -54,7 +54,7 @@ pub struct DeltaJacobian {
 }
 
 /// The Jacobian at actuator angles `angles` and the matching platform position `position`
-/// (from [`super::delta_fk`] or the input of [`super::delta_ik`]). Allocation-free.
+/// (from [`super::fk`] or the input of [`super::ik`]). Allocation-free.
 ///
 /// Errors: non-finite input.
 ///

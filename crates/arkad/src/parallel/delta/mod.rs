@@ -33,6 +33,25 @@
 //! angle_limits = [-0.7, 1.6]       # optional actuator range, rad (default [−π/2, π/2])
 //! home = [0.0, 0.0, -0.75]         # optional position of the default view
 //! ```
+//!
+//! # Files
+//!
+//! | file | what |
+//! |---|---|
+//! | `mod.rs` | [`DeltaRobot`]: dimensions, actuator limits, TOML |
+//! | [`ik`], [`fk`] | closed-form inverse and direct kinematics |
+//! | [`jacobian`] | Jacobian, statics, parallel and serial singularities |
+//! | [`workspace`] | reachable workspace and its volume |
+
+pub mod fk;
+pub mod ik;
+pub mod jacobian;
+pub mod workspace;
+
+pub use fk::{delta_fk, DeltaFk, DeltaFkStatus};
+pub use ik::{delta_ik, DeltaIk, DeltaIkStatus};
+pub use jacobian::{delta_jacobian, delta_torques, DeltaJacobian};
+pub use workspace::{delta_workspace, delta_workspace_bounds};
 
 use std::path::Path;
 

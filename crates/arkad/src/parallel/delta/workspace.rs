@@ -1,5 +1,5 @@
 //! The reachable workspace of the delta robot, sampled: every platform position where each
-//! arm reaches within its actuator range ([`super::delta_ik`]).
+//! arm reaches within its actuator range ([`super::ik`]).
 //!
 //! Each arm alone reaches the positions within `a + b` of its shoulder (shifted by the
 //! platform offset), so the default box is the intersection of the three balls' bounding boxes,
@@ -7,10 +7,10 @@
 
 use nalgebra::Vector3;
 
-use super::delta::DeltaRobot;
-use super::delta_ik::delta_ik;
-use super::workspace::{Workspace, WorkspaceSettings};
+use super::ik::delta_ik;
+use super::DeltaRobot;
 use crate::error::Result;
+use crate::parallel::workspace::{Workspace, WorkspaceSettings};
 
 /// The box that encloses the reachable workspace (module docs).
 pub fn delta_workspace_bounds(robot: &DeltaRobot) -> [[f64; 2]; 3] {

@@ -7,7 +7,7 @@
 
 use nalgebra::Vector3;
 
-use super::stewart::{LimitViolation, StewartPlatform};
+use super::{LimitViolation, StewartPlatform};
 use crate::error::{Error, Result};
 use crate::spatial::{Transform, TransformExt};
 

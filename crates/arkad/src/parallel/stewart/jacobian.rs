@@ -31,8 +31,8 @@
 
 use nalgebra::{Matrix6, Vector6};
 
-use super::stewart::StewartPlatform;
-use super::stewart_ik::leg_vectors;
+use super::ik::leg_vectors;
+use super::StewartPlatform;
 use crate::error::{Error, Result};
 use crate::spatial::{Transform, TransformExt};
 

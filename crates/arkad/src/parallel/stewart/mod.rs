@@ -33,6 +33,33 @@
 //! Poses are listed `x, y, z, roll, pitch, yaw` with `R = Rz(yaw)·Ry(pitch)·Rx(roll)`, as
 //! everywhere in arkad. The built-ins `stewart-6-6` and `stewart-6-3` in
 //! `crates/arkad/src/parallel/robots/` are complete examples.
+//!
+//! # Files
+//!
+//! | file | what |
+//! |---|---|
+//! | `mod.rs` | [`StewartPlatform`]: attachment points, leg and joint limits, TOML, builders |
+//! | [`ik`] | leg vectors and lengths, closed form |
+//! | [`fk`] | direct kinematics: Newton's method, elimination (6-3), continuation (6-6) |
+//! | [`jacobian`] | `L̇ = J·(v, ω)`, statics `w = Jᵀτ` |
+//! | [`singularity`] | `det J`, distance to singularity |
+//! | [`workspace`] | constant-orientation workspace |
+
+pub mod fk;
+pub mod ik;
+pub mod jacobian;
+pub mod singularity;
+pub mod workspace;
+
+pub use fk::{
+    stewart_fk_all, stewart_fk_elimination, stewart_fk_homotopy, stewart_fk_newton,
+    AllSolutionsMethod, AllSolutionsSettings, Assembly, EliminationSettings, HomotopySettings,
+    NewtonFk, NewtonFkSettings, NewtonFkStatus, StewartAssemblies, TrackerSettings,
+};
+pub use ik::{stewart_ik, StewartIk, StewartIkStatus};
+pub use jacobian::{leg_forces, platform_wrench, stewart_jacobian};
+pub use singularity::{stewart_singularity, SingularityMeasure};
+pub use workspace::{stewart_workspace, stewart_workspace_bounds};
 
 use std::fmt;
 use std::path::Path;

@@ -16,8 +16,8 @@
 
 use nalgebra::Matrix6;
 
-use super::stewart::StewartPlatform;
-use super::stewart_jacobian::stewart_jacobian;
+use super::jacobian::stewart_jacobian;
+use super::StewartPlatform;
 use crate::error::Result;
 use crate::spatial::Transform;
 

@@ -6,15 +6,15 @@
 //! At orientation `R`, leg `i` needs `‖t + R·pᵢ − bᵢ‖ ∈ [L_min, L_max]`: the position `t` lies
 //! in a spherical shell about `bᵢ − R·pᵢ`, and the workspace is the intersection of the six
 //! shells, cut by the joint-angle limits. It is sampled on a grid
-//! ([`super::workspace`]); by default the box is the intersection of the six shells'
+//! ([`crate::parallel::workspace`]); by default the box is the intersection of the six shells'
 //! bounding boxes, which contains the workspace.
 
 use nalgebra::Rotation3;
 
-use super::stewart::StewartPlatform;
-use super::stewart_ik::leg_vectors;
-use super::workspace::{Workspace, WorkspaceSettings};
+use super::ik::leg_vectors;
+use super::StewartPlatform;
 use crate::error::{Error, Result};
+use crate::parallel::workspace::{Workspace, WorkspaceSettings};
 use crate::spatial::Transform;
 
 /// The box that encloses the constant-orientation workspace at `orientation`: the intersection

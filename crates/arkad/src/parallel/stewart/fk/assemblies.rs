@@ -3,20 +3,20 @@
 //!
 //! - A 6-3 platform (three platform points, each shared by two legs) has at most 16 assemblies
 //!   and is solved by elimination to a univariate polynomial of degree 16
-//!   ([`super::stewart_fk_elimination`]).
+//!   ([`super::elimination`]).
 //! - Any other platform — the general 6-6 one has 40 complex assemblies (Raghavan 1993, Ronga &
 //!   Vust 1995, Husty 1996) — is solved by polynomial continuation
-//!   ([`super::stewart_fk_homotopy`]).
+//!   ([`super::homotopy`]).
 //!
 //! Both end the same way: every real solution is polished by Newton's method on the leg-length
-//! equations ([`super::stewart_fk_newton`]), checked against the leg and joint limits, and kept
+//! equations ([`super::newton`]), checked against the leg and joint limits, and kept
 //! once, mirror images included.
 
-use super::stewart::{LimitViolation, StewartPlatform};
-use super::stewart_fk_elimination::{stewart_fk_elimination, EliminationSettings};
-use super::stewart_fk_homotopy::{stewart_fk_homotopy, HomotopySettings};
-use super::stewart_fk_newton::{stewart_fk_newton, NewtonFkSettings};
+use super::elimination::{stewart_fk_elimination, EliminationSettings};
+use super::homotopy::{stewart_fk_homotopy, HomotopySettings};
+use super::newton::{stewart_fk_newton, NewtonFkSettings};
 use crate::error::Result;
+use crate::parallel::stewart::{LimitViolation, StewartPlatform};
 use crate::spatial::Transform;
 
 /// Two real solutions closer than this (max entry of the 4×4 pose difference, relative to the

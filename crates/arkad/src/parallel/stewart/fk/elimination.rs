@@ -44,16 +44,17 @@
 
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
-use super::homotopy::C64;
-use super::polynomial::{
-    circle_points, eval, eval_with_derivative, interpolate_on_circle, mul, quadratic_roots, roots,
-};
-use super::stewart::{pose_from_parts, StewartPlatform};
-use super::stewart_assemblies::{
+use super::assemblies::{
     polish, push_distinct, sort_assemblies, AllSolutionsMethod, StewartAssemblies,
 };
-use super::stewart_fk_newton::NewtonFkSettings;
-use crate::error::{check_finite, Error, Result};
+use super::check_leg_lengths;
+use super::newton::NewtonFkSettings;
+use crate::error::{Error, Result};
+use crate::numeric::polynomial::{
+    circle_points, eval, eval_with_derivative, interpolate_on_circle, mul, quadratic_roots, roots,
+};
+use crate::numeric::C64;
+use crate::parallel::stewart::{pose_from_parts, StewartPlatform};
 
 /// The degree of the eliminant: the number of complex assemblies of a generic 6-3 platform.
 pub const SIX_THREE_SOLUTIONS: usize = 16;
@@ -259,13 +260,7 @@ pub fn stewart_fk_elimination(
     settings: &EliminationSettings,
 ) -> Result<StewartAssemblies> {
     settings.validate()?;
-    check_finite("leg lengths", lengths)?;
-    if let Some(i) = lengths.iter().position(|&l| l <= 0.0) {
-        return Err(Error::invalid(
-            "leg lengths",
-            format!("leg {} has length {} (must be positive)", i + 1, lengths[i]),
-        ));
-    }
+    check_leg_lengths(lengths)?;
     let pairs = platform.shared_platform_points().ok_or_else(|| {
         Error::Model(format!(
             "'{}' is not a 6-3 platform (three platform points, each shared by two legs)",

@@ -46,19 +46,24 @@
 //!
 //! 40 paths of some 20–60 steps, each step four Runge-Kutta stages and up to three Newton
 //! corrections on an 8×8 complex system: a few milliseconds per solve (see
-//! `parallel/mod.rs`). Real solutions are then polished by [`super::stewart_fk_newton`].
+//! `parallel/mod.rs`). Real solutions are then polished by [`super::newton`].
 
 use std::sync::OnceLock;
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
 
-use super::homotopy::{track, Homotopy, PathResult, PathStatus, TrackerSettings, C64};
-use super::stewart::{pose_from_parts, StewartPlatform};
-use super::stewart_assemblies::{
+use super::assemblies::{
     polish, push_distinct, sort_assemblies, AllSolutionsMethod, StewartAssemblies,
 };
-use super::stewart_fk_newton::NewtonFkSettings;
-use crate::error::{check_finite, Error, Result};
+use super::check_leg_lengths;
+use super::newton::NewtonFkSettings;
+use crate::error::Result;
+use crate::numeric::homotopy::{track, Homotopy, PathResult, PathStatus, TrackerSettings};
+use crate::numeric::C64;
+use crate::parallel::stewart::{pose_from_parts, StewartPlatform};
 
 /// The number of complex assemblies of a generic 6-6 platform (Raghavan 1993).
 pub const GENERIC_SOLUTIONS: usize = 40;
@@ -284,28 +289,14 @@ impl Homotopy<8> for StudyHomotopy {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Deterministic randomness (SplitMix64 and Box-Muller), so that results are reproducible and the
-// library needs no random-number dependency.
+// Deterministic randomness from arkad's one seeded generator family (ChaCha8), so results are
+// reproducible.
 
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        ((z >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-
-    /// A standard complex Gaussian.
-    fn complex(&mut self) -> C64 {
-        let (u, v) = (self.next_f64(), self.next_f64());
-        let r = (-2.0 * u.ln()).sqrt() * std::f64::consts::FRAC_1_SQRT_2;
-        let a = std::f64::consts::TAU * v;
-        C64::new(r * a.cos(), r * a.sin())
-    }
+/// A standard complex Gaussian: real and imaginary parts independent `N(0, ½)`, so `E|z|² = 1`.
+fn complex_normal(rng: &mut ChaCha8Rng) -> C64 {
+    let re: f64 = rng.sample(StandardNormal);
+    let im: f64 = rng.sample(StandardNormal);
+    C64::new(re, im) * std::f64::consts::FRAC_1_SQRT_2
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -334,9 +325,9 @@ fn start_system() -> &'static StartSystem {
 }
 
 fn build_start_system(seed: u64) -> StartSystem {
-    let mut rng = SplitMix(seed);
-    let patch = V8::from_fn(|_, _| rng.complex());
-    let mut x = V8::from_fn(|_, _| rng.complex());
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let patch = V8::from_fn(|_, _| complex_normal(&mut rng));
+    let mut x = V8::from_fn(|_, _| complex_normal(&mut rng));
     // Project g onto the Study quadric e·g = 0, then onto the chart a·x = 1.
     let (e, g) = split(&x);
     let eg = e[0] * g[0] + e[1] * g[1] + e[2] * g[2] + e[3] * g[3];
@@ -345,7 +336,7 @@ fn build_start_system(seed: u64) -> StartSystem {
         x[4 + j] -= e[j] * k;
     }
     x /= patch.dot(&x);
-    let mut params: Params = std::array::from_fn(|_| rng.complex());
+    let mut params: Params = std::array::from_fn(|_| complex_normal(&mut rng));
     for i in 0..6 {
         // Equation (1) is affine in ℓᵢ with slope −N(e): choose ℓᵢ so that x solves it.
         let (b, p, _) = leg_of(&params, i);
@@ -358,8 +349,8 @@ fn build_start_system(seed: u64) -> StartSystem {
         if solutions.len() == GENERIC_SOLUTIONS {
             break;
         }
-        let p1: Params = std::array::from_fn(|_| rng.complex());
-        let p2: Params = std::array::from_fn(|_| rng.complex());
+        let p1: Params = std::array::from_fn(|_| complex_normal(&mut rng));
+        let p2: Params = std::array::from_fn(|_| complex_normal(&mut rng));
         let legs = [
             StudyHomotopy::new(&params, &p1, None, patch),
             StudyHomotopy::new(&p1, &p2, None, patch),
@@ -448,13 +439,7 @@ pub fn stewart_fk_homotopy(
     settings: &HomotopySettings,
 ) -> Result<StewartAssemblies> {
     settings.validate()?;
-    check_finite("leg lengths", lengths)?;
-    if let Some(i) = lengths.iter().position(|&l| l <= 0.0) {
-        return Err(Error::invalid(
-            "leg lengths",
-            format!("leg {} has length {} (must be positive)", i + 1, lengths[i]),
-        ));
-    }
+    check_leg_lengths(lengths)?;
     // Work in units of the platform's size, so that the target is as well scaled as the
     // start system.
     let scale = lengths.iter().fold(platform.scale(), |a, &l| a.max(l));
@@ -468,8 +453,8 @@ pub fn stewart_fk_homotopy(
         target[o + 6] = C64::new((lengths[i] / scale).powi(2), 0.0);
     }
     let start = start_system();
-    let mut rng = SplitMix(settings.gamma_seed);
-    let angle = std::f64::consts::TAU * rng.next_f64();
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.gamma_seed);
+    let angle = std::f64::consts::TAU * rng.random::<f64>();
     let gamma = C64::new(angle.cos(), angle.sin());
     let hom = StudyHomotopy::new(&start.params, &target, Some(gamma), start.patch);
     let mut ends: Vec<PathResult<8>> = start

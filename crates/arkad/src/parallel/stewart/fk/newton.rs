@@ -2,7 +2,7 @@
 //!
 //! Unknown: the pose `(R, t)`. Equations: `fᵢ(R, t) = ‖t + R·pᵢ − bᵢ‖ − Lᵢ = 0`, i = 1…6. The
 //! derivative of `fᵢ` along a twist `δx = (δv, δω)` (base axes) is row `i` of the Jacobian
-//! `J` of [`super::stewart_jacobian`], so each iteration solves the 6×6 system
+//! `J` of [`crate::parallel::stewart::jacobian`], so each iteration solves the 6×6 system
 //!
 //! ```text
 //! J(xₖ)·δx = −f(xₖ)        then   t ← t + δv,   R ← exp([δω]×)·R
@@ -18,10 +18,11 @@
 
 use nalgebra::{Matrix6, Vector3, Vector6};
 
-use super::stewart::{LimitViolation, StewartPlatform};
-use super::stewart_ik::leg_vectors;
-use super::stewart_jacobian::fill_row;
-use crate::error::{check_finite, Error, Result};
+use super::check_leg_lengths;
+use crate::error::{Error, Result};
+use crate::parallel::stewart::ik::leg_vectors;
+use crate::parallel::stewart::jacobian::fill_row;
+use crate::parallel::stewart::{LimitViolation, StewartPlatform};
 use crate::spatial::{exp_so3, Transform, TransformExt};
 
 /// Default convergence tolerance on `max |‖lᵢ‖ − Lᵢ|`, relative to `max(1 m, platform scale)`:
@@ -123,13 +124,7 @@ pub fn stewart_fk_newton(
     settings: &NewtonFkSettings,
 ) -> Result<NewtonFk> {
     settings.validate()?;
-    check_finite("leg lengths", lengths)?;
-    if let Some(i) = lengths.iter().position(|&l| l <= 0.0) {
-        return Err(Error::invalid(
-            "leg lengths",
-            format!("leg {} has length {} (must be positive)", i + 1, lengths[i]),
-        ));
-    }
+    check_leg_lengths(lengths)?;
     if guess.to_matrix4().iter().any(|v| !v.is_finite()) {
         return Err(Error::invalid("guess", "must be finite"));
     }

@@ -1,0 +1,15 @@
+//! General numerics used by several layers, kept crate-private: they are means, not part of
+//! arkad's robotics API.
+//!
+//! | file | what | used by |
+//! |---|---|---|
+//! | [`polynomial`] | univariate complex polynomials: evaluation, interpolation on a circle, all roots (Aberth-Ehrlich) | Stewart elimination, Pieper's decoupling |
+//! | [`homotopy`] | polynomial continuation: predictor-corrector path tracking in ℂⁿ | Stewart continuation |
+//! | [`box_qp`] | the bounded damped-least-squares step: a small active-set QP | numeric IK |
+
+pub(crate) mod box_qp;
+pub(crate) mod homotopy;
+pub(crate) mod polynomial;
+
+/// Complex double, the scalar of the polynomial and homotopy code.
+pub(crate) type C64 = nalgebra::Complex<f64>;
