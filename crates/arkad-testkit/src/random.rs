@@ -4,11 +4,11 @@
 //! every platform: ChaCha8 is portable and its stream is fixed for a given `rand_chacha`
 //! version).
 
-use std::f64::consts::{PI, TAU};
-
 use nalgebra::DVector;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+
+use arkad::model::{JointKind, JointLimits, Model};
 
 /// A deterministic generator: `ChaCha8Rng::seed_from_u64(seed)`.
 pub fn rng(seed: u64) -> ChaCha8Rng {
@@ -20,23 +20,36 @@ fn uniform<R: Rng + ?Sized>(rng: &mut R, lo: f64, hi: f64) -> f64 {
     lo + (hi - lo) * rng.random::<f64>()
 }
 
-/// The interval that [`random_in_limits`] samples for one joint, given its limits.
-///
-/// * both finite with `lower < upper`: `[lower, upper]`;
-/// * neither usable (NaN/infinite, or `lower >= upper`, such as the double pendulum's URDF
-///   0/0 meaning "no limits"): `[-π, π]`;
-/// * only `lower` finite: `[lower, lower + 2π]`; only `upper` finite: `[upper − 2π, upper]`.
-pub fn sampling_interval(lower: f64, upper: f64) -> (f64, f64) {
-    match (lower.is_finite(), upper.is_finite()) {
-        (true, true) if lower < upper => (lower, upper),
-        (true, false) => (lower, lower + TAU),
-        (false, true) => (upper - TAU, upper),
-        _ => (-PI, PI),
+/// The limits as the library's [`JointLimits`], with the reference files' "no limits" forms
+/// (`lower >= upper`, such as the double pendulum's URDF 0/0) made infinite.
+fn joint_limits(lower: f64, upper: f64) -> JointLimits {
+    let (lower, upper) = if lower < upper || !(lower.is_finite() && upper.is_finite()) {
+        (lower, upper)
+    } else {
+        (f64::NEG_INFINITY, f64::INFINITY)
+    };
+    JointLimits {
+        lower,
+        upper,
+        ..JointLimits::default()
     }
 }
 
-/// A random joint vector, each component uniform within its limits (see
-/// [`sampling_interval`] for infinite, absent or degenerate limits, which give [−π, π]).
+/// The interval that [`random_in_limits`] samples for one revolute joint, given its limits:
+/// the library's rule ([`JointLimits::sampling_range`]) after treating `lower >= upper` as no
+/// limits.
+///
+/// * both finite with `lower < upper`: `[lower, upper]`;
+/// * neither usable (NaN/infinite, or `lower >= upper`): `[-π, π]`;
+/// * only `lower` finite: `[lower, lower + 2π]`; only `upper` finite: `[upper − 2π, upper]`.
+pub fn sampling_interval(lower: f64, upper: f64) -> (f64, f64) {
+    let [a, b] = joint_limits(lower, upper).sampling_range(JointKind::Revolute);
+    (a, b)
+}
+
+/// A random joint vector, each component drawn by the library's rule
+/// ([`JointLimits::sample`], as [`Model::sample_configuration`] draws) within the limits given
+/// (see [`sampling_interval`] for infinite, absent or degenerate limits, which give [−π, π]).
 ///
 /// # Panics
 /// If `lower` and `upper` have different lengths.
@@ -54,11 +67,22 @@ pub fn random_in_limits<R: Rng + ?Sized>(
     );
     DVector::from_iterator(
         lower.len(),
-        lower.iter().zip(upper).map(|(&l, &u)| {
-            let (lo, hi) = sampling_interval(l, u);
-            uniform(rng, lo, hi)
-        }),
+        lower
+            .iter()
+            .zip(upper)
+            .map(|(&l, &u)| joint_limits(l, u).sample(JointKind::Revolute, rng)),
     )
+}
+
+/// A random configuration of `model` ([`Model::sample_configuration`]: within the limits, ±π
+/// for an unlimited revolute joint, ±1 m for an unlimited prismatic one).
+pub fn random_configuration<R: Rng + ?Sized>(rng: &mut R, model: &Model) -> DVector<f64> {
+    let mut q = DVector::zeros(model.nq());
+    // A buffer of length nq never fails the length check.
+    if let Err(e) = model.sample_configuration(rng, q.as_mut_slice()) {
+        panic!("random_configuration: {e}");
+    }
+    q
 }
 
 /// A random vector of length `n`, each component uniform in `[lo, hi)`.
@@ -76,6 +100,7 @@ pub fn random_vector<R: Rng + ?Sized>(rng: &mut R, n: usize, lo: f64, hi: f64) -
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::{PI, TAU};
 
     #[test]
     fn rng_is_deterministic() {
@@ -126,6 +151,16 @@ mod tests {
             );
             assert!((2.0..=2.0 + TAU).contains(&q[5]));
             assert!((-1.0 - TAU..=-1.0).contains(&q[6]));
+        }
+    }
+
+    #[test]
+    fn random_configuration_is_within_the_model_limits() {
+        let model = arkad::model::robots::builtin("stanford").unwrap();
+        let mut r = rng(4);
+        for _ in 0..50 {
+            let q = random_configuration(&mut r, &model);
+            assert!(model.limit_violations(q.as_slice()).is_empty(), "{q}");
         }
     }
 

@@ -53,10 +53,7 @@ fn simulated_log(model: &Model, traj: &FourierTrajectory, noise: f64, seed: u64)
     };
     let mut data = model.data();
     let mut rng = arkad_testkit::rng(seed);
-    let mut gauss = move || {
-        let (u1, u2): (f64, f64) = (rng.random::<f64>().max(1e-300), rng.random());
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-    };
+    let mut gauss = move || rng.sample::<f64, _>(rand_distr::StandardNormal);
     let mut log = Samples {
         t: Vec::new(),
         q: Vec::new(),

@@ -9,7 +9,7 @@ use arkad::model::{DhConvention, DhLink, DhTable, Drive, JointKind, JointLimits}
 use arkad::spatial::{rot_x, rot_y, rot_z, Inertia, Transform, TransformExt};
 use arkad::{Error, Model};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
@@ -420,16 +420,9 @@ fn mimic_joint_follows_its_master() {
 // ---------------------------------------------------------------------------------------
 
 fn random_q(model: &Model, rng: &mut ChaCha8Rng) -> Vec<f64> {
-    (0..model.nq())
-        .map(|k| {
-            let l = &model.dof_joint(k).limits;
-            if l.is_bounded() {
-                rng.random_range(l.lower..=l.upper)
-            } else {
-                rng.random_range(-std::f64::consts::PI..std::f64::consts::PI)
-            }
-        })
-        .collect()
+    arkad_testkit::random::random_configuration(rng, model)
+        .as_slice()
+        .to_vec()
 }
 
 fn assert_close_inertia(what: &str, a: &Inertia, b: &Inertia) {

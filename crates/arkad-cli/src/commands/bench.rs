@@ -39,7 +39,7 @@ pub struct Args {
 
 const POOL: usize = 1000;
 
-/// Random configurations within the limits (±π where a joint has none).
+/// Random configurations within the limits (`Model::random_configurations`).
 fn pool(model: &Model) -> Vec<Vec<f64>> {
     super::ik_bench::configurations(model, POOL, 1)
 }

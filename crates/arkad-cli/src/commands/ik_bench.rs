@@ -14,7 +14,6 @@ use arkad::ik::{IkSettings, IkSolver, Method, Task};
 use arkad::kinematics::ee_pose;
 use arkad::spatial::Transform;
 use arkad::Model;
-use rand::{Rng, SeedableRng};
 use serde_json::{json, Value};
 
 use crate::CliError;
@@ -120,28 +119,9 @@ pub fn stats(model: &Model, targets: &[Transform], method: Method) -> Result<IkS
     })
 }
 
-/// `n` configurations uniform within the limits (±π where a joint has none), seeded.
+/// `n` configurations uniform within the limits (`Model::random_configurations`), seeded.
 pub fn configurations(model: &Model, n: usize, seed: u64) -> Vec<Vec<f64>> {
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let (lo, hi) = model.position_limits();
-    (0..n)
-        .map(|_| {
-            (0..model.nq())
-                .map(|k| {
-                    let (a, b) = if lo[k].is_finite() && hi[k].is_finite() {
-                        (lo[k], hi[k])
-                    } else {
-                        (-std::f64::consts::PI, std::f64::consts::PI)
-                    };
-                    if a < b {
-                        rng.random_range(a..b)
-                    } else {
-                        a
-                    }
-                })
-                .collect()
-        })
-        .collect()
+    model.random_configurations(n, seed)
 }
 
 /// The published or measured IK figures of the peers (`../shared/peers/README.md`) for the

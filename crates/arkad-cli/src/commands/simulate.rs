@@ -250,13 +250,6 @@ fn header(n: usize) -> String {
     cols.join(",")
 }
 
-/// A standard normal deviate (Box-Muller).
-fn gaussian(rng: &mut impl Rng) -> f64 {
-    let u: f64 = 1.0 - rng.random::<f64>();
-    let v: f64 = rng.random();
-    (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-}
-
 /// Runs the simulation, writes the CSV (and SVG) and prints the summary.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(false)?.model;
@@ -317,7 +310,7 @@ pub fn run(args: Args) -> CliResult {
         row.extend(x.q.iter().chain(x.qd).chain(x.qdd));
         row.extend(x.tau.iter().map(|t| {
             if args.noise > 0.0 {
-                t + args.noise * gaussian(&mut rng)
+                t + args.noise * rng.sample::<f64, _>(rand_distr::StandardNormal)
             } else {
                 *t
             }

@@ -26,10 +26,11 @@
 //! the names are the same from run to run.
 
 use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 use super::params::ParameterSet;
 use super::regressor::Regressor;
-use super::rng::SplitMix64;
 use crate::dynamics::DynamicsOptions;
 use crate::error::{check_len, Error, Result};
 use crate::model::Model;
@@ -105,19 +106,13 @@ impl BaseParameters {
             settings.samples
         };
         let mut w = DMatrix::zeros(samples * nq, p);
-        let mut rng = SplitMix64::new(settings.seed);
-        let (lo, hi) = model.position_limits();
+        let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
         let (mut q, mut qd, mut qdd) = (vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]);
         for s in 0..samples {
+            model.sample_configuration(&mut rng, &mut q)?;
             for k in 0..nq {
-                let (a, b) = if lo[k].is_finite() && hi[k].is_finite() && lo[k] < hi[k] {
-                    (lo[k], hi[k])
-                } else {
-                    (-std::f64::consts::PI, std::f64::consts::PI)
-                };
-                q[k] = rng.range(a, b);
-                qd[k] = rng.range(-1.0, 1.0);
-                qdd[k] = rng.range(-1.0, 1.0);
+                qd[k] = rng.random_range(-1.0..1.0);
+                qdd[k] = rng.random_range(-1.0..1.0);
             }
             let y = reg.compute(model, &q, &qd, &qdd)?;
             w.view_mut((s * nq, 0), (nq, p)).copy_from(y);

@@ -26,10 +26,12 @@
 //! limits take the documented defaults (`DEFAULT_*`).
 
 use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
 
 use super::base_params::BaseParameters;
 use super::regressor::Regressor;
-use super::rng::SplitMix64;
 use crate::dynamics::{rnea, DynamicsOptions};
 use crate::error::{Error, Result};
 use crate::model::{JointKind, Model};
@@ -434,14 +436,14 @@ pub fn optimize_excitation(
         ));
     }
     let d = problem.dimension();
-    let mut rng = SplitMix64::new(settings.seed);
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let total = settings.iterations;
     let starts = (total / 10).clamp(1, 20);
     let mut best_z = vec![0.0; d];
     let mut best = f64::INFINITY;
     let mut evals = 0;
     for _ in 0..starts {
-        let z: Vec<f64> = (0..d).map(|_| rng.normal()).collect();
+        let z: Vec<f64> = (0..d).map(|_| rng.sample::<f64, _>(StandardNormal)).collect();
         let (c, _) = problem.cost(&problem.trajectory(&z))?;
         evals += 1;
         progress(evals, total);
@@ -452,7 +454,10 @@ pub fn optimize_excitation(
     }
     let mut sigma = 0.3;
     while evals < total {
-        let z: Vec<f64> = best_z.iter().map(|v| v + sigma * rng.normal()).collect();
+        let z: Vec<f64> = best_z
+            .iter()
+            .map(|v| v + sigma * rng.sample::<f64, _>(StandardNormal))
+            .collect();
         let (c, _) = problem.cost(&problem.trajectory(&z))?;
         evals += 1;
         progress(evals, total);

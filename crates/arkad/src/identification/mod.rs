@@ -31,7 +31,6 @@ pub mod estimate;
 pub mod excitation;
 pub mod params;
 pub mod regressor;
-mod rng;
 
 pub use base_params::{BaseParameterSettings, BaseParameters};
 pub use consistency::{

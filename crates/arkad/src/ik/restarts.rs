@@ -20,11 +20,10 @@
 //!
 //! # Restarts
 //!
-//! Restart configurations are uniform within the limits (±π for an unlimited revolute joint,
-//! ±1 m for an unlimited prismatic one), drawn from a SplitMix64 generator (Steele, Lea &
-//! Flood, "Fast splittable pseudorandom number generators", OOPSLA 2014) seeded with
-//! [`IkSettings::random_seed`] at the start of every solve: the same call gives the same answer
-//! unless the time budget cuts it at a different attempt.
+//! Restart configurations are drawn by [`Model::sample_configuration`] (uniform within the
+//! limits, ±π for an unlimited revolute joint, ±1 m for an unlimited prismatic one) from a
+//! ChaCha8 generator re-seeded with [`IkSettings::random_seed`] at the start of every solve:
+//! the same call gives the same answer unless the time budget cuts it at a different attempt.
 //!
 //! # Budget
 //!
@@ -35,6 +34,8 @@
 use std::time::{Duration, Instant};
 
 use nalgebra::DVector;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 
 use super::algebraic::{AlgebraicSolutions, AlgebraicSolver, AlgebraicStatus};
 use super::analytic::{check_target, AnalyticSolutions, AnalyticSolver};
@@ -194,21 +195,6 @@ pub struct IkSolution {
     pub singular: bool,
 }
 
-/// SplitMix64 (module docs).
-#[derive(Debug, Clone)]
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// An upper bound on the distance of the end effector from the first joint's origin.
 #[derive(Debug, Clone, Copy)]
 struct Reach {
@@ -269,7 +255,7 @@ pub struct IkSolver<'m> {
     numeric: NumericSolver,
     refinement: Refinement,
     reach: Option<Reach>,
-    rng: SplitMix64,
+    rng: ChaCha8Rng,
     q: DVector<f64>,
     best: DVector<f64>,
     seed: DVector<f64>,
@@ -328,7 +314,7 @@ impl<'m> IkSolver<'m> {
             algebraic,
             refinement: Refinement::new(n),
             reach: Reach::of(model),
-            rng: SplitMix64(settings.random_seed),
+            rng: ChaCha8Rng::seed_from_u64(settings.random_seed),
             q: DVector::zeros(n),
             best: DVector::zeros(n),
             seed: DVector::zeros(n),
@@ -392,7 +378,7 @@ impl<'m> IkSolver<'m> {
             }
             None => self.seed.copy_from(&self.neutral),
         }
-        self.rng = SplitMix64(self.settings.random_seed);
+        self.rng = ChaCha8Rng::seed_from_u64(self.settings.random_seed);
         Ok(())
     }
 
@@ -574,20 +560,9 @@ impl<'m> IkSolver<'m> {
         Ok(())
     }
 
-    fn random_start(&mut self) {
-        let model = self.model;
-        for k in 0..model.nq() {
-            let j = model.dof_joint(k);
-            let l = &j.limits;
-            let (lo, hi) = if l.is_bounded() {
-                (l.lower, l.upper)
-            } else if j.kind == JointKind::Revolute {
-                (-std::f64::consts::PI, std::f64::consts::PI)
-            } else {
-                (-1.0, 1.0)
-            };
-            self.start[k] = lo + (hi - lo) * self.rng.next_f64();
-        }
+    fn random_start(&mut self) -> Result<()> {
+        self.model
+            .sample_configuration(&mut self.rng, self.start.as_mut_slice())
     }
 
     fn unreachable_by_reach(&self, target: &Transform) -> bool {
@@ -643,7 +618,7 @@ impl<'m> IkSolver<'m> {
             if attempt == 0 {
                 self.start.copy_from(&self.seed);
             } else {
-                self.random_start();
+                self.random_start()?;
             }
             let settings = &self.settings.numeric;
             let a = self.numeric.run(

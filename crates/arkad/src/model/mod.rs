@@ -14,6 +14,7 @@ pub mod frame;
 pub mod joint;
 pub mod reduce;
 pub mod robots;
+pub mod sampling;
 pub mod toml;
 pub mod urdf;
 

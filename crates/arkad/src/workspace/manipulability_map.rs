@@ -16,7 +16,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
-use super::reachable::{chunk_rng, draw_configuration, sampling_ranges, CHUNK};
+use super::reachable::{chunk_rng, CHUNK};
 use crate::error::{Error, Result};
 use crate::kinematics::{
     analyze_singularity, compute_ee_jacobian, isotropy, manipulability, update_frames,
@@ -184,7 +184,6 @@ pub fn manipulability_map(
 ) -> Result<ManipulabilityMap> {
     settings.validate()?;
     let task = TaskSpace::from_structure(model);
-    let ranges = sampling_ranges(model);
     let chunks = settings.samples.div_ceil(CHUNK);
     let done = AtomicUsize::new(0);
     type Chunk = Vec<(Vec<f64>, Vector3<f64>, f64, f64)>;
@@ -197,7 +196,7 @@ pub fn manipulability_map(
             let mut q = vec![0.0; model.nq()];
             let mut out = Vec::with_capacity(count);
             for _ in 0..count {
-                draw_configuration(&mut rng, &ranges, &mut q);
+                model.sample_configuration(&mut rng, &mut q)?;
                 compute_ee_jacobian(model, &mut data, &q)?;
                 update_frames(model, &mut data);
                 let p = data.world_from_ee.translation.vector;

@@ -4,7 +4,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::Vector3;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
@@ -16,30 +16,9 @@ use crate::model::Model;
 /// Configurations drawn per parallel chunk (each chunk has its own seed).
 pub(crate) const CHUNK: usize = 4096;
 
-/// The sampled range of each joint: its limits, or ±π where it has none.
-pub(crate) fn sampling_ranges(model: &Model) -> Vec<[f64; 2]> {
-    let (lo, hi) = model.position_limits();
-    (0..model.nq())
-        .map(|k| {
-            if lo[k].is_finite() && hi[k].is_finite() {
-                [lo[k], hi[k]]
-            } else {
-                [-std::f64::consts::PI, std::f64::consts::PI]
-            }
-        })
-        .collect()
-}
-
 /// The generator of chunk `c`: its own stream, so results do not depend on the thread count.
 pub(crate) fn chunk_rng(seed: u64, c: usize) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(seed ^ (c as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
-}
-
-/// A configuration uniform in `ranges` into `q`.
-pub(crate) fn draw_configuration(rng: &mut ChaCha8Rng, ranges: &[[f64; 2]], q: &mut [f64]) {
-    for (v, [a, b]) in q.iter_mut().zip(ranges) {
-        *v = if a < b { rng.random_range(*a..*b) } else { *a };
-    }
 }
 
 /// Settings of [`reachable_workspace`].
@@ -140,7 +119,6 @@ pub fn reachable_workspace(
             ),
         ));
     }
-    let ranges = sampling_ranges(model);
     let chunks = settings.samples.div_ceil(CHUNK);
     let done = AtomicUsize::new(0);
     let points: Vec<Vec<Vector3<f64>>> = (0..chunks)
@@ -152,7 +130,7 @@ pub fn reachable_workspace(
             let mut q = vec![0.0; model.nq()];
             let mut out = Vec::with_capacity(count);
             for _ in 0..count {
-                draw_configuration(&mut rng, &ranges, &mut q);
+                model.sample_configuration(&mut rng, &mut q)?;
                 out.push(ee_pose(model, &mut data, &q)?.translation.vector);
             }
             progress(done.fetch_add(count, Ordering::Relaxed) + count);
