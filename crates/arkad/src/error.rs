@@ -43,6 +43,20 @@ pub enum Error {
         /// What is wrong, naming the element.
         message: String,
     },
+    /// A CSV table (a measurement log, a reference trajectory, calibration data) is malformed:
+    /// `file:line:column: message`, the column being the 1-based field number, left out when
+    /// the fault is the whole line (a header without a required column, a short row).
+    #[error("{source_name}:{line}{}: {message}", column.map(|c| format!(":{c}")).unwrap_or_default())]
+    Csv {
+        /// The file name, or a description such as `<request body>`.
+        source_name: String,
+        /// The 1-based line.
+        line: usize,
+        /// The 1-based field, when one is at fault.
+        column: Option<usize>,
+        /// What is wrong, naming the column.
+        message: String,
+    },
     /// The model is inconsistent (for instance a joint whose parent link does not exist).
     #[error("invalid model: {0}")]
     Model(String),

@@ -16,6 +16,7 @@ pub mod dynamics;
 pub mod error;
 pub mod identification;
 pub mod ik;
+pub mod io;
 pub mod kinematics;
 pub mod mechanism;
 pub mod model;

@@ -383,7 +383,7 @@ fn bad_input_is_rejected() {
     ];
     for (text, line) in cases {
         match measurements_from_csv(text, "m.csv", 2) {
-            Err(Error::Parse { line: l, .. }) => assert_eq!(l, Some(line), "{text}"),
+            Err(Error::Csv { line: l, .. }) => assert_eq!(l, line, "{text}"),
             other => panic!("{text}: {other:?}"),
         }
     }

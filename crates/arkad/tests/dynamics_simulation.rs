@@ -364,12 +364,15 @@ fn reference_csv_columns_are_found_by_name() {
     r.sample(7.0, &mut q, &mut qd, &mut qdd);
     assert_eq!(q[0], 1.5);
     let e = JointTrajectory::from_csv_str("t,q1,qd1\n0,1,2\n", 1, "r.csv").unwrap_err();
-    assert_eq!(e.to_string(), "r.csv:1: no column 'qdd1' in the header");
+    assert_eq!(
+        e.to_string(),
+        "r.csv:1: no column 'qdd1' in the header (t,q1,qd1)"
+    );
     let e =
         JointTrajectory::from_csv_str("t,q1,qd1,qdd1\n0,1,2,3\n0,1,x,3\n", 1, "r.csv").unwrap_err();
     assert_eq!(
         e.to_string(),
-        "r.csv:3: column 'qd1': 'x' is not a finite number"
+        "r.csv:3:3: column 'qd1': 'x' is not a finite number"
     );
     let e =
         JointTrajectory::from_csv_str("t,q1,qd1,qdd1\n1,1,2,3\n0,1,2,3\n", 1, "r.csv").unwrap_err();

@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use arkad::io::Table;
 use arkad::trajectory::knots::{allocate, TimeAllocation};
 use arkad::trajectory::multipoint::CubicSegments;
 use arkad::trajectory::spline::{global_polynomial, CubicSpline, EndConditions};
@@ -95,42 +96,26 @@ impl TimingLaw for Multi {
 /// Knot times when the file has them, and one row of joint values per point.
 type Points = (Option<Vec<f64>>, Vec<Vec<f64>>);
 
-/// Reads the points file: optional times (shifted to start at 0) and rows of joint values.
+/// Reads the points file (`arkad::io::csv`): optional times (shifted to start at 0) and rows of
+/// joint values.
 fn read_points(path: &PathBuf) -> Result<Points, CliError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (_, header) = lines
-        .next()
-        .ok_or_else(|| CliError::Input(format!("{}: empty file", path.display())))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    let has_t = names.first() == Some(&"t");
+    let table = Table::read_file(path)?;
+    let names = table.header();
+    let has_t = names.first().is_some_and(|n| n == "t");
     let n = names.len() - usize::from(has_t);
     for (k, name) in names.iter().skip(usize::from(has_t)).enumerate() {
         if *name != format!("q{}", k + 1) {
-            return Err(CliError::Input(format!(
-                "{}:1: expected the header t,q1,…,qn or q1,…,qn, got column '{name}'",
-                path.display()
-            )));
+            return Err(table
+                .header_error(format!(
+                    "expected the header t,q1,…,qn or q1,…,qn, got column '{name}'"
+                ))
+                .into());
         }
     }
+    let all: Vec<usize> = (0..names.len()).collect();
     let (mut times, mut rows) = (Vec::new(), Vec::new());
-    for (l, line) in lines {
-        let cells: Result<Vec<f64>, _> = line.split(',').map(|c| c.trim().parse::<f64>()).collect();
-        let cells =
-            cells.map_err(|e| CliError::Input(format!("{}:{}: {e}", path.display(), l + 1)))?;
-        if cells.len() != names.len() {
-            return Err(CliError::Input(format!(
-                "{}:{}: expected {} values, got {}",
-                path.display(),
-                l + 1,
-                names.len(),
-                cells.len()
-            )));
-        }
+    for r in 0..table.len() {
+        let cells = table.values(r, &all)?;
         if has_t {
             times.push(cells[0]);
         }

@@ -3,15 +3,17 @@
 //!
 //! CSV: a header exactly `q1,…,qn,x,y,z` (positions) or `q1,…,qn,x,y,z,r11,…,r33` (poses; the
 //! rotation `world_from_tool` row by row), then one measurement per line; metres and radians
-//! (metres for prismatic joints). Blank lines and lines starting with `#` are skipped.
+//! (metres for prismatic joints); the syntax is [`crate::io::csv`]'s (blank lines and lines
+//! starting with `#` skipped).
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
 
 use super::parameterisation::CalibrationModel;
-use crate::error::{Error, Result};
-use crate::model::JointKind;
+use crate::error::Result;
+use crate::io::Table;
 use crate::spatial::{exp_so3, orthonormalize};
 use crate::Model;
 
@@ -35,14 +37,6 @@ pub struct Measurement {
     pub rotation: Option<Rotation3<f64>>,
 }
 
-fn parse_error(source: &str, line: usize, message: String) -> Error {
-    Error::Parse {
-        source_name: source.to_string(),
-        line: Some(line),
-        message,
-    }
-}
-
 /// The header of `nq` joints, with or without the rotation columns.
 pub fn csv_header(nq: usize, kind: MeasurementKind) -> String {
     let mut h: Vec<String> = (1..=nq).map(|k| format!("q{k}")).collect();
@@ -58,71 +52,50 @@ pub fn csv_header(nq: usize, kind: MeasurementKind) -> String {
 }
 
 /// Reads measurements of an `nq`-joint robot from CSV text; `source_name` names it in errors,
-/// which carry the 1-based line. The kind follows from the header.
+/// which carry the 1-based line and column ([`crate::io::csv`]). The kind follows from the
+/// header.
 pub fn measurements_from_csv(
     text: &str,
     source_name: &str,
     nq: usize,
 ) -> Result<(Vec<Measurement>, MeasurementKind)> {
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-    let (hline, header) = lines
-        .next()
-        .ok_or_else(|| parse_error(source_name, 1, "empty file: no header".into()))?;
-    let cells: Vec<&str> = header.split(',').map(str::trim).collect();
-    let kind = if cells.join(",") == csv_header(nq, MeasurementKind::Pose) {
+    measurements_from_table(&Table::from_text(text, source_name)?, nq)
+}
+
+/// Reads a measurement CSV file.
+pub fn read_measurements_file(
+    path: &std::path::Path,
+    nq: usize,
+) -> Result<(Vec<Measurement>, MeasurementKind)> {
+    measurements_from_table(&Table::read_file(path)?, nq)
+}
+
+/// The measurements in a table whose header is exactly one of the two forms (module docs).
+fn measurements_from_table(
+    table: &Table,
+    nq: usize,
+) -> Result<(Vec<Measurement>, MeasurementKind)> {
+    let header = table.header().join(",");
+    let kind = if header == csv_header(nq, MeasurementKind::Pose) {
         MeasurementKind::Pose
-    } else if cells.join(",") == csv_header(nq, MeasurementKind::Position) {
+    } else if header == csv_header(nq, MeasurementKind::Position) {
         MeasurementKind::Position
     } else {
-        return Err(parse_error(
-            source_name,
-            hline,
-            format!(
-                "header must be '{}' or '{}' for this {nq}-joint robot, got '{header}'",
-                csv_header(nq, MeasurementKind::Position),
-                csv_header(nq, MeasurementKind::Pose)
-            ),
-        ));
+        return Err(table.header_error(format!(
+            "header must be '{}' or '{}' for this {nq}-joint robot, got '{header}'",
+            csv_header(nq, MeasurementKind::Position),
+            csv_header(nq, MeasurementKind::Pose)
+        )));
     };
-    let width = cells.len();
-    let mut out = Vec::new();
-    for (ln, line) in lines {
-        let values: Vec<&str> = line.split(',').map(str::trim).collect();
-        if values.len() != width {
-            return Err(parse_error(
-                source_name,
-                ln,
-                format!("expected {width} values, got {}", values.len()),
-            ));
-        }
-        let mut v = Vec::with_capacity(width);
-        for (c, s) in values.iter().enumerate() {
-            let x = s
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| {
-                    parse_error(
-                        source_name,
-                        ln,
-                        format!(
-                            "column {} ('{}'): '{s}' is not a finite number",
-                            c + 1,
-                            cells[c]
-                        ),
-                    )
-                })?;
-            v.push(x);
-        }
+    let all: Vec<usize> = (0..table.header().len()).collect();
+    let mut out = Vec::with_capacity(table.len());
+    for r in 0..table.len() {
+        let v = table.values(r, &all)?;
         let rotation = match kind {
             MeasurementKind::Position => None,
             MeasurementKind::Pose => {
                 let m = Matrix3::from_row_slice(&v[nq + 3..nq + 12]);
-                Some(orthonormalize(&m).map_err(|e| parse_error(source_name, ln, e.to_string()))?)
+                Some(orthonormalize(&m).map_err(|e| table.row_error(r, None, e.to_string()))?)
             }
         };
         out.push(Measurement {
@@ -132,25 +105,9 @@ pub fn measurements_from_csv(
         });
     }
     if out.is_empty() {
-        return Err(parse_error(
-            source_name,
-            hline,
-            "no measurements after the header".into(),
-        ));
+        return Err(table.header_error("no measurements after the header"));
     }
     Ok((out, kind))
-}
-
-/// Reads a measurement CSV file.
-pub fn read_measurements_file(
-    path: &std::path::Path,
-    nq: usize,
-) -> Result<(Vec<Measurement>, MeasurementKind)> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    measurements_from_csv(&text, &path.display().to_string(), nq)
 }
 
 /// The CSV text of measurements (full precision, so reading it back is exact).
@@ -176,29 +133,11 @@ pub fn measurements_to_csv(measurements: &[Measurement], kind: MeasurementKind) 
     s
 }
 
-/// `count` configurations drawn uniformly within the joint limits (±π for an unbounded
-/// revolute joint, ±1 m for an unbounded prismatic one), from `seed`.
+/// `count` configurations drawn by [`Model::random_configurations`] (uniform within the joint
+/// limits, ±π for an unbounded revolute joint, ±1 m for an unbounded prismatic one), from
+/// `seed`.
 pub fn random_configurations(model: &Model, count: usize, seed: u64) -> Vec<Vec<f64>> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let ranges: Vec<(f64, f64)> = (0..model.nq())
-        .map(|k| {
-            let j = model.dof_joint(k);
-            let wide = if j.kind == JointKind::Revolute {
-                std::f64::consts::PI
-            } else {
-                1.0
-            };
-            (j.limits.lower.max(-wide), j.limits.upper.min(wide))
-        })
-        .collect();
-    (0..count)
-        .map(|_| {
-            ranges
-                .iter()
-                .map(|&(a, b)| if a < b { rng.random_range(a..b) } else { a })
-                .collect()
-        })
-        .collect()
+    model.random_configurations(count, seed)
 }
 
 /// Errors drawn uniformly in `±length` (m) for length parameters and `±angle` (rad) for angles,
@@ -212,13 +151,6 @@ pub fn random_errors(cal: &CalibrationModel, length: f64, angle: f64, seed: u64)
             rng.random_range(-1.0..1.0) * e
         })
         .collect()
-}
-
-/// A standard normal draw (Box-Muller).
-fn normal(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = 1.0 - rng.random::<f64>();
-    let u2: f64 = rng.random::<f64>();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
 /// Measurements of the robot with errors `p_true` at `configurations`: the exact tool pose plus
@@ -238,8 +170,8 @@ pub fn simulate_measurements(
         .iter()
         .map(|q| {
             let t = cal.pose(p_true, q)?;
-            let dp = Vector3::from_fn(|_, _| position_noise * normal(&mut rng));
-            let dw = Vector3::from_fn(|_, _| orientation_noise * normal(&mut rng));
+            let dp = Vector3::from_fn(|_, _| position_noise * rng.sample::<f64, _>(StandardNormal));
+            let dw = Vector3::from_fn(|_, _| orientation_noise * rng.sample::<f64, _>(StandardNormal));
             Ok(Measurement {
                 q: q.clone(),
                 position: t.translation.vector + dp,

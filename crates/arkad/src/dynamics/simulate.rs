@@ -38,6 +38,7 @@ use super::integrate::{AdaptiveSettings, AdaptiveStep, Integrator, SecondOrderSy
 use super::rnea::{gravity, rnea};
 use super::{check_vector, DynamicsOptions};
 use crate::error::{check_finite, check_len, Error, Result};
+use crate::io::Table;
 use crate::model::{Data, Model};
 
 /// A joint trajectory sampled in time, interpolated linearly between samples and held at its
@@ -85,69 +86,32 @@ impl JointTrajectory {
     }
 
     /// Reads a CSV with the header `t,q1,…,qn,qd1,…,qdn,qdd1,…,qddn`; columns are found by
-    /// name, others (such as `qddd1`) are ignored, blank lines and lines starting with `#` are
-    /// skipped. `source_name` names the text in errors.
+    /// name, others (such as `qddd1`) are ignored; the syntax and the errors
+    /// (`file:line:column`) are [`crate::io::csv`]'s. `source_name` names the text in errors.
     pub fn from_csv_str(text: &str, nq: usize, source_name: &str) -> Result<Self> {
-        let err = |line: usize, message: String| Error::Parse {
-            source_name: source_name.to_string(),
-            line: Some(line),
-            message,
-        };
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-        let (hl, header) = lines
-            .next()
-            .ok_or_else(|| err(1, "empty file: expected a header t,q1,…".into()))?;
-        let names: Vec<&str> = header.split(',').map(str::trim).collect();
-        let find = |name: String| {
-            names
-                .iter()
-                .position(|n| *n == name)
-                .ok_or_else(|| err(hl + 1, format!("no column '{name}' in the header")))
-        };
-        let mut columns = vec![find("t".into())?];
+        Self::from_table(&Table::from_text(text, source_name)?, nq)
+    }
+
+    /// The trajectory in a table read by [`crate::io::csv`] ([`Self::from_csv_str`]).
+    pub fn from_table(table: &Table, nq: usize) -> Result<Self> {
+        let mut columns = vec![table.column("t")?];
         for prefix in ["q", "qd", "qdd"] {
             for k in 1..=nq {
-                columns.push(find(format!("{prefix}{k}"))?);
+                columns.push(table.column(&format!("{prefix}{k}"))?);
             }
         }
         let (mut times, mut rows) = (Vec::new(), Vec::new());
-        for (l, line) in lines {
-            let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-            if cells.len() != names.len() {
-                return Err(err(
-                    l + 1,
-                    format!("{} values for {} columns", cells.len(), names.len()),
-                ));
-            }
-            for (c, &col) in columns.iter().enumerate() {
-                let v: f64 = cells[col]
-                    .parse()
-                    .ok()
-                    .filter(|v: &f64| v.is_finite())
-                    .ok_or_else(|| {
-                        err(
-                            l + 1,
-                            format!(
-                                "column '{}': '{}' is not a finite number",
-                                names[col], cells[col]
-                            ),
-                        )
-                    })?;
-                if c == 0 {
-                    times.push(v);
-                } else {
-                    rows.push(v);
-                }
+        for r in 0..table.len() {
+            times.push(table.value(r, columns[0])?);
+            for &col in &columns[1..] {
+                rows.push(table.value(r, col)?);
             }
         }
         if times.is_empty() {
-            return Err(err(hl + 1, "no samples after the header".into()));
+            return Err(table.header_error("no samples after the header"));
         }
         let t = Self { nq, times, rows };
-        t.check_times().map_err(|m| err(hl + 1, m))?;
+        t.check_times().map_err(|m| table.header_error(m))?;
         Ok(t)
     }
 

@@ -2,7 +2,8 @@
 //!
 //! A log is a CSV file whose header names the columns `t, q1…qn, qd1…qdn, qdd1…qddn,
 //! tau1…taun` (found by name, in any order; `qd*` and `qdd*` optional; other columns, such as
-//! `energy` from `arkad simulate`, ignored). Blank lines and lines starting with `#` are skipped.
+//! `energy` from `arkad simulate`, ignored), read by [`crate::io::csv`] (blank lines and lines
+//! starting with `#` skipped).
 //!
 //! When velocities or accelerations are missing they are estimated from q (Gautier 1997,
 //! *Dynamic identification of robots with power model*, ICRA; Swevers et al. 2007, IEEE
@@ -25,6 +26,7 @@ use std::path::Path;
 use nalgebra::DVector;
 
 use crate::error::{Error, Result};
+use crate::io::Table;
 
 /// Default rows of a joint whose |q̇| is below this are dropped from identification when the
 /// Coulomb friction is identified (rad/s or m/s): the step at q̇ = 0 is not measurable.
@@ -117,59 +119,53 @@ impl PreprocessSettings {
 
 /// Reads a log from CSV text for a robot with `nq` joints; `source_name` names it in errors.
 ///
-/// Errors (with the line): a missing `t`, `q*` or `tau*` column, a `qd`/`qdd` set that is
-/// present for some joints only, a line with another number of cells than the header, a cell
-/// that is not a finite number (NaN, inf, text), times that do not increase strictly.
+/// The syntax is [`crate::io::csv`]'s. Errors (`file:line:column`): a missing `t`, `q*` or
+/// `tau*` column, a `qd`/`qdd` set that is present for some joints only, a line with another
+/// number of cells than the header, a cell that is not a finite number (NaN, inf, text), times
+/// that do not increase strictly.
 pub fn read_log_str(text: &str, nq: usize, source_name: &str) -> Result<JointLog> {
-    let err = |line: usize, message: String| Error::Parse {
-        source_name: source_name.to_string(),
-        line: Some(line),
-        message,
-    };
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (hl, header) = lines
-        .next()
-        .ok_or_else(|| err(1, "empty file: expected a header t,q1,…,tau1,…".into()))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    let find = |name: &str| names.iter().position(|n| *n == name);
-    let required = |name: String| {
-        find(&name).ok_or_else(|| {
-            err(
-                hl + 1,
-                format!(
-                    "no column '{name}' in the header ({} columns: {})",
-                    names.len(),
-                    names.join(",")
-                ),
-            )
-        })
-    };
-    let optional = |prefix: &str| -> Result<Option<Vec<usize>>> {
-        let found: Vec<Option<usize>> = (1..=nq).map(|k| find(&format!("{prefix}{k}"))).collect();
-        match found.iter().filter(|f| f.is_some()).count() {
-            0 => Ok(None),
-            c if c == nq => Ok(Some(found.into_iter().flatten().collect())),
-            _ => {
-                let missing: Vec<String> = (1..=nq)
-                    .filter(|k| found[k - 1].is_none())
-                    .map(|k| format!("{prefix}{k}"))
-                    .collect();
-                Err(err(hl + 1, format!("columns {prefix}1…{prefix}{nq} are given for some joints only (missing {})", missing.join(", "))))
-            }
+    log_from_table(&Table::from_text(text, source_name)?, nq)
+}
+
+/// Reads a log file ([`read_log_str`]).
+pub fn read_log_file(path: &Path, nq: usize) -> Result<JointLog> {
+    log_from_table(&Table::read_file(path)?, nq)
+}
+
+/// The columns `{prefix}1…{prefix}{nq}`: all of them, none (`None`), or an error naming the
+/// missing ones when only some are there.
+fn optional_columns(table: &Table, prefix: &str, nq: usize) -> Result<Option<Vec<usize>>> {
+    let found: Vec<Option<usize>> = (1..=nq)
+        .map(|k| table.find(&format!("{prefix}{k}")))
+        .collect();
+    match found.iter().filter(|f| f.is_some()).count() {
+        0 => Ok(None),
+        c if c == nq => Ok(Some(found.into_iter().flatten().collect())),
+        _ => {
+            let missing: Vec<String> = (1..=nq)
+                .filter(|k| found[k - 1].is_none())
+                .map(|k| format!("{prefix}{k}"))
+                .collect();
+            Err(table.header_error(format!(
+                "columns {prefix}1…{prefix}{nq} are given for some joints only (missing {})",
+                missing.join(", ")
+            )))
         }
+    }
+}
+
+/// The log in a table whose columns are found by name (module docs).
+fn log_from_table(table: &Table, nq: usize) -> Result<JointLog> {
+    let t_col = table.column("t")?;
+    let required = |prefix: &str| -> Result<Vec<usize>> {
+        (1..=nq)
+            .map(|k| table.column(&format!("{prefix}{k}")))
+            .collect()
     };
-    let t_col = required("t".into())?;
-    let q_cols = (1..=nq)
-        .map(|k| required(format!("q{k}")))
-        .collect::<Result<Vec<_>>>()?;
-    let tau_cols = (1..=nq)
-        .map(|k| required(format!("tau{k}")))
-        .collect::<Result<Vec<_>>>()?;
-    let qd_cols = optional("qd")?;
-    let qdd_cols = optional("qdd")?;
+    let q_cols = required("q")?;
+    let tau_cols = required("tau")?;
+    let qd_cols = optional_columns(table, "qd", nq)?;
+    let qdd_cols = optional_columns(table, "qdd", nq)?;
     let mut log = JointLog {
         t: Vec::new(),
         q: Vec::new(),
@@ -177,63 +173,28 @@ pub fn read_log_str(text: &str, nq: usize, source_name: &str) -> Result<JointLog
         qdd: qdd_cols.as_ref().map(|_| Vec::new()),
         tau: Vec::new(),
     };
-    for (l, line) in lines {
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        if cells.len() != names.len() {
-            return Err(err(
-                l + 1,
-                format!("{} values for {} columns", cells.len(), names.len()),
-            ));
-        }
-        let value = |c: usize| -> Result<f64> {
-            cells[c]
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| {
-                    err(
-                        l + 1,
-                        format!(
-                            "column '{}': '{}' is not a finite number",
-                            names[c], cells[c]
-                        ),
-                    )
-                })
-        };
-        let vector = |cols: &[usize]| -> Result<DVector<f64>> {
-            Ok(DVector::from_vec(
-                cols.iter().map(|&c| value(c)).collect::<Result<Vec<_>>>()?,
-            ))
-        };
-        let t = value(t_col)?;
+    let vector = |r: usize, cols: &[usize]| table.values(r, cols).map(DVector::from_vec);
+    for r in 0..table.len() {
+        let t = table.value(r, t_col)?;
         if let Some(&prev) = log.t.last() {
             if !(t > prev) {
-                return Err(err(l + 1, format!("time {t} does not increase (previous sample at {prev}): times must increase strictly")));
+                return Err(table.row_error(r, Some(t_col), format!("time {t} does not increase (previous sample at {prev}): times must increase strictly")));
             }
         }
         log.t.push(t);
-        log.q.push(vector(&q_cols)?);
-        log.tau.push(vector(&tau_cols)?);
+        log.q.push(vector(r, &q_cols)?);
+        log.tau.push(vector(r, &tau_cols)?);
         if let (Some(cols), Some(v)) = (&qd_cols, log.qd.as_mut()) {
-            v.push(vector(cols)?);
+            v.push(vector(r, cols)?);
         }
         if let (Some(cols), Some(v)) = (&qdd_cols, log.qdd.as_mut()) {
-            v.push(vector(cols)?);
+            v.push(vector(r, cols)?);
         }
     }
     if log.t.is_empty() {
-        return Err(err(hl + 1, "no samples after the header".into()));
+        return Err(table.header_error("no samples after the header"));
     }
     Ok(log)
-}
-
-/// Reads a log file ([`read_log_str`]).
-pub fn read_log_file(path: &Path, nq: usize) -> Result<JointLog> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    read_log_str(&text, nq, &path.display().to_string())
 }
 
 /// Filters, differentiates and decimates a log (see the module documentation).

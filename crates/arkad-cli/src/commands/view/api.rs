@@ -5,6 +5,7 @@
 use std::f64::consts::PI;
 
 use arkad::dynamics::JointTrajectory;
+use arkad::io::Table;
 use arkad::kinematics::{
     analyze_manipulability, forward_kinematics, skeleton, update_frames, world_joint_axes, Segment,
     TaskSpace,
@@ -324,13 +325,11 @@ impl Viewer {
     /// times. Samples outside the joint limits are shown, with a warning per joint.
     pub fn load_trajectory(&mut self, source: &str, text: &str) -> Result<Value, ApiError> {
         let n = self.model.nq();
-        let header = text
-            .lines()
-            .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
-            .unwrap_or("");
-        let q_columns = header
-            .split(',')
-            .map(str::trim)
+        let table =
+            Table::from_text(text, source).map_err(|e| ApiError::bad_request(e.to_string()))?;
+        let q_columns = table
+            .header()
+            .iter()
             .filter(|c| {
                 c.strip_prefix('q')
                     .is_some_and(|d| !d.is_empty() && d.bytes().all(|b| b.is_ascii_digit()))
@@ -342,7 +341,7 @@ impl Viewer {
                 self.model.name()
             )));
         }
-        let traj = JointTrajectory::from_csv_str(text, n, source)
+        let traj = JointTrajectory::from_table(&table, n)
             .map_err(|e| ApiError::bad_request(e.to_string()))?;
         let times = traj.times();
         let count = times.len();

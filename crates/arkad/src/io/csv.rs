@@ -1,0 +1,259 @@
+//! A numeric CSV table with a header, read by the `csv` crate.
+//!
+//! The syntax every arkad table accepts: comma-separated, the first non-blank line is the
+//! header, RFC 4180 quoting, cells trimmed of surrounding spaces, a UTF-8 byte-order mark
+//! ignored, blank lines and lines starting with `#` skipped, every row as wide as the header.
+//! Cells are parsed as numbers only when a reader asks for them ([`Table::value`]), so columns
+//! a reader does not use may hold anything.
+//!
+//! Every fault is an [`Error::Csv`], shown `file:line:column: message` with the 1-based line
+//! of the file (comments and blank lines counted) and the 1-based field number.
+
+use std::io::Read;
+use std::path::Path;
+
+use ::csv::{ReaderBuilder, StringRecord, Trim};
+
+use crate::error::{Error, Result};
+
+/// One data row and the file line it starts on.
+#[derive(Debug, Clone, PartialEq)]
+struct Row {
+    line: usize,
+    record: StringRecord,
+}
+
+/// A CSV table: the header's column names and the rows, cells kept as text until read.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    source_name: String,
+    header: Vec<String>,
+    header_line: usize,
+    rows: Vec<Row>,
+}
+
+impl Table {
+    /// Reads a table file; the path names it in errors.
+    pub fn read_file(path: &Path) -> Result<Self> {
+        let file = std::fs::File::open(path).map_err(|e| Error::Io {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Self::read(file, &path.display().to_string())
+    }
+
+    /// Reads a table from text; `source_name` names it in errors.
+    pub fn from_text(text: &str, source_name: &str) -> Result<Self> {
+        Self::read(text.as_bytes(), source_name)
+    }
+
+    /// Reads a table from `reader`; `source_name` names it in errors.
+    ///
+    /// Errors: no header (an empty file), a row with another number of cells than the
+    /// header, text that is not UTF-8.
+    pub fn read<R: Read>(reader: R, source_name: &str) -> Result<Self> {
+        let mut csv = ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .trim(Trim::All)
+            .comment(Some(b'#'))
+            .from_reader(reader);
+        let mut table = Table {
+            source_name: source_name.to_string(),
+            header: Vec::new(),
+            header_line: 0,
+            rows: Vec::new(),
+        };
+        let mut last_line = 1;
+        for record in csv.records() {
+            let record = record.map_err(|e| table.csv_fault(&e, last_line))?;
+            let line = record
+                .position()
+                .map_or(last_line, |p| usize::try_from(p.line()).unwrap_or(usize::MAX));
+            last_line = line;
+            if is_blank_or_comment(&record) {
+                continue;
+            }
+            if table.header_line == 0 {
+                table.header = record.iter().map(str::to_string).collect();
+                table.header_line = line;
+            } else if record.len() != table.header.len() {
+                return Err(table.error(
+                    line,
+                    None,
+                    format!(
+                        "{} values for {} columns",
+                        record.len(),
+                        table.header.len()
+                    ),
+                ));
+            } else {
+                table.rows.push(Row { line, record });
+            }
+        }
+        if table.header_line == 0 {
+            return Err(table.error(1, None, "empty file: no header"));
+        }
+        Ok(table)
+    }
+
+    /// The name errors give the table (a path, or a description).
+    pub fn source_name(&self) -> &str {
+        &self.source_name
+    }
+
+    /// The column names, in file order.
+    pub fn header(&self) -> &[String] {
+        &self.header
+    }
+
+    /// The 1-based file line of the header.
+    pub fn header_line(&self) -> usize {
+        self.header_line
+    }
+
+    /// Number of data rows.
+    pub fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// Whether there are no data rows.
+    pub fn is_empty(&self) -> bool {
+        self.rows.is_empty()
+    }
+
+    /// The index of the column named `name`, if any (the first of that name).
+    pub fn find(&self, name: &str) -> Option<usize> {
+        self.header.iter().position(|n| n == name)
+    }
+
+    /// The index of the column named `name`; an error on the header line naming the columns
+    /// there are when it is missing.
+    pub fn column(&self, name: &str) -> Result<usize> {
+        self.find(name).ok_or_else(|| {
+            self.header_error(format!(
+                "no column '{name}' in the header ({})",
+                self.header.join(",")
+            ))
+        })
+    }
+
+    /// The 1-based file line of data row `row`.
+    ///
+    /// # Panics
+    /// If `row >= len()`.
+    pub fn line(&self, row: usize) -> usize {
+        self.rows[row].line
+    }
+
+    /// The cell of data row `row` in `column` as a finite number; an error at that cell
+    /// otherwise (NaN, inf, text).
+    ///
+    /// # Panics
+    /// If `row >= len()` or `column` is not a header index.
+    pub fn value(&self, row: usize, column: usize) -> Result<f64> {
+        let r = &self.rows[row];
+        let cell = &r.record[column];
+        cell.parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| {
+                self.error(
+                    r.line,
+                    Some(column),
+                    format!(
+                        "column '{}': '{cell}' is not a finite number",
+                        self.header[column]
+                    ),
+                )
+            })
+    }
+
+    /// The cells of data row `row` in `columns`, in that order, as finite numbers.
+    pub fn values(&self, row: usize, columns: &[usize]) -> Result<Vec<f64>> {
+        columns.iter().map(|&c| self.value(row, c)).collect()
+    }
+
+    /// An error at `line` (1-based) and, when given, at the 0-based column index `column`.
+    pub fn error(&self, line: usize, column: Option<usize>, message: impl Into<String>) -> Error {
+        Error::Csv {
+            source_name: self.source_name.clone(),
+            line,
+            column: column.map(|c| c + 1),
+            message: message.into(),
+        }
+    }
+
+    /// An error on the header line.
+    pub fn header_error(&self, message: impl Into<String>) -> Error {
+        self.error(self.header_line, None, message)
+    }
+
+    /// An error at data row `row` and, when given, at the 0-based column index `column`.
+    ///
+    /// # Panics
+    /// If `row >= len()`.
+    pub fn row_error(&self, row: usize, column: Option<usize>, message: impl Into<String>) -> Error {
+        self.error(self.line(row), column, message)
+    }
+
+    /// The reader's own fault (bad UTF-8, an I/O failure) as an error at its position.
+    fn csv_fault(&self, e: &::csv::Error, last_line: usize) -> Error {
+        let line = e
+            .position()
+            .map_or(last_line, |p| usize::try_from(p.line()).unwrap_or(usize::MAX));
+        match e.kind() {
+            ::csv::ErrorKind::Utf8 { err, .. } => {
+                self.error(line, Some(err.field()), "the text is not valid UTF-8")
+            }
+            ::csv::ErrorKind::Io(io) => self.error(line, None, format!("cannot read: {io}")),
+            _ => self.error(line, None, e.to_string()),
+        }
+    }
+}
+
+/// A whitespace-only line (one empty cell after trimming) or a comment indented past column
+/// one, which the `csv` reader's own comment rule does not catch.
+fn is_blank_or_comment(record: &StringRecord) -> bool {
+    (record.len() == 1 && record[0].is_empty())
+        || record.get(0).is_some_and(|c| c.starts_with('#'))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn header_rows_and_positions() {
+        let text = "\u{feff}# made by hand\n\n t , q1 ,energy\n0, 1.5,x\n   \n1,2,y\n";
+        let t = Table::from_text(text, "a.csv").unwrap();
+        assert_eq!(t.header(), ["t", "q1", "energy"]);
+        assert_eq!((t.header_line(), t.len()), (3, 2));
+        assert_eq!((t.line(0), t.line(1)), (4, 6));
+        let q1 = t.column("q1").unwrap();
+        assert_eq!(t.values(1, &[0, q1]).unwrap(), [1.0, 2.0]);
+        assert_eq!(
+            t.value(0, 2).unwrap_err().to_string(),
+            "a.csv:4:3: column 'energy': 'x' is not a finite number"
+        );
+        assert_eq!(
+            t.column("tau1").unwrap_err().to_string(),
+            "a.csv:3: no column 'tau1' in the header (t,q1,energy)"
+        );
+    }
+
+    #[test]
+    fn quoted_cells_and_bad_tables() {
+        let t = Table::from_text("\"t\",\"q1\"\n\"0\",\"1e-3\"\n", "q.csv").unwrap();
+        assert_eq!(t.value(0, 1).unwrap(), 1e-3);
+        let e = Table::from_text("t,q1\n0\n", "s.csv").unwrap_err();
+        assert_eq!(e.to_string(), "s.csv:2: 1 values for 2 columns");
+        let e = Table::from_text("\n# only a comment\n", "e.csv").unwrap_err();
+        assert_eq!(e.to_string(), "e.csv:1: empty file: no header");
+        let e = Table::from_text("t,q1\n0,NaN\n", "n.csv").unwrap();
+        assert!(e.value(0, 1).is_err());
+        let bytes: &[u8] = b"t,q1\n0,\xff\n";
+        let e = Table::read(bytes, "u.csv").unwrap_err();
+        assert!(e.to_string().starts_with("u.csv:2:2: "), "{e}");
+    }
+}
