@@ -51,26 +51,34 @@ impl Table {
     ///
     /// Errors: no header (an empty file), a row with another number of cells than the
     /// header, text that is not UTF-8.
-    pub fn read<R: Read>(reader: R, source_name: &str) -> Result<Self> {
-        let mut csv = ReaderBuilder::new()
-            .has_headers(false)
-            .flexible(true)
-            .trim(Trim::All)
-            .comment(Some(b'#'))
-            .from_reader(reader);
+    pub fn read<R: Read>(mut reader: R, source_name: &str) -> Result<Self> {
         let mut table = Table {
             source_name: source_name.to_string(),
             header: Vec::new(),
             header_line: 0,
             rows: Vec::new(),
         };
-        let mut last_line = 1;
+        // The whole text first: the csv crate's line count skips blank lines, so lines are
+        // counted here from each record's byte offset instead (and comments are skipped here
+        // rather than by the crate, whose offsets would then point before them).
+        let mut bytes = Vec::new();
+        reader
+            .read_to_end(&mut bytes)
+            .map_err(|e| table.error(1, None, format!("cannot read: {e}")))?;
+        let mut lines = LineCounter::default();
+        let mut csv = ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .trim(Trim::All)
+            .from_reader(bytes.as_slice());
         for record in csv.records() {
-            let record = record.map_err(|e| table.csv_fault(&e, last_line))?;
+            let record = record.map_err(|e| {
+                let line = e.position().map_or(1, |p| lines.line_at(&bytes, p.byte()));
+                table.csv_fault(&e, line)
+            })?;
             let line = record
                 .position()
-                .map_or(last_line, |p| usize::try_from(p.line()).unwrap_or(usize::MAX));
-            last_line = line;
+                .map_or(1, |p| lines.line_at(&bytes, p.byte()));
             if is_blank_or_comment(&record) {
                 continue;
             }
@@ -197,23 +205,41 @@ impl Table {
         self.error(self.line(row), column, message)
     }
 
-    /// The reader's own fault (bad UTF-8, an I/O failure) as an error at its position.
-    fn csv_fault(&self, e: &::csv::Error, last_line: usize) -> Error {
-        let line = e
-            .position()
-            .map_or(last_line, |p| usize::try_from(p.line()).unwrap_or(usize::MAX));
+    /// The reader's own fault (bad UTF-8) as an error at its position.
+    fn csv_fault(&self, e: &::csv::Error, line: usize) -> Error {
         match e.kind() {
             ::csv::ErrorKind::Utf8 { err, .. } => {
                 self.error(line, Some(err.field()), "the text is not valid UTF-8")
             }
-            ::csv::ErrorKind::Io(io) => self.error(line, None, format!("cannot read: {io}")),
             _ => self.error(line, None, e.to_string()),
         }
     }
 }
 
-/// A whitespace-only line (one empty cell after trimming) or a comment indented past column
-/// one, which the `csv` reader's own comment rule does not catch.
+/// The 1-based line of byte offsets met in increasing order, counting newlines once.
+#[derive(Debug, Default)]
+struct LineCounter {
+    byte: usize,
+    newlines: usize,
+}
+
+impl LineCounter {
+    fn line_at(&mut self, text: &[u8], byte: u64) -> usize {
+        let mut end = usize::try_from(byte).map_or(text.len(), |b| b.min(text.len()));
+        // A record's offset is where the reader began, before the empty lines it skipped.
+        while end < text.len() && matches!(text[end], b'\n' | b'\r') {
+            end += 1;
+        }
+        if end > self.byte {
+            self.newlines += text[self.byte..end].iter().filter(|&&b| b == b'\n').count();
+            self.byte = end;
+        }
+        1 + self.newlines
+    }
+}
+
+/// A whitespace-only line (one empty cell after trimming) or a comment: a line whose first
+/// cell starts with `#` after trimming.
 fn is_blank_or_comment(record: &StringRecord) -> bool {
     (record.len() == 1 && record[0].is_empty())
         || record.get(0).is_some_and(|c| c.starts_with('#'))
