@@ -1,15 +1,31 @@
-//! The per-thread workspace of a [`Model`](super::Model).
+//! The per-thread workspace of a [`Model`](super::Model): the hub where the scratch blocks
+//! of every algorithm meet, as Pinocchio's `multibody/data.hpp` is.
+//!
+//! # The exception to the layering rule
+//!
+//! Each layer uses only the layers above it (ARCHITECTURE.md), with one exception: this
+//! file, in the model layer, imports the types of two blocks owned by layers below it —
+//! [`JacobianData`] from `kinematics/jacobian.rs` and [`DynamicsData`] from `dynamics/mod.rs`
+//! — and nothing else from below. It only composes them: each block is declared, sized
+//! (`::new(model)`) and filled in its own layer, which keeps the algorithms' scratch next to
+//! the algorithms, while one `&mut Data` still carries all of it, so an algorithm that builds
+//! on another (ABA on forward kinematics, the task SVD on the Jacobian) takes a single
+//! workspace and allocates nothing. The poses of direct kinematics are fields of `Data`
+//! itself, as nearly every algorithm reads them. No other file of the model layer, and no
+//! block type, may import from a lower layer.
 //!
 //! Every buffer is sized by [`Data::new`]; algorithms only write into them. Which algorithm
 //! fills which block:
 //!
-//! | block | filled by |
-//! |---|---|
-//! | `joint_values`, `parent_from_joint`, `world_from_joint` | [`forward_kinematics`](crate::kinematics::forward_kinematics) |
-//! | `world_from_frame`, `world_from_ee` | [`update_frames`](crate::kinematics::update_frames) |
-//! | `jacobian` | the Jacobian algorithms, see [`JacobianData`](crate::kinematics::JacobianData) |
-//! | `dynamics` | the dynamics algorithms, see [`DynamicsData`](crate::dynamics::DynamicsData) |
+//! | block | owned by | filled by |
+//! |---|---|---|
+//! | `joint_values`, `parent_from_joint`, `world_from_joint` | `Data` | [`forward_kinematics`](crate::kinematics::forward_kinematics) |
+//! | `world_from_frame`, `world_from_ee` | `Data` | [`update_frames`](crate::kinematics::update_frames) |
+//! | `jacobian` | kinematics | the Jacobian algorithms, see [`JacobianData`] |
+//! | `dynamics` | dynamics | the dynamics algorithms, see [`DynamicsData`] |
 
+use crate::dynamics::DynamicsData;
+use crate::kinematics::JacobianData;
 use crate::spatial::Transform;
 
 use super::Model;
@@ -28,9 +44,9 @@ pub struct Data {
     /// World pose of the end effector: the end-effector frame times the tool.
     pub world_from_ee: Transform,
     /// Jacobians, body velocities and the task-space SVD workspace.
-    pub jacobian: crate::kinematics::JacobianData,
+    pub jacobian: JacobianData,
     /// Inverse and forward dynamics, their derivatives and results.
-    pub dynamics: crate::dynamics::DynamicsData,
+    pub dynamics: DynamicsData,
 }
 
 impl Data {
@@ -43,8 +59,8 @@ impl Data {
             world_from_joint: vec![Transform::identity(); n],
             world_from_frame: vec![Transform::identity(); model.frames().len()],
             world_from_ee: Transform::identity(),
-            jacobian: crate::kinematics::JacobianData::new(model),
-            dynamics: crate::dynamics::DynamicsData::new(model),
+            jacobian: JacobianData::new(model),
+            dynamics: DynamicsData::new(model),
         }
     }
 
