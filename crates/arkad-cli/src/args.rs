@@ -1,4 +1,9 @@
 //! Options shared by the commands: the robot and its variants, joint values, output format.
+//!
+//! Each group is flattened (`#[command(flatten)]`) where the command lists those flags, so a
+//! flag shared by several commands is declared, documented and parsed once. A command whose
+//! flag says something of its own (what its JSON holds, which angles `--deg` converts) keeps
+//! its own field.
 
 use arkad::model::robots::{self, Loaded};
 use arkad::model::JointKind;
@@ -26,6 +31,42 @@ pub struct RobotArgs {
     /// Gravity in the world frame: gx,gy,gz (m/s²).
     #[arg(long, allow_hyphen_values = true)]
     pub gravity: Option<String>,
+}
+
+/// `--json`, where it means the command's result as one JSON value instead of text.
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct OutputFormat {
+    /// Machine-readable output.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `--deg`, where it converts only the joint values read.
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct AngleUnits {
+    /// Read joint values in degrees for revolute joints.
+    #[arg(long)]
+    pub deg: bool,
+}
+
+/// The configuration `--q` of the commands that analyse one configuration.
+#[derive(clap::Args, Debug, Clone)]
+pub struct Configuration {
+    /// Joint values, comma separated, root to tip (rad or m; degrees for revolute joints with --deg).
+    #[arg(long, allow_hyphen_values = true)]
+    pub q: String,
+}
+
+/// The joint positions and velocities of the dynamics commands; each command adds the third
+/// vector it needs (`--qdd` or `--tau`).
+#[derive(clap::Args, Debug, Clone)]
+pub struct StateArgs {
+    /// Joint positions, comma separated (rad or m).
+    #[arg(long, allow_hyphen_values = true)]
+    pub q: String,
+    /// Joint velocities (rad/s or m/s); zero when omitted.
+    #[arg(long, allow_hyphen_values = true)]
+    pub qd: Option<String>,
 }
 
 /// Parses a comma-separated list of numbers.

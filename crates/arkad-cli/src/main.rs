@@ -6,7 +6,9 @@
 #[macro_use]
 mod output;
 mod args;
+mod bench;
 mod commands;
+mod render;
 mod report;
 
 use std::process::ExitCode;
@@ -59,7 +61,7 @@ enum Command {
     /// Print a robot model: DH table or joint list, limits, masses; optionally export it.
     Info(commands::info::Args),
     /// Direct kinematics: the end-effector pose at a configuration.
-    Fk(commands::fk::Args),
+    Fk(commands::kinematics::fk::Args),
     /// Inverse kinematics: every analytic solution, or a numeric one within the joint limits.
     Ik(commands::ik::Args),
     /// Batch interface: JSON lines in on standard input, one JSON line out per line.
@@ -67,19 +69,19 @@ enum Command {
     /// Time the library's hot paths on this machine (ns per call).
     Bench(commands::bench::Args),
     /// The end-effector Jacobian: geometric (aligned, local or world frame) or analytical.
-    Jacobian(commands::jacobian::Args),
+    Jacobian(commands::kinematics::jacobian::Args),
     /// Singularity analysis: rank, lost directions, null motions, boundary or internal.
-    Singularity(commands::singularity::Args),
+    Singularity(commands::kinematics::singularity::Args),
     /// Statics: the joint torques that hold an end-effector wrench, or the wrench of torques.
-    Statics(commands::statics::Args),
+    Statics(commands::kinematics::statics::Args),
     /// Manipulability measure and velocity/force ellipsoids; --svg draws the ellipses.
-    Manipulability(commands::manipulability::Args),
+    Manipulability(commands::kinematics::manipulability::Args),
     /// Inverse dynamics at a state: τ and its parts (inertial, Coriolis, gravity, friction), M, C, g.
     Dynamics(commands::dynamics::Args),
     /// Forward dynamics: the joint accelerations a torque produces (ABA), optionally their derivatives.
-    Fd(commands::fd::Args),
+    Fd(commands::dynamics::fd::Args),
     /// Simulate a robot under a torque law; CSV out, optional SVG plot.
-    Simulate(commands::simulate::Args),
+    Simulate(commands::dynamics::simulate::Args),
     /// Parallel robots: Stewart-Gough platform (ik, fk, jacobian, workspace) and delta robot.
     Parallel(commands::parallel::Args),
     /// Degrees of freedom of a robot or mechanism: Grübler-Kutzbach and constraint rank.
@@ -93,9 +95,9 @@ enum Command {
     /// Operational-space path (line, arc, spline) with a timing law, Frenet frames and IK.
     Path(commands::path::Args),
     /// An optimised excitation trajectory for identification (Fourier series), sampled to CSV.
-    Excite(commands::excite::Args),
+    Excite(commands::identification::excite::Args),
     /// Identify the dynamic parameters from a log: base parameters, σ, fit, validation.
-    Identify(commands::identify::Args),
+    Identify(commands::identification::identify::Args),
     /// A self-contained HTML analysis report: model, workspace, trajectory, control, timing.
     Report(report::Args),
     /// Kinematic calibration: DH, base and tool errors from measured poses; report and TOML.
@@ -127,25 +129,25 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Robots(a) => commands::robots::run(a),
         Command::Info(a) => commands::info::run(a),
-        Command::Fk(a) => commands::fk::run(a),
+        Command::Fk(a) => commands::kinematics::fk::run(a),
         Command::Ik(a) => commands::ik::run(a),
         Command::Eval(a) => commands::eval::run(a),
         Command::Bench(a) => commands::bench::run(a),
-        Command::Jacobian(a) => commands::jacobian::run(a),
-        Command::Singularity(a) => commands::singularity::run(a),
-        Command::Statics(a) => commands::statics::run(a),
-        Command::Manipulability(a) => commands::manipulability::run(a),
+        Command::Jacobian(a) => commands::kinematics::jacobian::run(a),
+        Command::Singularity(a) => commands::kinematics::singularity::run(a),
+        Command::Statics(a) => commands::kinematics::statics::run(a),
+        Command::Manipulability(a) => commands::kinematics::manipulability::run(a),
         Command::Dynamics(a) => commands::dynamics::run(a),
-        Command::Fd(a) => commands::fd::run(a),
-        Command::Simulate(a) => commands::simulate::run(a),
+        Command::Fd(a) => commands::dynamics::fd::run(a),
+        Command::Simulate(a) => commands::dynamics::simulate::run(a),
         Command::Parallel(a) => commands::parallel::run(a),
         Command::Mobility(a) => commands::mobility::run(a),
         Command::Workspace(a) => commands::workspace::run(a),
         Command::Traj(a) => commands::traj::run(a),
         Command::Otg(a) => commands::otg::run(a),
         Command::Path(a) => commands::path::run(a),
-        Command::Excite(a) => commands::excite::run(a),
-        Command::Identify(a) => commands::identify::run(a),
+        Command::Excite(a) => commands::identification::excite::run(a),
+        Command::Identify(a) => commands::identification::identify::run(a),
         Command::Report(a) => report::run(a),
         Command::Calibrate(a) => commands::calibrate::run(a),
         Command::View(a) => commands::view::run(a),

@@ -1,6 +1,6 @@
 //! `arkad bench stewart-6-6|stewart-6-3|delta`: ns per call of the parallel-robot algorithms.
 //!
-//! Same method as `bench.rs`: a seeded pool of 1,000 random inputs, a warm-up, then `reps`
+//! The method of `bench/mod.rs`: a seeded pool of 1,000 random inputs, a warm-up, then `reps`
 //! timed loops; the median loop's time per call. Stewart poses are drawn within ±2 cm and ±3°
 //! of the home pose and kept when their legs are within the limits; Newton starts from the
 //! true pose moved by ~3 mm and ~1°, as in a control loop. The all-solutions method runs
@@ -15,15 +15,13 @@ use arkad::parallel::{
 };
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
-use serde_json::{json, Map, Value};
 
-use crate::output::print_json;
-use crate::{CliError, CliResult};
+use crate::CliError;
 
 const POOL: usize = 1000;
 
 fn time<T>(iters: usize, reps: usize, pool: &[T], f: impl FnMut(&T)) -> f64 {
-    super::bench::median_ns(10_000, iters, reps, pool, f)
+    super::median_ns(10_000, iters, reps, pool, f)
 }
 
 /// Times the algorithms of the built-in parallel robot `name` (`arkad bench` and the timing
@@ -135,22 +133,4 @@ pub fn measure(
         }
     }
     Ok(results)
-}
-
-/// Times the algorithms of the built-in parallel robot `name` and prints them.
-pub fn run(name: &str, iters: usize, reps: usize, json_out: bool) -> CliResult {
-    let results = measure(name, iters, reps)?;
-    if json_out {
-        let ns: Map<String, Value> = results
-            .iter()
-            .map(|(k, _, v)| (k.to_string(), json!(v)))
-            .collect();
-        return print_json(&json!({"robot": name, "ns_per_call": ns}));
-    }
-    outln!("{name}: median of {reps} loops of {iters} calls")?;
-    outln!("{:<18} {:>14}  what", "key", "ns/call")?;
-    for (k, what, v) in results {
-        outln!("{k:<18} {v:>14.1}  {what}")?;
-    }
-    Ok(())
 }

@@ -1,77 +1,30 @@
-//! `arkad bench`: ns per call of the library's hot paths on this machine.
+//! The serial-robot entries of `arkad bench` and of the report's timing section: ns per call of
+//! the library's kinematics, dynamics and analytic-IK hot paths on this machine.
 //!
 //! Method (the one `../shared/peers` uses for its peer figures): a pool of 1,000 random
 //! configurations uniform within the joint limits (seeded), a warm-up, then `reps` timed loops
 //! of `iters` calls cycling through the pool; the figure is the median loop's time per call.
 
 use std::hint::black_box;
-use std::time::Instant;
 
 use arkad::ik::algebraic::{AlgebraicSolutions, AlgebraicSolver, AlgebraicStatus};
-use arkad::ik::{AnalyticSolutions, AnalyticSolver, Method};
+use arkad::ik::{AnalyticSolutions, AnalyticSolver};
 use arkad::kinematics::forward_kinematics;
 use arkad::kinematics::{compute_ee_jacobian, compute_ee_jacobian_dot};
 use arkad::Model;
-use serde_json::{json, Map, Value};
 
-use crate::args::RobotArgs;
-use crate::output::print_json;
-use crate::{CliError, CliResult};
-
-/// Options of `arkad bench`.
-#[derive(clap::Args)]
-pub struct Args {
-    #[command(flatten)]
-    robot: RobotArgs,
-    /// Calls per timed loop.
-    #[arg(long, default_value_t = 100_000)]
-    iters: usize,
-    /// Timed loops; the median is reported.
-    #[arg(long, default_value_t = 5)]
-    reps: usize,
-    /// IK targets for the solve-rate statistics (0 to skip them).
-    #[arg(long, default_value_t = 10_000)]
-    ik_targets: usize,
-    /// Machine-readable output: {"robot": …, "ns_per_call": {"fk": …, …}}.
-    #[arg(long)]
-    json: bool,
-}
+use crate::CliError;
 
 const POOL: usize = 1000;
 
 /// Random configurations within the limits (±π where a joint has none).
 fn pool(model: &Model) -> Vec<Vec<f64>> {
-    super::ik_bench::configurations(model, POOL, 1)
-}
-
-/// Median ns per call of `f` over `pool`: `warmup` calls, then `reps` timed loops of `iters`
-/// calls cycling through the pool. Shared by the serial, parallel and trajectory benches.
-pub fn median_ns<T>(
-    warmup: usize,
-    iters: usize,
-    reps: usize,
-    pool: &[T],
-    mut f: impl FnMut(&T),
-) -> f64 {
-    for x in pool.iter().cycle().take(iters.min(warmup)) {
-        f(black_box(x));
-    }
-    let mut loops: Vec<f64> = (0..reps.max(1))
-        .map(|_| {
-            let start = Instant::now();
-            for x in pool.iter().cycle().take(iters) {
-                f(black_box(x));
-            }
-            start.elapsed().as_nanos() as f64 / iters as f64
-        })
-        .collect();
-    loops.sort_by(f64::total_cmp);
-    loops[loops.len() / 2]
+    super::ik::configurations(model, POOL, 1)
 }
 
 /// Median ns per call of `f` over the configuration pool.
 fn time(iters: usize, reps: usize, pool: &[Vec<f64>], mut f: impl FnMut(&[f64])) -> f64 {
-    median_ns(10_000, iters, reps, pool, |q| f(q))
+    super::median_ns(10_000, iters, reps, pool, |q| f(q))
 }
 
 /// The timed hot paths of one serial model: `(key, what, ns per call)`, and whether the
@@ -134,13 +87,13 @@ pub fn measure(model: &Model, iters: usize, reps: usize) -> Result<Timings, CliE
             t,
         ));
     }
-    let states = crate::commands::dynamics::bench_states(model, &pool);
+    let states = super::dynamics::states(model, &pool);
     // A model without inertia (kr5 is kinematics only) has a singular M: its forward dynamics
     // are undefined, so the dynamics entries are left out rather than timed on errors.
     let rigid = arkad::dynamics::DynamicsOptions::RIGID;
     let has_dynamics = arkad::dynamics::minv(model, &mut data, &pool[0], &rigid).is_ok();
     if has_dynamics {
-        for (key, what, f) in crate::commands::dynamics::bench_cases() {
+        for (key, what, f) in super::dynamics::cases() {
             results.push((
                 key,
                 what,
@@ -148,7 +101,7 @@ pub fn measure(model: &Model, iters: usize, reps: usize) -> Result<Timings, CliE
             ));
         }
     }
-    let ik_targets = super::ik_bench::targets(model, &pool)?;
+    let ik_targets = super::ik::targets(model, &pool)?;
     if let Some(analytic) = AnalyticSolver::detect(model) {
         let seed: Vec<f64> = model.neutral().iter().copied().collect();
         let mut out = AnalyticSolutions::new(model.nq());
@@ -212,117 +165,11 @@ pub fn measure(model: &Model, iters: usize, reps: usize) -> Result<Timings, CliE
     })
 }
 
-/// Times each algorithm and prints the table or the JSON object.
-pub fn run(args: Args) -> CliResult {
-    if args.iters == 0 {
-        return Err(CliError::Input("--iters must be at least 1".into()));
-    }
-    if let Some(b) = arkad::parallel::robots::find(&args.robot.robot) {
-        return super::parallel_bench::run(b.name, args.iters, args.reps, args.json);
-    }
-    let model = args.robot.load(false)?.model;
-    let Timings {
-        results,
-        has_dynamics,
-    } = measure(&model, args.iters, args.reps)?;
-    let mut ik_stats = Vec::new();
-    if args.ik_targets > 0 {
-        let configurations = super::ik_bench::configurations(&model, args.ik_targets, 3);
-        let targets = super::ik_bench::targets(&model, &configurations)?;
-        ik_stats.push(super::ik_bench::stats(&model, &targets, Method::Dls)?);
-        if AnalyticSolver::detect(&model).is_some() {
-            ik_stats.push(super::ik_bench::stats(&model, &targets, Method::Analytic)?);
-        }
-        if results.iter().any(|r| r.0 == "ik_algebraic") {
-            ik_stats.push(super::ik_bench::stats(&model, &targets, Method::Algebraic)?);
-        }
-    }
-    let ik_peers = super::ik_bench::peers(model.name());
-    if args.json {
-        let ns: Map<String, Value> = results
-            .iter()
-            .map(|(k, _, v)| (k.to_string(), json!(v)))
-            .collect();
-        let peer: Map<String, Value> = results
-            .iter()
-            .filter_map(|(k, _, v)| {
-                pinocchio_ns(model.name(), k)
-                    .map(|p| (k.to_string(), json!({"ns_per_call": p, "ratio": v / p})))
-            })
-            .collect();
-        let traj: Map<String, Value> = super::traj_bench::results(args.iters, args.reps)
-            .iter()
-            .map(|(k, _, v, p)| {
-                let peer = p.map(|p| json!({"ns_per_call": p, "ratio": v / p}));
-                (k.to_string(), json!({"ns_per_call": v, "ruckig": peer}))
-            })
-            .collect();
-        let mut v = json!({"robot": model.name(), "ns_per_call": ns, "pinocchio": peer, "trajectory": traj});
-        if !ik_stats.is_empty() {
-            v["ik"] = Value::Array(ik_stats.iter().map(|s| s.to_json()).collect());
-        }
-        if let Some((_, p)) = ik_peers {
-            v["ik_peers"] = p;
-        }
-        return print_json(&v);
-    }
-    outln!(
-        "{} ({} joints): median of {} loops of {} calls",
-        model.name(),
-        model.nq(),
-        args.reps,
-        args.iters
-    )?;
-    outln!(
-        "{:<16} {:>10} {:>10} {:>7}  what",
-        "key",
-        "ns/call",
-        "pinocchio",
-        "ratio"
-    )?;
-    if !has_dynamics {
-        outln!("(no dynamics entries: the model has no inertia, so M is singular)")?;
-    }
-    for (k, what, v) in results {
-        let (peer, ratio) = match pinocchio_ns(model.name(), k) {
-            Some(p) => (format!("{p:.0}"), format!("{:.2}", v / p)),
-            None => ("-".into(), "-".into()),
-        };
-        outln!("{k:<16} {v:>10.1} {peer:>10} {ratio:>7}  {what}")?;
-    }
-    if !ik_stats.is_empty() {
-        outln!("IK from the middle of the limits to the poses of random configurations within them, limits enforced; solved = FK residual < 1e-6 m and 1e-6 rad, inside the limits:")?;
-    }
-    for s in &ik_stats {
-        outln!("{}", s.to_text())?;
-    }
-    if let Some((lines, _)) = ik_peers {
-        for l in lines {
-            outln!("{l}")?;
-        }
-    }
-    outln!(
-        "{:<16} {:>10} {:>10} {:>7}  what (robot-independent)",
-        "key",
-        "ns/call",
-        "ruckig",
-        "ratio"
-    )?;
-    for (k, what, v, p) in super::traj_bench::results(args.iters, args.reps) {
-        let (peer, ratio) = match p {
-            Some(p) => (format!("{p:.0}"), format!("{:.2}", v / p)),
-            None => ("-".into(), "-".into()),
-        };
-        outln!("{k:<16} {v:>10.1} {peer:>10} {ratio:>7}  {what}")?;
-    }
-    Ok(())
-}
-
 /// Pinocchio 4.1.0's ns per call for the same work on this machine kind
 /// (`../shared/peers/README.md`: panda, ur5, iiwa; the Jacobian is `computeFrameJacobian`,
 /// LOCAL_WORLD_ALIGNED, from q with FK included; `crba` is Pinocchio's upper triangle against
 /// arkad's full matrix). Compare only figures from the same run.
-fn pinocchio_ns(robot: &str, key: &str) -> Option<f64> {
+pub fn pinocchio_ns(robot: &str, key: &str) -> Option<f64> {
     let row: [f64; 3] = match key {
         "fk" => [270.0, 244.0, 267.0],
         "jacobian" => [419.0, 376.0, 410.0],

@@ -47,7 +47,7 @@ fn cases(rest: bool) -> Vec<OtgInput> {
 }
 
 fn time<T>(iters: usize, reps: usize, pool: &[T], f: impl FnMut(&T)) -> f64 {
-    super::bench::median_ns(2_000, iters, reps, pool, f)
+    super::median_ns(2_000, iters, reps, pool, f)
 }
 
 /// `(key, what, ns per call, Ruckig C++ ns per call)`; `iters` is capped at 20,000 per loop

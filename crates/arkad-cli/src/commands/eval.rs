@@ -78,7 +78,7 @@ fn evaluate(model: &Model, data: &mut Data, line: &str, rigid: bool) -> Result<V
         "joint_poses": joint_poses,
     });
     let fields = reply.as_object_mut().expect("a JSON object");
-    super::jacobian::eval_keys(model, data, &q, qd.as_deref(), qdd.as_deref(), fields)?;
+    super::kinematics::jacobian::eval_keys(model, data, &q, qd.as_deref(), qdd.as_deref(), fields)?;
     super::dynamics::eval_keys(
         model,
         data,

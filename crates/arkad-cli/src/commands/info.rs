@@ -8,7 +8,7 @@ use arkad::model::urdf::to_urdf_string;
 use arkad::Model;
 use serde_json::{json, Value};
 
-use crate::args::{parse_q, show_joint_value, RobotArgs};
+use crate::args::{parse_q, show_joint_value, OutputFormat, RobotArgs};
 use crate::output::{clean, opt, print_json, rows, PoseSummary};
 use crate::{CliError, CliResult};
 
@@ -40,9 +40,8 @@ pub struct Args {
     /// space of the structure, e.g. 6 for a spatial arm).
     #[arg(long)]
     task_dof: Option<usize>,
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    output: OutputFormat,
 }
 
 /// Prints or exports the model.
@@ -68,7 +67,7 @@ pub fn run(args: Args) -> CliResult {
         .map(|t| parse_q(&model, t, args.deg))
         .transpose()?;
     let redundancy = redundancy_class(&model, args.task_dof)?;
-    if args.json {
+    if args.output.json {
         let mut v = info_json(&model, q.as_deref());
         v["redundancy"] = json!({
             "class": redundancy.class.name(),

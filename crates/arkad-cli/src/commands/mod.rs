@@ -1,34 +1,20 @@
-//! One module per command.
+//! One module per command, grouped by the library's data flow: kinematics, inverse kinematics,
+//! dynamics, identification, calibration, trajectories, parallel robots, mechanisms,
+//! workspaces, then the batch interface, the benchmark and the viewer.
 
 pub mod bench;
 pub mod calibrate;
 pub mod dynamics;
 pub mod eval;
-pub mod excite;
-pub mod fd;
-pub mod fk;
-pub mod identify;
+pub mod identification;
 pub mod ik;
-pub mod ik_bench;
 pub mod info;
-pub mod jacobian;
-pub mod manipulability;
+pub mod kinematics;
 pub mod mobility;
 pub mod otg;
 pub mod parallel;
-pub mod parallel_bench;
-pub mod parallel_delta;
-pub mod parallel_stewart;
-pub mod parallel_svg;
 pub mod path;
-pub mod path_svg;
 pub mod robots;
-pub mod simulate;
-pub mod singularity;
-pub mod statics;
 pub mod traj;
-pub mod traj_bench;
-pub mod traj_spline;
-pub mod traj_svg;
 pub mod view;
 pub mod workspace;

@@ -13,7 +13,8 @@ use arkad::trajectory::Limits;
 use serde::Deserialize;
 use serde_json::{json, Value};
 
-use crate::commands::{traj::samples_json, traj_svg};
+use crate::commands::traj::samples_json;
+use crate::render;
 use crate::{CliError, CliResult};
 
 /// Options of `arkad otg`.
@@ -123,7 +124,7 @@ pub fn run(args: Args) -> CliResult {
                     )
                 })
                 .collect();
-            traj_svg::plot(svg, &s, Some(&limits))?;
+            render::traj::plot(svg, &s, Some(&limits))?;
         }
         let v = reply(&traj, args.dt).map_err(CliError::Input)?;
         return outln!("{v}");

@@ -248,7 +248,7 @@ fn finish(
         write_csv(p, &samples, &joints)?;
     }
     if let Some(p) = &a.svg {
-        crate::commands::path_svg::plot(p, &samples)?;
+        crate::render::path::plot(p, &samples)?;
     }
     let duration = traj.law.duration();
     if a.json {

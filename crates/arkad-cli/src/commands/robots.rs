@@ -3,15 +3,15 @@
 use arkad::model::robots::{builtin, BUILTINS};
 use serde_json::json;
 
+use crate::args::OutputFormat;
 use crate::output::print_json;
 use crate::CliResult;
 
 /// Options of `arkad robots`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    output: OutputFormat,
 }
 
 /// Lists the built-ins with their kind (serial, stewart, delta), joint or actuator count and
@@ -33,7 +33,7 @@ pub fn run(args: Args) -> CliResult {
             b.kind.name(),
         ));
     }
-    if args.json {
+    if args.output.json {
         let list: Vec<_> = rows
             .iter()
             .map(|(n, nq, ee, d, k)| {

@@ -1,7 +1,7 @@
 //! The report's plots, drawn with plotters' SVG backend into strings, in the style of the
-//! command plots (`commands/traj_svg.rs`, `commands/workspace.rs`): one colour per joint from
+//! command plots (`render/traj.rs`, `render/workspace.rs`): one colour per joint from
 //! `Palette99`, limits as dashed lines of the joint's colour, ranges from
-//! [`crate::output::plot_range`].
+//! [`crate::render::plot_range`].
 
 use plotters::prelude::*;
 
@@ -134,7 +134,7 @@ where
         .chain(bounds.iter().flat_map(|&b| [b, -b]))
         .chain(s.band.into_iter().flatten())
         .filter(|v| v.is_finite());
-    let (lo, hi) = crate::output::plot_range(values);
+    let (lo, hi) = crate::render::plot_range(values);
     let mut chart = ChartBuilder::on(area)
         .caption(s.title, ("sans-serif", 18))
         .margin(10)

@@ -62,7 +62,7 @@ fn draw(
             .flat_map(|r| r.iter().map(get))
             .chain(bounds.iter().flat_map(|&b| [b, -b]))
             .chain(range.iter().flatten().copied().filter(|v| v.is_finite()));
-        let (lo, hi) = crate::output::plot_range(values);
+        let (lo, hi) = crate::render::plot_range(values);
         let mut chart = ChartBuilder::on(area)
             .caption(title, ("sans-serif", 18))
             .margin(10)

@@ -6,7 +6,7 @@ use arkad::dynamics::SimulationStatus;
 use arkad::Model;
 
 use super::html::{num, sci, Page, Table};
-use super::plot::{series, Series};
+use crate::render::plot::{series, Series};
 use crate::CliError;
 
 /// The move simulated from the offset start and from the reference's own start.

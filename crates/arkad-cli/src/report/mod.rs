@@ -11,7 +11,6 @@ mod closed_loop;
 mod html;
 mod model;
 mod parallel;
-mod plot;
 mod timing;
 mod trajectory;
 mod workspace;
@@ -125,7 +124,7 @@ fn serial_report(model: &arkad::Model, args: &Args) -> Result<(String, Summary),
         None
     };
     let timings = if args.bench_iters > 0 {
-        Some(crate::commands::bench::measure(
+        Some(crate::bench::serial::measure(
             model,
             args.bench_iters,
             BENCH_REPS,

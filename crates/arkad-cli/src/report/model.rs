@@ -8,7 +8,7 @@ use arkad::Model;
 use nalgebra::Vector3;
 
 use super::html::{num, opt, Page, Table};
-use crate::commands::parallel_svg::{self, Shape};
+use crate::render::parallel::{draw, Shape};
 use crate::CliError;
 
 /// Writes the section.
@@ -227,5 +227,5 @@ fn sketch(model: &Model, data: &arkad::Data) -> String {
             closed: false,
         });
     }
-    parallel_svg::draw(&shapes, &format!("{} at home", model.name()))
+    draw(&shapes, &format!("{} at home", model.name()))
 }

@@ -13,10 +13,10 @@ use arkad::parallel::{
 use nalgebra::{Rotation3, Vector3};
 
 use super::html::{num, opt, sci, Page, Table};
-use super::plot::{maps, series, MapPanel, Series};
 use super::{Args, Summary, BENCH_REPS};
-use crate::commands::parallel_svg;
 use crate::commands::workspace::bar;
+use crate::render;
+use crate::render::plot::{maps, series, MapPanel, Series};
 use crate::CliError;
 use arkad::analysis::DEMO_DT;
 
@@ -69,7 +69,7 @@ pub fn report(name: &str, args: &Args) -> Result<(String, Summary), CliError> {
     ));
     page.end_section();
     let results = if args.bench_iters > 0 {
-        crate::commands::parallel_bench::measure(name, args.bench_iters, BENCH_REPS)?
+        crate::bench::parallel::measure(name, args.bench_iters, BENCH_REPS)?
     } else {
         Vec::new()
     };
@@ -337,7 +337,7 @@ fn stewart(
     });
     page.figure(
         "sketch",
-        &parallel_svg::stewart(p, &home, &format!("{} at home", p.name())),
+        &render::parallel::stewart(p, &home, &format!("{} at home", p.name())),
         "The platform at its home pose in three orthographic views: base (grey), platform (blue), legs (orange).",
     );
     page.end_section();
@@ -466,7 +466,7 @@ fn delta(
     });
     page.figure(
         "sketch",
-        &parallel_svg::delta(d, &ik.angles, &home, &format!("{} at home", d.name())),
+        &render::parallel::delta(d, &ik.angles, &home, &format!("{} at home", d.name())),
         "The delta at its home position in three orthographic views.",
     );
     page.end_section();

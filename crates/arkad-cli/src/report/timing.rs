@@ -1,5 +1,5 @@
 //! The timing section: the hot paths timed on this machine by the code behind `arkad bench`
-//! (`commands::bench::measure`, `commands::parallel_bench::measure`), between markers so that
+//! (`bench::serial::measure`, `bench::parallel::measure`), between markers so that
 //! two reports can be compared outside it.
 
 use super::html::{num, Page, Table, TIMING_BEGIN, TIMING_END};

@@ -6,8 +6,8 @@ use arkad::analysis::{joint_profile, CartesianLine, JointProfile, PointToPoint, 
 use arkad::Model;
 
 use super::html::{num, sci, Page, Table};
-use super::plot::{series, Series};
-use crate::commands::traj_svg;
+use crate::render;
+use crate::render::plot::{series, Series};
 use crate::CliError;
 
 /// Both demonstrations and their profiles.
@@ -98,7 +98,7 @@ pub fn section(
     });
     let (lo, hi) = model.position_limits();
     let range: Vec<[f64; 2]> = (0..model.nq()).map(|k| [lo[k], hi[k]]).collect();
-    let svg = traj_svg::svg(&ptp.samples, Some(&ptp.limits), Some(&range)).map_err(plot_err)?;
+    let svg = render::traj::svg(&ptp.samples, Some(&ptp.limits), Some(&range)).map_err(plot_err)?;
     page.figure(
         "ptp-kinematics",
         &svg,

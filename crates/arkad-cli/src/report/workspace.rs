@@ -10,8 +10,8 @@ use arkad::workspace::{
 use arkad::Model;
 
 use super::html::{num, sci, Page, Table};
-use super::plot::{maps, MapPanel};
 use crate::commands::workspace::bar;
+use crate::render::plot::{maps, MapPanel};
 use crate::CliError;
 
 /// The sampled workspace and its conditioning.

@@ -4,7 +4,7 @@
 use arkad::dynamics::{aba, aba_derivatives};
 use serde_json::json;
 
-use crate::args::{parse_q, RobotArgs};
+use crate::args::{parse_q, OutputFormat, RobotArgs, StateArgs};
 use crate::commands::dynamics::{matrix_rows, options, parse_vector, print_matrix};
 use crate::output::{clean, print_json};
 use crate::CliResult;
@@ -14,12 +14,8 @@ use crate::CliResult;
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Joint positions, comma separated (rad or m).
-    #[arg(long, allow_hyphen_values = true)]
-    q: String,
-    /// Joint velocities (rad/s or m/s); zero when omitted.
-    #[arg(long, allow_hyphen_values = true)]
-    qd: Option<String>,
+    #[command(flatten)]
+    state: StateArgs,
     /// Joint torques or forces (N·m or N); zero when omitted.
     #[arg(long, allow_hyphen_values = true)]
     tau: Option<String>,
@@ -29,16 +25,15 @@ pub struct Args {
     /// Also print ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ = M⁻¹.
     #[arg(long)]
     derivatives: bool,
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    output: OutputFormat,
 }
 
 /// Prints q̈ = M⁻¹(τ − h − τ_f).
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(false)?.model;
-    let q = parse_q(&model, &args.q, false)?;
-    let qd = parse_vector(&model, "--qd", args.qd.as_deref())?;
+    let q = parse_q(&model, &args.state.q, false)?;
+    let qd = parse_vector(&model, "--qd", args.state.qd.as_deref())?;
     let tau = parse_vector(&model, "--tau", args.tau.as_deref())?;
     let o = options(args.rigid);
     let mut data = model.data();
@@ -49,7 +44,7 @@ pub fn run(args: Args) -> CliResult {
     } else {
         None
     };
-    if args.json {
+    if args.output.json {
         let mut v = json!({"robot": model.name(), "rigid": args.rigid, "qdd": qdd.as_slice(), "warnings": model.limit_violations(&q)});
         if let Some((dq, dqd, dtau)) = &derivatives {
             v["dqdd_dq"] = json!(matrix_rows(dq));

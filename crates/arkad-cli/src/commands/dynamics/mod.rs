@@ -1,16 +1,17 @@
 //! `arkad dynamics`: inverse dynamics at a state, τ and its parts (inertial, Coriolis, gravity,
-//! friction), with M, C and g. Also the dynamics keys of `arkad eval` and `arkad bench`.
+//! friction), with M, C and g. Also the dynamics keys of `arkad eval`.
+
+pub mod fd;
+pub mod simulate;
 
 use arkad::dynamics::{
-    aba, aba_derivatives, coriolis, crba, friction_torque, gravity, minv, nonlinear_effects, rnea,
-    rnea_derivatives, DynamicsOptions,
+    aba, coriolis, crba, friction_torque, gravity, nonlinear_effects, rnea, DynamicsOptions,
 };
 use arkad::{Data, Model};
 use nalgebra::{DMatrix, DVector};
-use rand::{Rng, SeedableRng};
 use serde_json::{json, Map, Value};
 
-use crate::args::{parse_list, parse_q, RobotArgs};
+use crate::args::{parse_list, parse_q, OutputFormat, RobotArgs, StateArgs};
 use crate::output::{clean, print_json};
 use crate::{CliError, CliResult};
 
@@ -19,21 +20,16 @@ use crate::{CliError, CliResult};
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Joint positions, comma separated (rad or m).
-    #[arg(long, allow_hyphen_values = true)]
-    q: String,
-    /// Joint velocities (rad/s or m/s); zero when omitted.
-    #[arg(long, allow_hyphen_values = true)]
-    qd: Option<String>,
+    #[command(flatten)]
+    state: StateArgs,
     /// Joint accelerations (rad/s² or m/s²); zero when omitted.
     #[arg(long, allow_hyphen_values = true)]
     qdd: Option<String>,
     /// Rigid bodies only: leave out motor inertia and friction.
     #[arg(long)]
     rigid: bool,
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    output: OutputFormat,
 }
 
 /// The drive terms the `--rigid` switch selects.
@@ -123,13 +119,13 @@ fn parts(
 /// Prints τ and its parts, M, C and g.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(false)?.model;
-    let q = parse_q(&model, &args.q, false)?;
-    let qd = parse_vector(&model, "--qd", args.qd.as_deref())?;
+    let q = parse_q(&model, &args.state.q, false)?;
+    let qd = parse_vector(&model, "--qd", args.state.qd.as_deref())?;
     let qdd = parse_vector(&model, "--qdd", args.qdd.as_deref())?;
     let mut data = model.data();
     let p = parts(&model, &mut data, &q, &qd, &qdd, &options(args.rigid))?;
     let v = |x: &DVector<f64>| x.as_slice().to_vec();
-    if args.json {
+    if args.output.json {
         return print_json(&json!({
             "robot": model.name(),
             "rigid": args.rigid,
@@ -242,91 +238,4 @@ pub fn eval_keys(
         }
     }
     Ok(())
-}
-
-/// One pool entry of the dynamics benchmarks: `[q; qd; qdd; tau]`.
-pub fn bench_states(model: &Model, pool: &[Vec<f64>]) -> Vec<Vec<f64>> {
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
-    pool.iter()
-        .map(|q| {
-            q.iter()
-                .copied()
-                .chain((0..3 * model.nq()).map(|_| rng.random_range(-1.0..1.0)))
-                .collect()
-        })
-        .collect()
-}
-
-/// A benchmarked call on a `[q; qd; qdd; tau]` entry.
-pub type BenchCase = (&'static str, &'static str, fn(&Model, &mut Data, &[f64]));
-
-fn split<'a>(model: &Model, x: &'a [f64]) -> [&'a [f64]; 4] {
-    let n = model.nq();
-    [&x[..n], &x[n..2 * n], &x[2 * n..3 * n], &x[3 * n..]]
-}
-
-const OK: &str = "pool states are valid";
-
-/// The dynamics keys of `arkad bench`, on the rigid-body model (what Pinocchio computes).
-pub fn bench_cases() -> Vec<BenchCase> {
-    const R: DynamicsOptions = DynamicsOptions::RIGID;
-    vec![
-        (
-            "rnea",
-            "inverse dynamics, body-frame Newton-Euler",
-            |m, d, x| {
-                let [q, qd, qdd, _] = split(m, x);
-                std::hint::black_box(rnea(m, d, q, qd, qdd, &R).expect(OK));
-            },
-        ),
-        ("nle", "nonlinear effects h = C·qd + g", |m, d, x| {
-            let [q, qd, _, _] = split(m, x);
-            std::hint::black_box(nonlinear_effects(m, d, q, qd).expect(OK));
-        }),
-        ("gravity", "gravity torque g(q)", |m, d, x| {
-            std::hint::black_box(gravity(m, d, split(m, x)[0]).expect(OK));
-        }),
-        (
-            "crba",
-            "joint-space inertia M, full symmetric matrix (Pinocchio's: upper triangle)",
-            |m, d, x| {
-                std::hint::black_box(crba(m, d, split(m, x)[0], &R).expect(OK));
-            },
-        ),
-        (
-            "coriolis",
-            "Coriolis matrix C(q, qd), recursive",
-            |m, d, x| {
-                let [q, qd, _, _] = split(m, x);
-                std::hint::black_box(coriolis(m, d, q, qd).expect(OK));
-            },
-        ),
-        ("aba", "forward dynamics, articulated bodies", |m, d, x| {
-            let [q, qd, _, tau] = split(m, x);
-            std::hint::black_box(aba(m, d, q, qd, tau, &R).expect(OK));
-        }),
-        (
-            "minv",
-            "inverse of M, articulated-body recursion",
-            |m, d, x| {
-                std::hint::black_box(minv(m, d, split(m, x)[0], &R).expect(OK));
-            },
-        ),
-        (
-            "rnea_derivatives",
-            "dtau/dq, dtau/dqd (and tau, M, C)",
-            |m, d, x| {
-                let [q, qd, qdd, _] = split(m, x);
-                std::hint::black_box(rnea_derivatives(m, d, q, qd, qdd, &R).expect(OK).dtau_dq);
-            },
-        ),
-        (
-            "aba_derivatives",
-            "dqdd/dq, dqdd/dqd, dqdd/dtau = M⁻¹ (and qdd)",
-            |m, d, x| {
-                let [q, qd, _, tau] = split(m, x);
-                std::hint::black_box(aba_derivatives(m, d, q, qd, tau, &R).expect(OK).dqdd_dq);
-            },
-        ),
-    ]
 }

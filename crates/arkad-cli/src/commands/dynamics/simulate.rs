@@ -3,7 +3,7 @@
 
 use std::io::{IsTerminal, Write};
 use std::ops::ControlFlow;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use arkad::dynamics::integrate::AdaptiveSettings;
 use arkad::dynamics::{
@@ -18,6 +18,7 @@ use serde_json::json;
 use crate::args::{parse_list, parse_q, RobotArgs};
 use crate::commands::dynamics::{options, parse_vector};
 use crate::output::print_json;
+use crate::render;
 use crate::{CliError, CliResult};
 
 /// Torque laws.
@@ -348,7 +349,7 @@ pub fn run(args: Args) -> CliResult {
     out.flush()?;
     drop(out);
     if let Some(path) = &args.svg {
-        plot(path, &model, &rows)
+        render::simulate::plot(path, &model, &rows)
             .map_err(|e| CliError::Output(format!("{}: {e}", path.display())))?;
     }
     summarize(&args, &model, &s, &report, first.unwrap_or(0.0), last)
@@ -432,54 +433,4 @@ fn summarize(
         }
         _ => Ok(()),
     }
-}
-
-/// Four panels: q, q̇, τ and the total energy against time.
-fn plot(path: &Path, model: &Model, rows: &[Vec<f64>]) -> Result<(), Box<dyn std::error::Error>> {
-    use plotters::prelude::*;
-    let n = model.nq();
-    let root = SVGBackend::new(path, (960, 1200)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let t_end = rows.last().map_or(1.0, |r| r[0]).max(1e-9);
-    let panels = [
-        ("q (rad, m)", 1, n),
-        ("q̇ (rad/s, m/s)", 1 + n, n),
-        ("τ (N·m, N)", 1 + 3 * n, n),
-        ("energy (J)", 1 + 4 * n, 1),
-    ];
-    for (area, (title, first, count)) in root.split_evenly((4, 1)).iter().zip(panels) {
-        let values = rows
-            .iter()
-            .flat_map(|r| r[first..first + count].iter().copied());
-        let (lo, hi) = crate::output::plot_range(values);
-        let mut chart = ChartBuilder::on(area)
-            .caption(title, ("sans-serif", 18))
-            .margin(10)
-            .x_label_area_size(30)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0.0..t_end, lo..hi)?;
-        chart.configure_mesh().x_desc("t (s)").draw()?;
-        for k in 0..count {
-            let color = Palette99::pick(k).to_rgba();
-            let label = if count == 1 {
-                "E = T + U".to_string()
-            } else {
-                model.dof_names()[k].to_string()
-            };
-            chart
-                .draw_series(LineSeries::new(
-                    rows.iter().map(|r| (r[0], r[first + k])),
-                    color.stroke_width(2),
-                ))?
-                .label(label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color));
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
-    }
-    root.present()?;
-    Ok(())
 }

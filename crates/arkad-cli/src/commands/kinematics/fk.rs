@@ -3,7 +3,7 @@
 use arkad::kinematics::ee_pose;
 use serde_json::json;
 
-use crate::args::{parse_q, RobotArgs};
+use crate::args::{parse_q, Configuration, OutputFormat, RobotArgs};
 use crate::output::{print_json, PoseSummary};
 use crate::CliResult;
 
@@ -12,26 +12,24 @@ use crate::CliResult;
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Joint values, comma separated, root to tip (rad or m; degrees for revolute joints with --deg).
-    #[arg(long, allow_hyphen_values = true)]
-    q: String,
+    #[command(flatten)]
+    config: Configuration,
     /// Read and print angles in degrees (prismatic joints stay in metres).
     #[arg(long)]
     deg: bool,
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    output: OutputFormat,
 }
 
 /// Prints the end-effector pose.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(args.deg)?.model;
-    let q = parse_q(&model, &args.q, args.deg)?;
+    let q = parse_q(&model, &args.config.q, args.deg)?;
     let warnings = model.limit_violations(&q);
     let mut data = model.data();
     let pose = ee_pose(&model, &mut data, &q)?;
     let summary = PoseSummary::new(&pose, args.deg);
-    if args.json {
+    if args.output.json {
         let mut v = summary.to_json();
         v["warnings"] = json!(warnings);
         return print_json(&v);

@@ -11,7 +11,7 @@ use arkad::{Data, Model};
 use nalgebra::{DVectorView, Matrix6xX, Vector6};
 use serde_json::{json, Map, Value};
 
-use crate::args::{parse_q, RobotArgs};
+use crate::args::{parse_q, Configuration, OutputFormat, RobotArgs};
 use crate::output::{clean, print_json};
 use crate::{CliError, CliResult};
 
@@ -20,9 +20,8 @@ use crate::{CliError, CliResult};
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Joint values, comma separated, root to tip (rad or m; degrees for revolute joints with --deg).
-    #[arg(long, allow_hyphen_values = true)]
-    q: String,
+    #[command(flatten)]
+    config: Configuration,
     /// Reference frame of the twist: aligned (end-effector origin, world axes), local
     /// (end-effector axes) or world (spatial twist).
     #[arg(long, default_value = "aligned")]
@@ -34,9 +33,8 @@ pub struct Args {
     /// Read q and print the orientation angles in degrees (the Jacobian stays per radian).
     #[arg(long)]
     deg: bool,
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    output: OutputFormat,
 }
 
 /// The rows of a 6 × n matrix as nested lists (row-major, as `arkad eval` writes matrices).
@@ -84,7 +82,7 @@ fn column_units(model: &Model) -> String {
 /// Prints the Jacobian.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(args.deg)?.model;
-    let q = parse_q(&model, &args.q, args.deg)?;
+    let q = parse_q(&model, &args.config.q, args.deg)?;
     let warnings = model.limit_violations(&q);
     let reference: ReferenceFrame = args.frame.parse()?;
     let analytic: Option<Orientation> = args.analytic.as_deref().map(str::parse).transpose()?;
@@ -108,7 +106,7 @@ pub fn run(args: Args) -> CliResult {
     } else {
         1.0
     };
-    if args.json {
+    if args.output.json {
         let mut v = json!({
             "robot": model.name(),
             "frame": reference.name(),

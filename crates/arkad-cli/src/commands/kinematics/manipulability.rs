@@ -4,25 +4,21 @@
 
 use std::path::Path;
 
-use arkad::kinematics::{
-    analyze_manipulability, EllipsoidPair, ManipulabilityReport, PlaneEllipse, TaskSpace,
-};
-use nalgebra::Vector2;
-use plotters::prelude::*;
+use arkad::kinematics::{analyze_manipulability, EllipsoidPair, ManipulabilityReport, TaskSpace};
 use serde_json::{json, Value};
 
-use crate::args::{parse_q, RobotArgs};
+use crate::args::{parse_q, AngleUnits, Configuration, OutputFormat, RobotArgs};
 use crate::output::{clean, print_json};
-use crate::{CliError, CliResult};
+use crate::render;
+use crate::CliResult;
 
 /// Options of `arkad manipulability`.
 #[derive(clap::Args)]
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Joint values, comma separated, root to tip (rad or m; degrees for revolute joints with --deg).
-    #[arg(long, allow_hyphen_values = true)]
-    q: String,
+    #[command(flatten)]
+    config: Configuration,
     /// Task rows for the measure, e.g. x,y,rz (default: chosen from the robot's structure).
     #[arg(long)]
     task: Option<String>,
@@ -30,12 +26,10 @@ pub struct Args {
     /// this SVG file.
     #[arg(long)]
     svg: Option<String>,
-    /// Read joint values in degrees for revolute joints.
-    #[arg(long)]
-    deg: bool,
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    units: AngleUnits,
+    #[command(flatten)]
+    output: OutputFormat,
 }
 
 fn finite(x: f64) -> Value {
@@ -104,8 +98,8 @@ fn print_pair(what: &str, p: &EllipsoidPair, v_unit: &str, f_unit: &str) -> CliR
 
 /// Prints the measures and ellipsoids; draws the SVG when asked.
 pub fn run(args: Args) -> CliResult {
-    let model = args.robot.load(args.deg)?.model;
-    let q = parse_q(&model, &args.q, args.deg)?;
+    let model = args.robot.load(args.units.deg)?.model;
+    let q = parse_q(&model, &args.config.q, args.units.deg)?;
     let task = match &args.task {
         Some(t) => t.parse::<TaskSpace>()?,
         None => TaskSpace::from_structure(&model),
@@ -113,9 +107,9 @@ pub fn run(args: Args) -> CliResult {
     let mut data = model.data();
     let r = analyze_manipulability(&model, &mut data, &q, task)?;
     if let Some(path) = &args.svg {
-        draw(Path::new(path), model.name(), &r.planes)?;
+        render::manipulability::draw(Path::new(path), model.name(), &r.planes)?;
     }
-    if args.json {
+    if args.output.json {
         return print_json(&to_json(model.name(), &r));
     }
     outln!(
@@ -139,90 +133,4 @@ pub fn run(args: Args) -> CliResult {
         outln!("  ellipses drawn to {path}")?;
     }
     Ok(())
-}
-
-/// The points of an ellipse with the given axes and radii inside the box
-/// `[−limit·aspect, limit·aspect] × [−limit, limit]`, as
-/// polylines (an unbounded force radius is drawn as a long, clipped ellipse: two lines).
-fn ellipse_segments(
-    e: &PlaneEllipse,
-    radii: &Vector2<f64>,
-    limit: f64,
-    aspect: f64,
-) -> Vec<Vec<(f64, f64)>> {
-    let r = radii.map(|x| if x.is_finite() { x } else { 100.0 * limit });
-    let mut segments = vec![Vec::new()];
-    for i in 0..=720 {
-        let t = i as f64 / 720.0 * std::f64::consts::TAU;
-        let p = e.axes * Vector2::new(r[0] * t.cos(), r[1] * t.sin());
-        if p.x.abs() <= limit * aspect && p.y.abs() <= limit {
-            segments.last_mut().expect("not empty").push((p.x, p.y));
-        } else if !segments.last().expect("not empty").is_empty() {
-            segments.push(Vec::new());
-        }
-    }
-    segments.retain(|s| s.len() > 1);
-    segments
-}
-
-fn draw(path: &Path, robot: &str, planes: &[PlaneEllipse; 3]) -> CliResult {
-    let fail = |e: String| CliError::Output(format!("{}: {e}", path.display()));
-    let root = SVGBackend::new(path, (1320, 460)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
-    let names = ["x", "y", "z"];
-    for (panel, e) in root.split_evenly((1, 3)).iter().zip(planes) {
-        let finite = e
-            .velocity_radii
-            .iter()
-            .chain(e.force_radii.iter())
-            .copied()
-            .filter(|r| r.is_finite());
-        let limit = 1.15 * finite.fold(1e-9, f64::max);
-        let (a, b) = (names[e.plane[0]], names[e.plane[1]]);
-        let area = panel
-            .titled(&format!("{robot}: {a}-{b} plane"), ("sans-serif", 18))
-            .map_err(|e| fail(e.to_string()))?;
-        // Equal scales on both axes, so that the ellipses keep their shape.
-        let (w, h) = area.dim_in_pixel();
-        let (margin, x_labels, y_labels) = (12, 36, 56);
-        let aspect = (w.saturating_sub(2 * margin + y_labels)) as f64
-            / (h.saturating_sub(2 * margin + x_labels)).max(1) as f64;
-        let mut chart = ChartBuilder::on(&area)
-            .margin(margin)
-            .x_label_area_size(x_labels)
-            .y_label_area_size(y_labels)
-            .build_cartesian_2d(-limit * aspect..limit * aspect, -limit..limit)
-            .map_err(|e| fail(e.to_string()))?;
-        chart
-            .configure_mesh()
-            .x_desc(a)
-            .y_desc(b)
-            .draw()
-            .map_err(|e| fail(e.to_string()))?;
-        for (radii, color, label) in [
-            (&e.velocity_radii, BLUE, "velocity (m/s per rad/s)"),
-            (&e.force_radii, RED, "force (N per N·m)"),
-        ] {
-            for (k, s) in ellipse_segments(e, radii, limit, aspect)
-                .into_iter()
-                .enumerate()
-            {
-                let series = chart
-                    .draw_series(LineSeries::new(s, color.stroke_width(2)))
-                    .map_err(|e| fail(e.to_string()))?;
-                if k == 0 {
-                    series
-                        .label(label)
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
-                }
-            }
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| fail(e.to_string()))?;
-    }
-    root.present().map_err(|e| fail(e.to_string()))
 }

@@ -8,7 +8,7 @@ use arkad::kinematics::{
 use arkad::Model;
 use serde_json::{json, Value};
 
-use crate::args::{parse_q, RobotArgs};
+use crate::args::{parse_q, AngleUnits, Configuration, OutputFormat, RobotArgs};
 use crate::output::{clean, print_json};
 use crate::CliResult;
 
@@ -17,21 +17,18 @@ use crate::CliResult;
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Joint values, comma separated, root to tip (rad or m; degrees for revolute joints with --deg).
-    #[arg(long, allow_hyphen_values = true)]
-    q: String,
+    #[command(flatten)]
+    config: Configuration,
     /// Task rows, e.g. x,y,rz or position (default: chosen from the robot's structure).
     #[arg(long)]
     task: Option<String>,
     /// Relative rank tolerance: singular values at or below tol·σ_max count as zero.
     #[arg(long, default_value_t = RANK_TOLERANCE)]
     tol: f64,
-    /// Read joint values in degrees for revolute joints.
-    #[arg(long)]
-    deg: bool,
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    units: AngleUnits,
+    #[command(flatten)]
+    output: OutputFormat,
 }
 
 fn list(v: impl IntoIterator<Item = f64>) -> String {
@@ -80,8 +77,8 @@ fn to_json(model: &Model, r: &SingularityReport) -> Value {
 
 /// Prints the verdict and the lost directions.
 pub fn run(args: Args) -> CliResult {
-    let model = args.robot.load(args.deg)?.model;
-    let q = parse_q(&model, &args.q, args.deg)?;
+    let model = args.robot.load(args.units.deg)?.model;
+    let q = parse_q(&model, &args.config.q, args.units.deg)?;
     let settings = SingularitySettings {
         task: args
             .task
@@ -92,7 +89,7 @@ pub fn run(args: Args) -> CliResult {
     };
     let mut data = model.data();
     let r = analyze_singularity(&model, &mut data, &q, &settings)?;
-    if args.json {
+    if args.output.json {
         return print_json(&to_json(&model, &r));
     }
     let verdict = if r.is_singular() {

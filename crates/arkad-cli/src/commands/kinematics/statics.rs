@@ -10,7 +10,7 @@ use arkad::model::JointKind;
 use nalgebra::{DVector, Vector6};
 use serde_json::json;
 
-use crate::args::{parse_list, parse_q, RobotArgs};
+use crate::args::{parse_list, parse_q, AngleUnits, Configuration, OutputFormat, RobotArgs};
 use crate::output::{clean, print_json};
 use crate::{CliError, CliResult};
 
@@ -20,9 +20,8 @@ use crate::{CliError, CliResult};
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Joint values, comma separated, root to tip (rad or m; degrees for revolute joints with --deg).
-    #[arg(long, allow_hyphen_values = true)]
-    q: String,
+    #[command(flatten)]
+    config: Configuration,
     /// Wrench the end effector exerts on the environment: fx,fy,fz,mx,my,mz (N, N·m; world
     /// axes at the end-effector origin).
     #[arg(long, allow_hyphen_values = true)]
@@ -30,18 +29,16 @@ pub struct Args {
     /// Measured joint torques (N·m, N for prismatic joints): print the least-squares wrench.
     #[arg(long, allow_hyphen_values = true)]
     tau: Option<String>,
-    /// Read joint values in degrees for revolute joints.
-    #[arg(long)]
-    deg: bool,
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    units: AngleUnits,
+    #[command(flatten)]
+    output: OutputFormat,
 }
 
 /// Prints τ for a wrench, or the wrench for τ.
 pub fn run(args: Args) -> CliResult {
-    let model = args.robot.load(args.deg)?.model;
-    let q = parse_q(&model, &args.q, args.deg)?;
+    let model = args.robot.load(args.units.deg)?.model;
+    let q = parse_q(&model, &args.config.q, args.units.deg)?;
     let mut data = model.data();
     let n = model.nq();
     let names = model.dof_names();
@@ -56,7 +53,7 @@ pub fn run(args: Args) -> CliResult {
         let wrench = Vector6::from_column_slice(&w);
         let mut tau = DVector::zeros(n);
         ee_joint_torques(&model, &mut data, &q, &wrench, &mut tau)?;
-        if args.json {
+        if args.output.json {
             return print_json(&json!({"robot": model.name(), "wrench": w, "tau": tau.as_slice()}));
         }
         outln!(
@@ -88,7 +85,7 @@ pub fn run(args: Args) -> CliResult {
         &DVector::from_vec(tau),
         TaskSpace::FULL,
     )?;
-    if args.json {
+    if args.output.json {
         return print_json(&json!({
             "robot": model.name(),
             "wrench": est.wrench.as_slice(),

@@ -19,9 +19,10 @@ use arkad::parallel::{
 use nalgebra::Vector3;
 use serde_json::json;
 
-use super::parallel::{angle_out, parse_array, write_svg};
-use super::parallel_svg;
+use super::{angle_out, parse_array, write_svg};
+use crate::args::OutputFormat;
 use crate::output::{clean, print_json};
+use crate::render;
 use crate::{CliError, CliResult};
 
 /// Options shared by the delta subcommands.
@@ -33,9 +34,8 @@ struct Common {
     /// Read and print actuator angles in degrees.
     #[arg(long)]
     deg: bool,
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    output: OutputFormat,
     /// Draw the robot (or the workspace slices) into this SVG file.
     #[arg(long)]
     svg: Option<String>,
@@ -183,11 +183,11 @@ fn ik(common: &Common, position: &str) -> CliResult {
     if let Some(path) = &common.svg {
         write_svg(
             path,
-            &parallel_svg::delta(&robot, &ik.angles, &p, &format!("{} — ik", robot.name())),
+            &render::parallel::delta(&robot, &ik.angles, &p, &format!("{} — ik", robot.name())),
         )?;
     }
     let angles = ik.angles.map(|a| angle_out(a, common.deg));
-    if common.json {
+    if common.output.json {
         return print_json(&json!({ "angles": angles }));
     }
     outln!(
@@ -214,10 +214,10 @@ fn fk(common: &Common, angles: &str) -> CliResult {
     if let Some(path) = &common.svg {
         write_svg(
             path,
-            &parallel_svg::delta(&robot, &angles, &p, &format!("{} — fk", robot.name())),
+            &render::parallel::delta(&robot, &angles, &p, &format!("{} — fk", robot.name())),
         )?;
     }
-    if common.json {
+    if common.output.json {
         return print_json(&json!({ "position": [p.x, p.y, p.z], "conditioning": conditioning }));
     }
     outln!(
@@ -245,10 +245,10 @@ fn jacobian(common: &Common, angles: &str) -> CliResult {
     if let Some(path) = &common.svg {
         write_svg(
             path,
-            &parallel_svg::delta(&robot, &angles, &p, &format!("{} — jacobian", robot.name())),
+            &render::parallel::delta(&robot, &angles, &p, &format!("{} — jacobian", robot.name())),
         )?;
     }
-    if common.json {
+    if common.output.json {
         return print_json(&json!({
             "jacobian": rows,
             "position": [p.x, p.y, p.z],
@@ -300,10 +300,10 @@ fn workspace(common: &Common, resolution: usize) -> CliResult {
     if let Some(path) = &common.svg {
         write_svg(
             path,
-            &parallel_svg::workspace(&w, &format!("{} — reachable workspace", robot.name())),
+            &render::parallel::workspace(&w, &format!("{} — reachable workspace", robot.name())),
         )?;
     }
-    if common.json {
+    if common.output.json {
         return print_json(&json!({
             "volume": w.volume,
             "reachable_cells": w.reachable_cells,

@@ -1,5 +1,5 @@
 //! `arkad parallel`: parallel robots — `stewart ik|fk|jacobian|workspace` and
-//! `delta ik|fk|jacobian|workspace` (see `parallel_stewart.rs` and `parallel_delta.rs`).
+//! `delta ik|fk|jacobian|workspace` (see `stewart.rs` and `delta.rs`).
 //!
 //! Every subcommand takes `--model M`: a built-in (`stewart-6-6`, `stewart-6-3`, `delta`; see
 //! `arkad robots`) or a TOML description (`crates/arkad/src/parallel/stewart.rs` and
@@ -7,6 +7,9 @@
 //! `R = Rz(yaw)·Ry(pitch)·Rx(roll)`; `--deg` reads and prints angles in degrees. A pose that
 //! needs a leg outside its limits, a position out of reach, or leg lengths with no assembly
 //! exit with status 3 and one line on standard error.
+
+pub mod delta;
+pub mod stewart;
 
 use crate::args::parse_list;
 use crate::{CliError, CliResult};
@@ -21,16 +24,16 @@ pub struct Args {
 #[derive(clap::Subcommand)]
 enum Robot {
     /// Stewart-Gough platform (hexapod): ik, fk (Newton or --all), jacobian, workspace.
-    Stewart(super::parallel_stewart::Args),
+    Stewart(stewart::Args),
     /// Delta robot (Clavel): ik, fk, jacobian, workspace.
-    Delta(super::parallel_delta::Args),
+    Delta(delta::Args),
 }
 
 /// Runs the chosen subcommand.
 pub fn run(args: Args) -> CliResult {
     match args.robot {
-        Robot::Stewart(a) => super::parallel_stewart::run(a),
-        Robot::Delta(a) => super::parallel_delta::run(a),
+        Robot::Stewart(a) => stewart::run(a),
+        Robot::Delta(a) => delta::run(a),
     }
 }
 

@@ -23,9 +23,10 @@ use arkad::spatial::{rpy_to_rotation, Transform, TransformExt};
 use nalgebra::Vector6;
 use serde_json::json;
 
-use super::parallel::{angle_out, parse_array, parse_pose, write_svg};
-use super::parallel_svg;
+use super::{angle_out, parse_array, parse_pose, write_svg};
+use crate::args::OutputFormat;
 use crate::output::{clean, print_json};
+use crate::render;
 use crate::{CliError, CliResult};
 
 /// Options shared by the Stewart subcommands.
@@ -37,9 +38,8 @@ struct Common {
     /// Read and print angles in degrees.
     #[arg(long)]
     deg: bool,
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
+    #[command(flatten)]
+    output: OutputFormat,
     /// Draw the platform (or the workspace slices) into this SVG file.
     #[arg(long)]
     svg: Option<String>,
@@ -149,13 +149,13 @@ fn ik(common: &Common, pose: &str) -> CliResult {
     if let Some(path) = &common.svg {
         write_svg(
             path,
-            &parallel_svg::stewart(&platform, &pose, &format!("{} — ik", platform.name())),
+            &render::parallel::stewart(&platform, &pose, &format!("{} — ik", platform.name())),
         )?;
     }
     if let StewartIkStatus::OutOfLimits(v) = ik.status {
         return Err(CliError::NoSolution(format!("pose out of reach: {v}")));
     }
-    if common.json {
+    if common.output.json {
         return print_json(&json!({ "lengths": ik.lengths }));
     }
     let angles = platform.joint_angles(&pose, &ik.legs);
@@ -231,10 +231,10 @@ fn fk(common: &Common, lengths: &str, guess: Option<&str>, all: bool) -> CliResu
     if let Some(path) = &common.svg {
         write_svg(
             path,
-            &parallel_svg::stewart(&platform, &fk.pose, &format!("{} — fk", platform.name())),
+            &render::parallel::stewart(&platform, &fk.pose, &format!("{} — fk", platform.name())),
         )?;
     }
-    if common.json {
+    if common.output.json {
         return print_json(&json!({ "pose": fk.pose.to_rows(), "iterations": fk.iterations }));
     }
     outln!(
@@ -270,7 +270,7 @@ fn fk_all(common: &Common, platform: &StewartPlatform, lengths: &[f64; 6]) -> Cl
     if let Some(path) = &common.svg {
         write_svg(
             path,
-            &parallel_svg::stewart(
+            &render::parallel::stewart(
                 platform,
                 &all.assemblies[0].pose,
                 &format!(
@@ -281,7 +281,7 @@ fn fk_all(common: &Common, platform: &StewartPlatform, lengths: &[f64; 6]) -> Cl
             ),
         )?;
     }
-    if common.json {
+    if common.output.json {
         let solutions: Vec<_> = all
             .assemblies
             .iter()
@@ -338,11 +338,15 @@ fn jacobian(common: &Common, pose: &str, wrench: Option<&str>) -> CliResult {
     if let Some(path) = &common.svg {
         write_svg(
             path,
-            &parallel_svg::stewart(&platform, &pose, &format!("{} — jacobian", platform.name())),
+            &render::parallel::stewart(
+                &platform,
+                &pose,
+                &format!("{} — jacobian", platform.name()),
+            ),
         )?;
     }
     let rows: Vec<Vec<f64>> = j.row_iter().map(|r| r.iter().copied().collect()).collect();
-    if common.json {
+    if common.output.json {
         let mut v = json!({
             "jacobian": rows,
             "det": m.det,
@@ -409,13 +413,13 @@ fn workspace(common: &Common, orientation: Option<&str>, resolution: usize) -> C
     if let Some(path) = &common.svg {
         write_svg(
             path,
-            &parallel_svg::workspace(
+            &render::parallel::workspace(
                 &w,
                 &format!("{} — constant-orientation workspace", platform.name()),
             ),
         )?;
     }
-    if common.json {
+    if common.output.json {
         return print_json(&json!({
             "volume": w.volume,
             "reachable_cells": w.reachable_cells,

@@ -4,6 +4,8 @@
 
 use std::path::PathBuf;
 
+pub mod spline;
+
 use arkad::trajectory::double_s::{Move, Reversal};
 use arkad::trajectory::sample::{sample, Samples};
 use arkad::trajectory::sync::{synchronise, JointLaw, LawKind, SyncOptions};
@@ -12,7 +14,7 @@ use arkad::trajectory::{JointLaws, Limits, Trajectory};
 use serde_json::json;
 
 use crate::args::parse_list;
-use crate::commands::{traj_spline, traj_svg};
+use crate::render;
 use crate::{CliError, CliResult};
 
 /// Options of `arkad traj`.
@@ -36,7 +38,7 @@ enum Law {
     #[command(name = "double-s")]
     DoubleS(PtpArgs),
     /// Multi-point cubic spline through the points of a CSV file.
-    Spline(traj_spline::Args),
+    Spline(spline::Args),
 }
 
 /// Output options shared by the trajectory commands.
@@ -102,7 +104,7 @@ pub fn run(args: Args) -> CliResult {
         Law::Poly7(a) => ptp(LawKind::Septic, a),
         Law::Trapezoid(a) => ptp(LawKind::Trapezoidal, a),
         Law::DoubleS(a) => ptp(LawKind::DoubleS, a),
-        Law::Spline(a) => traj_spline::run(a),
+        Law::Spline(a) => spline::run(a),
     }
 }
 
@@ -199,7 +201,7 @@ fn ptp(kind: LawKind, a: PtpArgs) -> CliResult {
 pub fn emit(traj: &impl Trajectory, out: &OutputArgs, limits: Option<&[Limits]>) -> CliResult {
     let samples = sample(traj, out.dt)?;
     if let Some(path) = &out.svg {
-        traj_svg::plot(path, &samples, limits)?;
+        render::traj::plot(path, &samples, limits)?;
     }
     if let Some(path) = &out.csv {
         let file = std::fs::File::create(path)

@@ -8,7 +8,8 @@ use arkad::trajectory::multipoint::CubicSegments;
 use arkad::trajectory::spline::{global_polynomial, CubicSpline, EndConditions};
 use arkad::trajectory::{JointLaws, TimingLaw};
 
-use crate::commands::traj::{emit, per_joint, OutputArgs};
+use super::{emit, per_joint, OutputArgs};
+use crate::render;
 use crate::{CliError, CliResult};
 
 /// End conditions on the command line.
@@ -207,64 +208,8 @@ pub fn run(a: Args) -> CliResult {
                 global_polynomial(&t, &q, (v0[j], v1[j]), (a0[j], a1[j]))
             })
             .collect::<Result<_, _>>()?;
-        return compare_plot(&svg, &t, &rows, &traj, &polys)
+        return render::spline::compare_plot(&svg, &t, &rows, &traj, &polys)
             .map_err(|e| CliError::Output(format!("{}: {e}", svg.display())));
     }
     emit(&traj, &a.out, None)
-}
-
-/// Positions of the spline (solid) and of the degree N + 3 polynomial (dashed), with the points.
-fn compare_plot(
-    path: &std::path::Path,
-    t: &[f64],
-    rows: &[Vec<f64>],
-    traj: &JointLaws<Multi>,
-    polys: &[Vec<f64>],
-) -> Result<(), Box<dyn std::error::Error>> {
-    use plotters::prelude::*;
-    let span = t[t.len() - 1] - t[0];
-    let xs: Vec<f64> = (0..=1000)
-        .map(|k| t[0] + span * k as f64 / 1000.0)
-        .collect();
-    let poly = |c: &[f64], x: f64| {
-        c.iter()
-            .rev()
-            .fold(0.0, |acc, ck| acc * ((x - t[0]) / span) + ck)
-    };
-    let (lo, hi) = crate::output::plot_range(polys.iter().enumerate().flat_map(|(j, c)| {
-        xs.iter()
-            .flat_map(move |&x| [poly(c, x), traj.laws[j].eval(x).q])
-    }));
-    let root = SVGBackend::new(path, (960, 480)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "cubic spline (solid) vs degree N+3 polynomial (dashed)",
-            ("sans-serif", 18),
-        )
-        .margin(10)
-        .x_label_area_size(30)
-        .y_label_area_size(60)
-        .build_cartesian_2d(t[0]..t[t.len() - 1], lo..hi)?;
-    chart.configure_mesh().x_desc("t (s)").y_desc("q").draw()?;
-    for (j, c) in polys.iter().enumerate() {
-        let color = Palette99::pick(j).to_rgba();
-        chart.draw_series(LineSeries::new(
-            xs.iter().map(|&x| (x, traj.laws[j].eval(x).q)),
-            color.stroke_width(2),
-        ))?;
-        chart.draw_series(DashedLineSeries::new(
-            xs.iter().map(|&x| (x, poly(c, x))),
-            6,
-            4,
-            color.stroke_width(1),
-        ))?;
-        chart.draw_series(
-            t.iter()
-                .zip(rows)
-                .map(|(&x, r)| Circle::new((x, r[j]), 3, color.filled())),
-        )?;
-    }
-    root.present()?;
-    Ok(())
 }

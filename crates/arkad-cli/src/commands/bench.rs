@@ -1,0 +1,154 @@
+//! `arkad bench`: ns per call of the library's hot paths on this machine, with the peer
+//! figures beside them; the timing itself is in [`crate::bench`].
+
+use arkad::ik::{AnalyticSolver, Method};
+use serde_json::{json, Map, Value};
+
+use crate::args::RobotArgs;
+use crate::bench::serial::{measure, pinocchio_ns, Timings};
+use crate::bench::{ik, parallel, trajectory};
+use crate::output::print_json;
+use crate::{CliError, CliResult};
+
+/// Options of `arkad bench`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Calls per timed loop.
+    #[arg(long, default_value_t = 100_000)]
+    iters: usize,
+    /// Timed loops; the median is reported.
+    #[arg(long, default_value_t = 5)]
+    reps: usize,
+    /// IK targets for the solve-rate statistics (0 to skip them).
+    #[arg(long, default_value_t = 10_000)]
+    ik_targets: usize,
+    /// Machine-readable output: {"robot": …, "ns_per_call": {"fk": …, …}}.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Times each algorithm and prints the table or the JSON object.
+pub fn run(args: Args) -> CliResult {
+    if args.iters == 0 {
+        return Err(CliError::Input("--iters must be at least 1".into()));
+    }
+    if let Some(b) = arkad::parallel::robots::find(&args.robot.robot) {
+        return run_parallel(b.name, args.iters, args.reps, args.json);
+    }
+    let model = args.robot.load(false)?.model;
+    let Timings {
+        results,
+        has_dynamics,
+    } = measure(&model, args.iters, args.reps)?;
+    let mut ik_stats = Vec::new();
+    if args.ik_targets > 0 {
+        let configurations = ik::configurations(&model, args.ik_targets, 3);
+        let targets = ik::targets(&model, &configurations)?;
+        ik_stats.push(ik::stats(&model, &targets, Method::Dls)?);
+        if AnalyticSolver::detect(&model).is_some() {
+            ik_stats.push(ik::stats(&model, &targets, Method::Analytic)?);
+        }
+        if results.iter().any(|r| r.0 == "ik_algebraic") {
+            ik_stats.push(ik::stats(&model, &targets, Method::Algebraic)?);
+        }
+    }
+    let ik_peers = ik::peers(model.name());
+    if args.json {
+        let ns: Map<String, Value> = results
+            .iter()
+            .map(|(k, _, v)| (k.to_string(), json!(v)))
+            .collect();
+        let peer: Map<String, Value> = results
+            .iter()
+            .filter_map(|(k, _, v)| {
+                pinocchio_ns(model.name(), k)
+                    .map(|p| (k.to_string(), json!({"ns_per_call": p, "ratio": v / p})))
+            })
+            .collect();
+        let traj: Map<String, Value> = trajectory::results(args.iters, args.reps)
+            .iter()
+            .map(|(k, _, v, p)| {
+                let peer = p.map(|p| json!({"ns_per_call": p, "ratio": v / p}));
+                (k.to_string(), json!({"ns_per_call": v, "ruckig": peer}))
+            })
+            .collect();
+        let mut v = json!({"robot": model.name(), "ns_per_call": ns, "pinocchio": peer, "trajectory": traj});
+        if !ik_stats.is_empty() {
+            v["ik"] = Value::Array(ik_stats.iter().map(|s| s.to_json()).collect());
+        }
+        if let Some((_, p)) = ik_peers {
+            v["ik_peers"] = p;
+        }
+        return print_json(&v);
+    }
+    outln!(
+        "{} ({} joints): median of {} loops of {} calls",
+        model.name(),
+        model.nq(),
+        args.reps,
+        args.iters
+    )?;
+    outln!(
+        "{:<16} {:>10} {:>10} {:>7}  what",
+        "key",
+        "ns/call",
+        "pinocchio",
+        "ratio"
+    )?;
+    if !has_dynamics {
+        outln!("(no dynamics entries: the model has no inertia, so M is singular)")?;
+    }
+    for (k, what, v) in results {
+        let (peer, ratio) = match pinocchio_ns(model.name(), k) {
+            Some(p) => (format!("{p:.0}"), format!("{:.2}", v / p)),
+            None => ("-".into(), "-".into()),
+        };
+        outln!("{k:<16} {v:>10.1} {peer:>10} {ratio:>7}  {what}")?;
+    }
+    if !ik_stats.is_empty() {
+        outln!("IK from the middle of the limits to the poses of random configurations within them, limits enforced; solved = FK residual < 1e-6 m and 1e-6 rad, inside the limits:")?;
+    }
+    for s in &ik_stats {
+        outln!("{}", s.to_text())?;
+    }
+    if let Some((lines, _)) = ik_peers {
+        for l in lines {
+            outln!("{l}")?;
+        }
+    }
+    outln!(
+        "{:<16} {:>10} {:>10} {:>7}  what (robot-independent)",
+        "key",
+        "ns/call",
+        "ruckig",
+        "ratio"
+    )?;
+    for (k, what, v, p) in trajectory::results(args.iters, args.reps) {
+        let (peer, ratio) = match p {
+            Some(p) => (format!("{p:.0}"), format!("{:.2}", v / p)),
+            None => ("-".into(), "-".into()),
+        };
+        outln!("{k:<16} {v:>10.1} {peer:>10} {ratio:>7}  {what}")?;
+    }
+    Ok(())
+}
+
+/// Times the algorithms of the built-in parallel robot `name` and prints them.
+fn run_parallel(name: &str, iters: usize, reps: usize, json_out: bool) -> CliResult {
+    let results = parallel::measure(name, iters, reps)?;
+    if json_out {
+        let ns: Map<String, Value> = results
+            .iter()
+            .map(|(k, _, v)| (k.to_string(), json!(v)))
+            .collect();
+        return print_json(&json!({"robot": name, "ns_per_call": ns}));
+    }
+    outln!("{name}: median of {reps} loops of {iters} calls")?;
+    outln!("{:<18} {:>14}  what", "key", "ns/call")?;
+    for (k, what, v) in results {
+        outln!("{k:<18} {v:>14.1}  {what}")?;
+    }
+    Ok(())
+}
