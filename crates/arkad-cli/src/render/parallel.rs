@@ -1,5 +1,5 @@
-//! SVG drawings for `arkad parallel … --svg FILE`: a robot in three orthographic views
-//! (top x–y, front x–z, side y–z, all at one scale) and workspace slices.
+//! SVG drawings for `arkad parallel … --svg FILE` and the report's sketches: a robot in three
+//! orthographic views (top x–y, front x–z, side y–z, all at one scale) and workspace slices.
 
 use std::fmt::Write as _;
 
