@@ -1,20 +1,12 @@
-//! `arkad bench`: ns per call of the library's hot paths on this machine.
-//!
-//! Method (the one `../shared/peers` uses for its peer figures): a pool of 1,000 random
-//! configurations uniform within the joint limits (seeded), a warm-up, then `reps` timed loops
-//! of `iters` calls cycling through the pool; the figure is the median loop's time per call.
+//! `arkad bench`: ns per call of the library's hot paths on this machine, with the peer
+//! figures beside them; the timing itself is in [`crate::bench`].
 
-use std::hint::black_box;
-use std::time::Instant;
-
-use arkad::ik::algebraic::{AlgebraicSolutions, AlgebraicSolver, AlgebraicStatus};
-use arkad::ik::{AnalyticSolutions, AnalyticSolver, Method};
-use arkad::kinematics::forward_kinematics;
-use arkad::kinematics::{compute_ee_jacobian, compute_ee_jacobian_dot};
-use arkad::Model;
+use arkad::ik::{AnalyticSolver, Method};
 use serde_json::{json, Map, Value};
 
 use crate::args::RobotArgs;
+use crate::bench::serial::{measure, pinocchio_ns, Timings};
+use crate::bench::{ik, parallel, trajectory};
 use crate::output::print_json;
 use crate::{CliError, CliResult};
 
@@ -37,188 +29,13 @@ pub struct Args {
     json: bool,
 }
 
-const POOL: usize = 1000;
-
-/// Random configurations within the limits (`Model::random_configurations`).
-fn pool(model: &Model) -> Vec<Vec<f64>> {
-    super::ik_bench::configurations(model, POOL, 1)
-}
-
-/// Median ns per call of `f` over `pool`: `warmup` calls, then `reps` timed loops of `iters`
-/// calls cycling through the pool. Shared by the serial, parallel and trajectory benches.
-pub fn median_ns<T>(
-    warmup: usize,
-    iters: usize,
-    reps: usize,
-    pool: &[T],
-    mut f: impl FnMut(&T),
-) -> f64 {
-    for x in pool.iter().cycle().take(iters.min(warmup)) {
-        f(black_box(x));
-    }
-    let mut loops: Vec<f64> = (0..reps.max(1))
-        .map(|_| {
-            let start = Instant::now();
-            for x in pool.iter().cycle().take(iters) {
-                f(black_box(x));
-            }
-            start.elapsed().as_nanos() as f64 / iters as f64
-        })
-        .collect();
-    loops.sort_by(f64::total_cmp);
-    loops[loops.len() / 2]
-}
-
-/// Median ns per call of `f` over the configuration pool.
-fn time(iters: usize, reps: usize, pool: &[Vec<f64>], mut f: impl FnMut(&[f64])) -> f64 {
-    median_ns(10_000, iters, reps, pool, |q| f(q))
-}
-
-/// The timed hot paths of one serial model: `(key, what, ns per call)`, and whether the
-/// dynamics entries are there (a model without inertia has none).
-pub struct Timings {
-    /// `(key, what, median ns per call)` in the order of the table.
-    pub results: Vec<(&'static str, &'static str, f64)>,
-    /// Whether the model has dynamics (else the dynamics entries are left out).
-    pub has_dynamics: bool,
-}
-
-/// Times the kinematics, dynamics and analytic-IK hot paths of `model` (`arkad bench` and the
-/// timing section of `arkad report`).
-pub fn measure(model: &Model, iters: usize, reps: usize) -> Result<Timings, CliError> {
-    if iters == 0 {
-        return Err(CliError::Input("--iters must be at least 1".into()));
-    }
-    let pool = pool(model);
-    let mut data = model.data();
-    let mut results: Vec<(&str, &str, f64)> = Vec::new();
-    let fk = time(iters, reps, &pool, |q| {
-        forward_kinematics(model, &mut data, q).expect("pool configurations are valid");
-        black_box(&data.world_from_joint);
-    });
-    results.push(("fk", "forward kinematics, all joint frames", fk));
-    let jacobian = time(iters, reps, &pool, |q| {
-        black_box(compute_ee_jacobian(model, &mut data, q).expect("pool configurations are valid"));
-    });
-    results.push((
-        "jacobian",
-        "end-effector Jacobian, world-aligned, from q (FK included)",
-        jacobian,
-    ));
-    let qd: Vec<f64> = (0..model.nq())
-        .map(|k| (0.7 * k as f64 + 0.3).sin())
-        .collect();
-    let jacobian_dot = time(iters, reps, &pool, |q| {
-        black_box(
-            compute_ee_jacobian_dot(model, &mut data, q, &qd)
-                .expect("pool configurations are valid"),
-        );
-    });
-    results.push((
-        "jacobian_dot",
-        "end-effector J and dJ/dt from q, qd (FK included)",
-        jacobian_dot,
-    ));
-    if let Ok(cal) = arkad::calibration::CalibrationModel::new(model) {
-        let p = vec![0.0; cal.parameters().len()];
-        let pose = arkad::calibration::MeasurementKind::Pose;
-        let t = time(iters, reps, &pool, |q| {
-            black_box(
-                arkad::calibration::identification_jacobian(&cal, &p, q, pose)
-                    .expect("pool configurations are valid"),
-            );
-        });
-        results.push((
-            "calib_jacobian",
-            "identification Jacobian of one pose, all parameters (DH models)",
-            t,
-        ));
-    }
-    let states = crate::commands::dynamics::bench_states(model, &pool);
-    // A model without inertia (kr5 is kinematics only) has a singular M: its forward dynamics
-    // are undefined, so the dynamics entries are left out rather than timed on errors.
-    let rigid = arkad::dynamics::DynamicsOptions::RIGID;
-    let has_dynamics = arkad::dynamics::minv(model, &mut data, &pool[0], &rigid).is_ok();
-    if has_dynamics {
-        for (key, what, f) in crate::commands::dynamics::bench_cases() {
-            results.push((
-                key,
-                what,
-                time(iters, reps, &states, |x| f(model, &mut data, x)),
-            ));
-        }
-    }
-    let ik_targets = super::ik_bench::targets(model, &pool)?;
-    if let Some(analytic) = AnalyticSolver::detect(model) {
-        let seed: Vec<f64> = model.neutral().iter().copied().collect();
-        let mut out = AnalyticSolutions::new(model.nq());
-        let mut i = 0;
-        let all = time(iters, reps, &pool, |_| {
-            i = (i + 1) % ik_targets.len();
-            analytic
-                .solve(model, &mut data, &ik_targets[i], &seed, &mut out)
-                .expect("pool targets are valid");
-            black_box(&out);
-        });
-        results.push((
-            "ik_analytic",
-            "every analytic IK solution, wrapped, with residuals and limit status",
-            all,
-        ));
-        let raw = time(iters, reps, &pool, |_| {
-            i = (i + 1) % ik_targets.len();
-            analytic
-                .solve_raw(&ik_targets[i], &seed, &mut out)
-                .expect("pool targets are valid");
-            black_box(&out);
-        });
-        results.push((
-            "ik_analytic_raw",
-            "every analytic IK solution, closed form alone",
-            raw,
-        ));
-    }
-    // The algebraic solver is timed on 6R arms whose elimination is regular (not on the Puma,
-    // UR or KUKA arms, where it reports a degenerate pencil at once).
-    let algebraic = AlgebraicSolver::new(model).ok().filter(|solver| {
-        let mut out = AlgebraicSolutions::new();
-        let seed = vec![0.0; model.nq()];
-        solver
-            .solve(model, &mut data, &ik_targets[0], &seed, &mut out)
-            .is_ok_and(|_| !matches!(out.status(), AlgebraicStatus::Degenerate(_)))
-    });
-    if let Some(solver) = &algebraic {
-        let seed: Vec<f64> = model.neutral().iter().copied().collect();
-        let mut out = AlgebraicSolutions::new();
-        let mut i = 0;
-        // Each solve costs tens of µs: a tenth of the iterations keeps the bench short.
-        let iters = (iters / 10).max(1);
-        let t = time(iters, reps, &pool, |_| {
-            i = (i + 1) % ik_targets.len();
-            solver
-                .solve(model, &mut data, &ik_targets[i], &seed, &mut out)
-                .expect("pool targets are valid");
-            black_box(&out);
-        });
-        results.push((
-            "ik_algebraic",
-            "every real IK solution of a general 6R arm (eigenproblem, Newton steps, FK check)",
-            t,
-        ));
-    }
-    Ok(Timings {
-        results,
-        has_dynamics,
-    })
-}
-
 /// Times each algorithm and prints the table or the JSON object.
 pub fn run(args: Args) -> CliResult {
     if args.iters == 0 {
         return Err(CliError::Input("--iters must be at least 1".into()));
     }
     if let Some(b) = arkad::parallel::robots::find(&args.robot.robot) {
-        return super::parallel_bench::run(b.name, args.iters, args.reps, args.json);
+        return run_parallel(b.name, args.iters, args.reps, args.json);
     }
     let model = args.robot.load(false)?.model;
     let Timings {
@@ -227,17 +44,17 @@ pub fn run(args: Args) -> CliResult {
     } = measure(&model, args.iters, args.reps)?;
     let mut ik_stats = Vec::new();
     if args.ik_targets > 0 {
-        let configurations = super::ik_bench::configurations(&model, args.ik_targets, 3);
-        let targets = super::ik_bench::targets(&model, &configurations)?;
-        ik_stats.push(super::ik_bench::stats(&model, &targets, Method::Dls)?);
+        let configurations = ik::configurations(&model, args.ik_targets, 3);
+        let targets = ik::targets(&model, &configurations)?;
+        ik_stats.push(ik::stats(&model, &targets, Method::Dls)?);
         if AnalyticSolver::detect(&model).is_some() {
-            ik_stats.push(super::ik_bench::stats(&model, &targets, Method::Analytic)?);
+            ik_stats.push(ik::stats(&model, &targets, Method::Analytic)?);
         }
         if results.iter().any(|r| r.0 == "ik_algebraic") {
-            ik_stats.push(super::ik_bench::stats(&model, &targets, Method::Algebraic)?);
+            ik_stats.push(ik::stats(&model, &targets, Method::Algebraic)?);
         }
     }
-    let ik_peers = super::ik_bench::peers(model.name());
+    let ik_peers = ik::peers(model.name());
     if args.json {
         let ns: Map<String, Value> = results
             .iter()
@@ -250,7 +67,7 @@ pub fn run(args: Args) -> CliResult {
                     .map(|p| (k.to_string(), json!({"ns_per_call": p, "ratio": v / p})))
             })
             .collect();
-        let traj: Map<String, Value> = super::traj_bench::results(args.iters, args.reps)
+        let traj: Map<String, Value> = trajectory::results(args.iters, args.reps)
             .iter()
             .map(|(k, _, v, p)| {
                 let peer = p.map(|p| json!({"ns_per_call": p, "ratio": v / p}));
@@ -308,7 +125,7 @@ pub fn run(args: Args) -> CliResult {
         "ruckig",
         "ratio"
     )?;
-    for (k, what, v, p) in super::traj_bench::results(args.iters, args.reps) {
+    for (k, what, v, p) in trajectory::results(args.iters, args.reps) {
         let (peer, ratio) = match p {
             Some(p) => (format!("{p:.0}"), format!("{:.2}", v / p)),
             None => ("-".into(), "-".into()),
@@ -318,25 +135,20 @@ pub fn run(args: Args) -> CliResult {
     Ok(())
 }
 
-/// Pinocchio 4.1.0's ns per call for the same work on this machine kind
-/// (`../shared/peers/README.md`: panda, ur5, iiwa; the Jacobian is `computeFrameJacobian`,
-/// LOCAL_WORLD_ALIGNED, from q with FK included; `crba` is Pinocchio's upper triangle against
-/// arkad's full matrix). Compare only figures from the same run.
-fn pinocchio_ns(robot: &str, key: &str) -> Option<f64> {
-    let row: [f64; 3] = match key {
-        "fk" => [270.0, 244.0, 267.0],
-        "jacobian" => [419.0, 376.0, 410.0],
-        "rnea" => [1091.0, 966.0, 1063.0],
-        "nle" => [911.0, 883.0, 910.0],
-        "gravity" => [557.0, 486.0, 560.0],
-        // Pinocchio's crba fills the upper triangle only; arkad's the full symmetric M.
-        "crba" => [489.0, 427.0, 473.0],
-        "aba" => [1957.0, 1634.0, 1966.0],
-        "minv" => [1410.0, 1158.0, 1412.0],
-        _ => return None,
-    };
-    ["panda", "ur5", "iiwa"]
-        .iter()
-        .position(|r| *r == robot)
-        .map(|i| row[i])
+/// Times the algorithms of the built-in parallel robot `name` and prints them.
+fn run_parallel(name: &str, iters: usize, reps: usize, json_out: bool) -> CliResult {
+    let results = parallel::measure(name, iters, reps)?;
+    if json_out {
+        let ns: Map<String, Value> = results
+            .iter()
+            .map(|(k, _, v)| (k.to_string(), json!(v)))
+            .collect();
+        return print_json(&json!({"robot": name, "ns_per_call": ns}));
+    }
+    outln!("{name}: median of {reps} loops of {iters} calls")?;
+    outln!("{:<18} {:>14}  what", "key", "ns/call")?;
+    for (k, what, v) in results {
+        outln!("{k:<18} {v:>14.1}  {what}")?;
+    }
+    Ok(())
 }
