@@ -17,9 +17,9 @@ macro_rules! out {
     }};
 }
 
-use arkad::spatial::axis_angle::rotation_to_axis_angle;
-use arkad::spatial::euler::rotation_to_rpy;
-use arkad::spatial::quaternion::{quat_from_rotation, quat_to_wxyz};
+use arkad::spatial::rotation_to_axis_angle;
+use arkad::spatial::rotation_to_rpy;
+use arkad::spatial::{quat_from_rotation, quat_to_wxyz};
 use arkad::spatial::{Transform, TransformExt};
 use serde_json::{json, Value};
 

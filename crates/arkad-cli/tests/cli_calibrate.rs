@@ -6,7 +6,7 @@
 
 mod common;
 
-use arkad::calibration::measurements::read_measurements_file;
+use arkad::calibration::read_measurements_file;
 use arkad::calibration::CalibrationModel;
 use arkad::kinematics::ee_pose;
 use arkad::model::robots::builtin;

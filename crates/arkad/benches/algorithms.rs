@@ -288,10 +288,10 @@ fn ruckig_input(
 /// Time-optimal jerk-limited motion of 7 joints: arkad's generator and rsruckig (the Rust
 /// port of Ruckig) on the same cases; and synchronised double-S laws rest to rest.
 fn trajectory(c: &mut Criterion) {
-    use arkad::trajectory::double_s::Move;
     use arkad::trajectory::otg::{Otg, OtgTrajectory};
-    use arkad::trajectory::sync::{synchronise, LawKind, SyncOptions};
     use arkad::trajectory::Limits;
+    use arkad::trajectory::Move;
+    use arkad::trajectory::{synchronise, LawKind, SyncOptions};
     use rsruckig::prelude::*;
     let mut group = c.benchmark_group("trajectory");
     for (rest, label) in [(false, "state_to_state"), (true, "rest_to_rest")] {
@@ -346,12 +346,10 @@ fn trajectory(c: &mut Criterion) {
 /// Kinematic calibration of the Puma: the identification Jacobian of one pose, and a whole
 /// Levenberg-Marquardt calibration from 60 simulated poses.
 fn calibration(c: &mut Criterion) {
-    use arkad::calibration::measurements::{
-        random_configurations, random_errors, simulate_measurements,
-    };
     use arkad::calibration::{
         calibrate, identification_jacobian, CalibrationModel, CalibrationSettings, MeasurementKind,
     };
+    use arkad::calibration::{random_configurations, random_errors, simulate_measurements};
     let model = builtin("puma560").unwrap();
     let cal = CalibrationModel::new(&model).unwrap();
     let truth = random_errors(&cal, 1e-3, 0.1f64.to_radians(), 2);

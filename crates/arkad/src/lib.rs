@@ -13,7 +13,7 @@
 pub mod analysis;
 pub mod calibration;
 pub mod dynamics;
-pub mod error;
+pub(crate) mod error;
 pub mod identification;
 pub mod ik;
 pub mod io;

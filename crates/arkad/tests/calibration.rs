@@ -10,13 +10,13 @@
 //! of the truth (for ~30 Gaussian estimates the chance that one leaves 4.5σ is 2e-4), and
 //! the Mahalanobis distance `eᵀΣ⁻¹e` is below the 99.9 % quantile of χ²(m).
 
-use arkad::calibration::measurements::{
-    measurements_from_csv, measurements_to_csv, random_configurations, random_errors,
-    simulate_measurements,
-};
 use arkad::calibration::{
     calibrate, identifiability, identification_jacobian, select_poses, CalibrationModel,
     CalibrationSettings, CalibrationStatus, MeasurementKind, Scaling,
+};
+use arkad::calibration::{
+    measurements_from_csv, measurements_to_csv, random_configurations, random_errors,
+    simulate_measurements,
 };
 use arkad::kinematics::ee_pose;
 use arkad::model::robots::builtin;

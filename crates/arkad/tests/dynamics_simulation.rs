@@ -3,11 +3,11 @@
 
 use std::ops::ControlFlow;
 
-use arkad::dynamics::integrate::{AdaptiveStep, SecondOrderSystem, Workspace};
 use arkad::dynamics::{
     gravity, simulate, AdaptiveSettings, DynamicsOptions, Integrator, JointTrajectory, LimitPolicy,
     SimulationSettings, SimulationStatus, TorqueLaw,
 };
+use arkad::dynamics::{AdaptiveStep, SecondOrderSystem, Workspace};
 use arkad::model::robots::builtin;
 use arkad::{Model, Result};
 use nalgebra::DVector;

@@ -115,7 +115,7 @@ fn identification_recovers_the_parameters_of_a_simulated_robot() {
         &model,
         options,
         &simulated_log(&model, &ident, noise, 10),
-        arkad::identification::data::DEFAULT_MIN_VELOCITY,
+        arkad::identification::DEFAULT_MIN_VELOCITY,
         |_, _| {},
     )
     .unwrap();
@@ -317,7 +317,7 @@ fn identification_from_positions_only() {
     )
     .unwrap();
     assert_eq!(decimated.len(), samples.len().div_ceil(2));
-    let min_velocity = arkad::identification::data::DEFAULT_MIN_VELOCITY;
+    let min_velocity = arkad::identification::DEFAULT_MIN_VELOCITY;
     let obs = Observations::build(&model, options, &samples, min_velocity, |_, _| {}).unwrap();
     let slow = samples
         .qd

@@ -15,7 +15,7 @@ use std::f64::consts::{PI, TAU};
 use arkad::ik::algebraic::{
     AlgebraicSolutions, AlgebraicSolver, AlgebraicStatus, Degeneracy, RootConditioning,
 };
-use arkad::ik::pose_error::rotation_angle;
+use arkad::ik::rotation_angle;
 use arkad::kinematics::ee_pose;
 use arkad::model::robots::builtin;
 use arkad::model::{DhConvention, DhLink, DhTable, Model};

@@ -8,9 +8,9 @@
 //! Ruckig (rsruckig, a test oracle) to 1e-9 relative; synchronised durations to 1e-8 (Ruckig's
 //! own root-finding tolerance dominates).
 
-use arkad::trajectory::double_s::{DoubleS, Move};
-use arkad::trajectory::sync::{synchronise, JointLaw, LawKind, SyncOptions};
-use arkad::trajectory::trapezoidal::Trapezoidal;
+use arkad::trajectory::Trapezoidal;
+use arkad::trajectory::{synchronise, JointLaw, LawKind, SyncOptions};
+use arkad::trajectory::{DoubleS, Move};
 use arkad::trajectory::{Limits, TimingLaw, Trajectory};
 use arkad::Error;
 use proptest::prelude::*;
@@ -594,7 +594,7 @@ fn otg_cases() -> usize {
 /// chosen whenever one exists.
 #[test]
 fn double_s_with_reversal_matches_ruckig() {
-    use arkad::trajectory::double_s::Reversal;
+    use arkad::trajectory::Reversal;
     use rand::Rng;
     let mut rng = arkad_testkit::random::rng(11);
     let mut reversing = 0;
@@ -636,7 +636,7 @@ fn double_s_with_reversal_matches_ruckig() {
 /// feasible set is met exactly.
 #[test]
 fn synchronised_double_s_with_reversal_matches_ruckig() {
-    use arkad::trajectory::double_s::Reversal;
+    use arkad::trajectory::Reversal;
     use rand::Rng;
     let mut rng = arkad_testkit::random::rng(12);
     let mut beyond_own_minimum = 0;

@@ -7,13 +7,13 @@
 
 use arkad::kinematics::ee_pose;
 use arkad::model::robots::builtin;
-use arkad::trajectory::arc::Arc;
-use arkad::trajectory::micro_interpolation::{micro_interpolate, spacing_for_tolerance};
-use arkad::trajectory::operational::CartesianTrajectory;
-use arkad::trajectory::orientation::OrientationInterp;
-use arkad::trajectory::path::Path;
-use arkad::trajectory::polynomial::{PolyKind, Polynomial};
+use arkad::trajectory::Arc;
+use arkad::trajectory::CartesianTrajectory;
+use arkad::trajectory::OrientationInterp;
+use arkad::trajectory::Path;
+use arkad::trajectory::{micro_interpolate, spacing_for_tolerance};
 use arkad::trajectory::{Point, TimingLaw};
+use arkad::trajectory::{PolyKind, Polynomial};
 use arkad::{Error, Model};
 use nalgebra::{Rotation3, Vector3};
 

@@ -5,10 +5,10 @@
 //! across knots 1e-9 (evaluating both sides at t ± 1e-12·T); derivatives against central
 //! differences with step 1e-6 to 1e-5.
 
-use arkad::trajectory::knots::{allocate, TimeAllocation};
-use arkad::trajectory::multipoint::{computed_velocities, CubicSegments};
-use arkad::trajectory::spline::{global_polynomial, CubicSpline, EndConditions};
 use arkad::trajectory::TimingLaw;
+use arkad::trajectory::{allocate, TimeAllocation};
+use arkad::trajectory::{computed_velocities, CubicSegments};
+use arkad::trajectory::{global_polynomial, CubicSpline, EndConditions};
 use arkad::Error;
 use proptest::prelude::*;
 

@@ -8,17 +8,17 @@
 
 use arkad::kinematics::ee_pose;
 use arkad::model::robots::builtin;
-use arkad::spatial::quaternion::slerp;
-use arkad::trajectory::arc::Arc;
-use arkad::trajectory::composite::BlendedPolyline;
-use arkad::trajectory::double_s::{DoubleS, Move};
-use arkad::trajectory::frenet::{frames_along, frenet};
-use arkad::trajectory::line::Line;
-use arkad::trajectory::operational::{to_joint_space, CartesianTrajectory};
-use arkad::trajectory::orientation::OrientationInterp;
-use arkad::trajectory::path::Path;
-use arkad::trajectory::spline_path::SplinePath;
+use arkad::spatial::slerp;
+use arkad::trajectory::Arc;
+use arkad::trajectory::BlendedPolyline;
 use arkad::trajectory::Limits;
+use arkad::trajectory::Line;
+use arkad::trajectory::OrientationInterp;
+use arkad::trajectory::Path;
+use arkad::trajectory::SplinePath;
+use arkad::trajectory::{frames_along, frenet};
+use arkad::trajectory::{to_joint_space, CartesianTrajectory};
+use arkad::trajectory::{DoubleS, Move};
 use arkad::Error;
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 
@@ -257,8 +257,8 @@ fn blended_polyline() {
     let mut s0 = 0.0;
     for piece in path.pieces() {
         let len = match piece {
-            arkad::trajectory::composite::Piece::Line(l) => l.length(),
-            arkad::trajectory::composite::Piece::Arc(a) => {
+            arkad::trajectory::Piece::Line(l) => l.length(),
+            arkad::trajectory::Piece::Arc(a) => {
                 assert!((a.radius() - rho).abs() < 1e-12);
                 a.length()
             }

@@ -6,10 +6,10 @@
 
 use std::hint::black_box;
 
-use arkad::trajectory::double_s::Move;
 use arkad::trajectory::otg::{KinematicState, Otg, OtgInput, OtgTrajectory};
-use arkad::trajectory::sync::{synchronise, LawKind, SyncOptions};
 use arkad::trajectory::Limits;
+use arkad::trajectory::Move;
+use arkad::trajectory::{synchronise, LawKind, SyncOptions};
 use rand::{Rng, SeedableRng};
 
 const DOF: usize = 7;

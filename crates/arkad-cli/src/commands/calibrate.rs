@@ -42,13 +42,13 @@
 
 use std::path::PathBuf;
 
-use arkad::calibration::measurements::{
-    measurements_to_csv, random_configurations, random_errors, read_measurements_file,
-    simulate_measurements,
-};
 use arkad::calibration::{
     calibrate, residual_rms, select_poses, Calibration, CalibrationModel, CalibrationSettings,
     MeasurementKind,
+};
+use arkad::calibration::{
+    measurements_to_csv, random_configurations, random_errors, read_measurements_file,
+    simulate_measurements,
 };
 use arkad::model::toml::to_toml_string;
 use serde_json::{json, Value};

@@ -8,7 +8,7 @@ use std::io::{BufRead, Write};
 use std::path::PathBuf;
 
 use arkad::trajectory::otg::{KinematicState, Otg, OtgInput, OtgStatus, OtgTrajectory};
-use arkad::trajectory::sample::sample;
+use arkad::trajectory::sample;
 use arkad::trajectory::Limits;
 use serde::Deserialize;
 use serde_json::{json, Value};

@@ -18,21 +18,17 @@
 use std::path::PathBuf;
 
 use arkad::kinematics::ee_pose;
-use arkad::spatial::euler::{rotation_to_rpy, rpy_to_rotation};
-use arkad::trajectory::arc::Arc;
-use arkad::trajectory::composite::BlendedPolyline;
-use arkad::trajectory::double_s::Move;
-use arkad::trajectory::line::Line;
-use arkad::trajectory::micro_interpolation::{
-    micro_interpolate, spacing_for_tolerance, MicroInterpolation,
-};
-use arkad::trajectory::operational::{
-    to_joint_space, CartesianSample, CartesianTrajectory, JointPath,
-};
-use arkad::trajectory::orientation::OrientationInterp;
-use arkad::trajectory::path::Path;
-use arkad::trajectory::spline_path::SplinePath;
-use arkad::trajectory::sync::{synchronise, LawKind, SyncOptions};
+use arkad::spatial::{rotation_to_rpy, rpy_to_rotation};
+use arkad::trajectory::Arc;
+use arkad::trajectory::BlendedPolyline;
+use arkad::trajectory::Line;
+use arkad::trajectory::Move;
+use arkad::trajectory::OrientationInterp;
+use arkad::trajectory::Path;
+use arkad::trajectory::SplinePath;
+use arkad::trajectory::{micro_interpolate, spacing_for_tolerance, MicroInterpolation};
+use arkad::trajectory::{synchronise, LawKind, SyncOptions};
+use arkad::trajectory::{to_joint_space, CartesianSample, CartesianTrajectory, JointPath};
 use arkad::trajectory::{Limits, TimingLaw};
 use nalgebra::Vector3;
 use serde_json::json;

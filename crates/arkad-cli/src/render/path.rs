@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use arkad::trajectory::operational::CartesianSample;
+use arkad::trajectory::CartesianSample;
 
 use crate::CliError;
 

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use arkad::trajectory::sample::Samples;
+use arkad::trajectory::Samples;
 use arkad::trajectory::{Limits, Point};
 
 use crate::CliError;

@@ -3,7 +3,7 @@
 
 use arkad::kinematics::{forward_kinematics, update_frames};
 use arkad::model::{DhConvention, JointKind};
-use arkad::spatial::euler::rotation_to_rpy;
+use arkad::spatial::rotation_to_rpy;
 use arkad::Model;
 use nalgebra::Vector3;
 

@@ -75,6 +75,7 @@ fn cells(
 
 /// The outcome of a round trip over seeded samples.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct RoundTrip {
     /// Samples tried (inside the limits).
     pub samples: usize,

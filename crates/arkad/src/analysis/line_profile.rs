@@ -26,6 +26,7 @@ use crate::trajectory::{Limits, TimingLaw};
 
 /// The sampled motion.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct LineProfile {
     /// Start and end of the platform's line, m.
     pub endpoints: [Vector3<f64>; 2],

@@ -11,11 +11,11 @@
 //! | [`conditioning`] | parallel robots: conditioning over a sampled workspace, seeded IK/DK round trips |
 //! | [`line_profile`] | parallel robots: a straight platform motion, its actuator positions, rates and conditioning |
 
-pub mod conditioning;
-pub mod demonstration;
-pub mod line_profile;
-pub mod profile;
-pub mod tracking;
+pub(crate) mod conditioning;
+pub(crate) mod demonstration;
+pub(crate) mod line_profile;
+pub(crate) mod profile;
+pub(crate) mod tracking;
 
 pub use conditioning::{
     delta_conditioning, delta_round_trip, stewart_conditioning, stewart_round_trip, RoundTrip,

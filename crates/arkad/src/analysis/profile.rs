@@ -11,6 +11,7 @@ use crate::Model;
 
 /// Conditioning and torques per sample.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct JointProfile {
     /// The task rows analysed ([`TaskSpace::from_structure`]).
     pub task: TaskSpace,

@@ -40,6 +40,7 @@ impl Default for TrackingSettings {
 
 /// The simulated tracking.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Tracking {
     /// Output times (s).
     pub t: Vec<f64>,

@@ -39,6 +39,7 @@ const NAMED_SHARE: f64 = 0.05;
 
 /// A parameter that the measurements cannot determine.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Unidentifiable {
     /// Index into [`CalibrationModel::parameters`].
     pub parameter: usize,
@@ -51,6 +52,7 @@ pub struct Unidentifiable {
 
 /// The identifiability analysis of a set of measurement configurations.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Identifiability {
     /// Indices of the identifiable parameters, in parameter order.
     pub identifiable: Vec<usize>,

@@ -29,16 +29,23 @@
 //! `planar2r`, `planar3r`, `scara`, `gantry` and DH-form TOML files). URDF models (`panda`,
 //! `ur5`, `iiwa`) and tree-form TOML files are rejected with an error that says so.
 
-pub mod identifiability;
-pub mod identification_jacobian;
-pub mod measurements;
-pub mod parameterisation;
-pub mod pose_selection;
-pub mod solver;
+pub(crate) mod identifiability;
+pub(crate) mod identification_jacobian;
+pub(crate) mod measurements;
+pub(crate) mod parameterisation;
+pub(crate) mod pose_selection;
+pub(crate) mod solver;
 
 pub use identifiability::{identifiability, Identifiability, Unidentifiable};
+pub use identifiability::{observability, IDENTIFIABILITY_TOLERANCE};
 pub use identification_jacobian::{identification_jacobian, scaled_jacobian, Scaling};
+pub use identification_jacobian::{residual, rows_per_pose};
+pub use measurements::{
+    csv_header, measurements_from_csv, measurements_to_csv, random_configurations, random_errors,
+    read_measurements_file, simulate_measurements,
+};
 pub use measurements::{Measurement, MeasurementKind};
+pub use parameterisation::PARALLEL_SIN;
 pub use parameterisation::{CalibrationModel, LinkField, Parameter, ParameterKind};
 pub use pose_selection::{select_poses, PoseSelection};
 pub use solver::{

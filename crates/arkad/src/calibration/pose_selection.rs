@@ -23,6 +23,7 @@ const REGULARISATION: f64 = 1e-9;
 
 /// The chosen configurations and how well they observe the parameters.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct PoseSelection {
     /// Indices into the candidate list, in the order chosen.
     pub indices: Vec<usize>,

@@ -100,6 +100,7 @@ impl CalibrationStatus {
 
 /// RMS of the pose errors of a measurement set.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct ResidualRms {
     /// RMS over poses of the position error norm (m).
     pub position: f64,
@@ -111,6 +112,7 @@ pub struct ResidualRms {
 
 /// The result of [`calibrate`].
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Calibration {
     /// How the iteration ended.
     pub status: CalibrationStatus,

@@ -31,6 +31,7 @@ use crate::model::{Data, Model};
 
 /// The partial derivatives of inverse dynamics at (q, q̇, q̈), views into `data.dynamics`.
 #[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
 pub struct RneaDerivatives<'a> {
     /// `τ(q, q̇, q̈)` itself.
     pub tau: &'a DVector<f64>,
@@ -44,6 +45,7 @@ pub struct RneaDerivatives<'a> {
 
 /// The partial derivatives of forward dynamics at (q, q̇, τ), views into `data.dynamics`.
 #[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
 pub struct AbaDerivatives<'a> {
     /// `q̈(q, q̇, τ)` itself.
     pub qdd: &'a DVector<f64>,

@@ -13,6 +13,7 @@ use crate::model::{Data, Model};
 
 /// Kinetic and potential energy of a state (J).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[non_exhaustive]
 pub struct Energy {
     /// Kinetic energy T.
     pub kinetic: f64,

@@ -39,18 +39,18 @@
 //! `M = Gᵀ·M_θ·G`. The articulated-body recursions ([`aba`], [`minv`]) need one joint per
 //! configuration variable; for a model with mimic joints they fall back to the Cholesky route.
 
-pub mod aba;
-pub mod cholesky;
-pub mod coriolis;
-pub mod crba;
-pub mod derivatives;
-pub mod energy;
-pub mod friction;
-pub mod integrate;
-pub mod lagrange;
-pub mod minv;
-pub mod rnea;
-pub mod simulate;
+pub(crate) mod aba;
+pub(crate) mod cholesky;
+pub(crate) mod coriolis;
+pub(crate) mod crba;
+pub(crate) mod derivatives;
+pub(crate) mod energy;
+pub(crate) mod friction;
+pub(crate) mod integrate;
+pub(crate) mod lagrange;
+pub(crate) mod minv;
+pub(crate) mod rnea;
+pub(crate) mod simulate;
 
 pub use aba::aba;
 pub use cholesky::forward_dynamics_cholesky;
@@ -58,11 +58,14 @@ pub use coriolis::{coriolis, coriolis_christoffel, mass_matrix_derivatives};
 pub use crba::crba;
 pub use derivatives::{aba_derivatives, rnea_derivatives, AbaDerivatives, RneaDerivatives};
 pub use energy::{energy, kinetic_energy, potential_energy, Energy};
+pub use friction::DEFAULT_SMOOTHING;
 pub use friction::{friction_torque, joint_friction, FrictionModel};
 pub use integrate::{AdaptiveSettings, Integrator};
+pub use integrate::{AdaptiveStep, SecondOrderSystem, Workspace};
 pub use lagrange::{gravity_lagrange, mass_matrix_lagrange};
 pub use minv::minv;
 pub use rnea::{gravity, nonlinear_effects, rnea, rnea_with_wrenches, ExternalWrench, WrenchSite};
+pub use simulate::LimitEvent;
 pub use simulate::{
     simulate, JointTrajectory, LimitPolicy, Sample, SimulationReport, SimulationSettings,
     SimulationStatus, TorqueLaw,

@@ -343,6 +343,7 @@ pub enum SimulationStatus {
 
 /// A joint leaving its limits.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct LimitEvent {
     /// The configuration index.
     pub index: usize,
@@ -354,6 +355,7 @@ pub struct LimitEvent {
 
 /// The result of [`simulate`].
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct SimulationReport {
     /// How it ended.
     pub status: SimulationStatus,

@@ -81,6 +81,7 @@ impl BaseParameterSettings {
 /// The base parameters of a model: which standard parameters are independent, how the others
 /// regroup onto them, and their names.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct BaseParameters {
     set: ParameterSet,
     standard_names: Vec<String>,

@@ -101,6 +101,7 @@ impl ConsistencySettings {
 
 /// The solution of [`consistent_least_squares`].
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct ConsistentFit {
     /// The standard parameters.
     pub parameters: DVector<f64>,
@@ -114,6 +115,7 @@ pub struct ConsistentFit {
 
 /// One body's consistency.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct LinkConsistency {
     /// Body index (0-based, model order).
     pub link: usize,

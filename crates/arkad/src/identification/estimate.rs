@@ -234,6 +234,7 @@ impl Observations {
 
 /// Whether a consistent parameter set exists near an estimate, and which bodies it changes.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct ConsistencyReport {
     /// The consistency of each body of the estimate's standard parameters.
     pub links: Vec<LinkConsistency>,
@@ -251,6 +252,7 @@ pub struct ConsistencyReport {
 
 /// The result of [`estimate`].
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Estimate {
     /// The estimator used.
     pub method: Method,

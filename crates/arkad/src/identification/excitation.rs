@@ -193,6 +193,7 @@ impl FourierTrajectory {
 
 /// The result of [`optimize_excitation`].
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct ExcitationResult {
     /// The optimised trajectory.
     pub trajectory: FourierTrajectory,
@@ -443,7 +444,9 @@ pub fn optimize_excitation(
     let mut best = f64::INFINITY;
     let mut evals = 0;
     for _ in 0..starts {
-        let z: Vec<f64> = (0..d).map(|_| rng.sample::<f64, _>(StandardNormal)).collect();
+        let z: Vec<f64> = (0..d)
+            .map(|_| rng.sample::<f64, _>(StandardNormal))
+            .collect();
         let (c, _) = problem.cost(&problem.trajectory(&z))?;
         evals += 1;
         progress(evals, total);

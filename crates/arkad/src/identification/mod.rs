@@ -24,24 +24,42 @@
 //! | [`excitation`] | optimised finite Fourier series | Swevers, Ganseman et al. 1997 |
 //! | [`data`] | CSV logs, zero-phase filtering, central differences, decimation | Gustafsson 1996 |
 
-pub mod base_params;
-pub mod consistency;
-pub mod data;
-pub mod estimate;
-pub mod excitation;
-pub mod params;
-pub mod regressor;
+pub(crate) mod base_params;
+pub(crate) mod consistency;
+pub(crate) mod data;
+pub(crate) mod estimate;
+pub(crate) mod excitation;
+pub(crate) mod params;
+pub(crate) mod regressor;
 
+pub use base_params::{
+    significant, BASE_RANK_TOLERANCE, COEFFICIENT_TOLERANCE, PIVOT_TIE_TOLERANCE,
+};
 pub use base_params::{BaseParameterSettings, BaseParameters};
 pub use consistency::{
     check_links, consistent_least_squares, ConsistencySettings, ConsistentFit, LinkConsistency,
 };
+pub use consistency::{
+    BARRIER_TOLERANCE, CONSISTENCY_TOLERANCE, DEFAULT_MIN_MASS, NEWTON_TOLERANCE,
+};
 pub use data::{prepare, read_log_file, read_log_str, JointLog, PreprocessSettings, Samples};
+pub use data::{Butterworth2, DEFAULT_MIN_VELOCITY, UNIFORM_SAMPLING_TOLERANCE};
 pub use estimate::{
     estimate, ConsistencyReport, Estimate, EstimationSettings, LambdaChoice, Method, Observations,
 };
+pub use estimate::{CHANGE_TOLERANCE, DEFAULT_MAX_CONDITION, NEAR_SIGMAS, PRIOR_WEIGHT};
 pub use excitation::{
     optimize_excitation, ExcitationResult, ExcitationSettings, FourierTrajectory,
+};
+pub use excitation::{
+    DEFAULT_ACCELERATION_LIMIT_PRISMATIC, DEFAULT_ACCELERATION_LIMIT_REVOLUTE,
+    DEFAULT_POSITION_RANGE, DEFAULT_VELOCITY_LIMIT_PRISMATIC, DEFAULT_VELOCITY_LIMIT_REVOLUTE,
+    LIMIT_CHECK_SAMPLES,
+};
+pub use params::{
+    drive_from_parameters, drive_parameters, link_inertia_from_parameters, link_parameters,
+    origin_inertia, parameters_from_pseudo_inertia, pseudo_inertia, pseudo_inertia_min_eigenvalue,
+    DRIVE_PARAMETERS, DRIVE_PARAMETER_NAMES, LINK_PARAMETERS, LINK_PARAMETER_NAMES,
 };
 pub use params::{model_with_parameters, parameters, ParameterSet};
 pub use regressor::{regressor, Regressor};

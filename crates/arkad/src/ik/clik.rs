@@ -110,6 +110,7 @@ impl ClikSettings {
 
 /// The result of [`clik`]: one entry per trajectory sample.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct ClikReport {
     /// `q_k`, the configuration at sample k (`q_0` is the start).
     pub q: Vec<DVector<f64>>,

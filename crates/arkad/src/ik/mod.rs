@@ -37,11 +37,11 @@
 
 pub mod algebraic;
 pub mod analytic;
-pub mod clik;
-pub mod nullspace;
-pub mod numeric;
-pub mod pose_error;
-pub mod restarts;
+pub(crate) mod clik;
+pub(crate) mod nullspace;
+pub(crate) mod numeric;
+pub(crate) mod pose_error;
+pub(crate) mod restarts;
 
 use std::fmt;
 use std::str::FromStr;
@@ -51,7 +51,14 @@ use crate::error::{Error, Result};
 pub use analytic::{AnalyticKind, AnalyticSolution, AnalyticSolutions, AnalyticSolver};
 pub use clik::{clik, ClikReport, ClikSettings, ClikVariant};
 pub use nullspace::{SecondaryGoal, SecondaryObjective};
+pub use numeric::{
+    Attempt, NumericSolver, MAX_RELATIVE_DAMPING, MIN_RELATIVE_DAMPING, NEWTON_RANK_TOLERANCE,
+};
 pub use numeric::{Damping, LimitHandling, NumericMethod, NumericSettings, TransposeStep};
+pub use pose_error::{
+    euler_rate_matrix, rotation_angle, so3_right_jacobian_inverse, task_error, EULER_DAMPING,
+    EULER_SINGULAR_DET,
+};
 pub use pose_error::{OrientationError, Task};
 pub use restarts::{Budget, IkReport, IkSettings, IkSolution, IkSolver};
 

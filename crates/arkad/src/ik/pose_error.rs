@@ -126,15 +126,6 @@ impl Task {
         }
     }
 
-    /// Whether the task constrains any orientation.
-    pub fn has_orientation(&self) -> bool {
-        match self {
-            Task::Pose | Task::Axis { .. } => true,
-            Task::Position => false,
-            Task::Rows(t) => (3..6).any(|r| t.contains(r)),
-        }
-    }
-
     /// Checks a [`Task::Axis`] built by hand (unit, finite axis).
     pub fn validate(&self) -> Result<()> {
         if let Task::Axis { tool_axis } = self {

@@ -139,6 +139,7 @@ impl IkSettings {
 
 /// The outcome of a solve; the configuration is [`IkSolver::q`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct IkReport {
     /// Converged, MaxIterations or Unreachable.
     pub status: IkStatus,
@@ -179,6 +180,7 @@ impl IkReport {
 
 /// One solution of [`IkSolver::solve_all`].
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct IkSolution {
     /// Joint values.
     pub q: DVector<f64>,

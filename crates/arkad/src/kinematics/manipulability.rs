@@ -73,6 +73,7 @@ pub fn ee_manipulability(
 
 /// A 3-D ellipsoid: unit principal axes (the columns of `axes`) and radii.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct Ellipsoid {
     /// Principal axes as columns, in the order of `radii`.
     pub axes: Matrix3<f64>,
@@ -82,6 +83,7 @@ pub struct Ellipsoid {
 
 /// The velocity ellipsoid of a 3 × n block and its dual force ellipsoid.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct EllipsoidPair {
     /// Radii σ_k, descending (m/s or rad/s per unit ‖q̇‖).
     pub velocity: Ellipsoid,
@@ -162,6 +164,7 @@ pub fn plane_ellipses(j: &Matrix6xX<f64>) -> [PlaneEllipse; 3] {
 
 /// Everything `arkad manipulability` prints.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct ManipulabilityReport {
     /// The task rows.
     pub task: TaskSpace,

@@ -1,15 +1,15 @@
 //! Kinematics: where every frame is, and how fast it moves.
 
-pub mod analytic_jacobian;
-pub mod forward;
-pub mod jacobian;
-pub mod manipulability;
-pub mod redundancy;
-pub mod redundancy_class;
-pub mod singularity;
-pub mod skeleton;
-pub mod statics;
-pub mod task_space;
+pub(crate) mod analytic_jacobian;
+pub(crate) mod forward;
+pub(crate) mod jacobian;
+pub(crate) mod manipulability;
+pub(crate) mod redundancy;
+pub(crate) mod redundancy_class;
+pub(crate) mod singularity;
+pub(crate) mod skeleton;
+pub(crate) mod statics;
+pub(crate) mod task_space;
 
 pub use analytic_jacobian::{
     analytic_jacobian, ee_analytic_jacobian, Orientation, REPRESENTATION_SINGULARITY_TOLERANCE,
@@ -20,10 +20,12 @@ pub use jacobian::{
     ee_jacobian_dot, frame_jacobian, frame_jacobian_dot, link_com_jacobian, point_jacobian,
     point_jacobian_dot, JacobianData, JacobianExt, ReferenceFrame,
 };
+pub use jacobian::{twist, RowsView, RowsViewMut};
 pub use manipulability::{
     analyze_manipulability, condition_number, ee_manipulability, isotropy, manipulability,
     plane_ellipses, sub_ellipsoids, Ellipsoid, EllipsoidPair, ManipulabilityReport, PlaneEllipse,
 };
+pub use redundancy::CLOSED_FORM_TOLERANCE;
 pub use redundancy::{
     damped_least_squares, joint_limit_gradient, joint_velocities, manipulability_gradient,
     null_space_motion, null_space_projector, obstacle_gradient, pseudo_inverse,
@@ -35,8 +37,10 @@ pub use singularity::{
     analyze_singularity, planar_determinant, planar_singular_configurations, task_determinant,
     LostDirection, SingularityKind, SingularityReport, SingularitySettings, WristPartition,
 };
+pub use singularity::{ALIGNMENT_TOLERANCE, CURVATURE_TOLERANCE};
 pub use skeleton::{skeleton, world_joint_axes, Segment, WorldJointAxis, SKELETON_MERGE_DISTANCE};
 pub use statics::{
     ee_joint_torques, frame_joint_torques, joint_torques, wrench_from_torques, WrenchEstimate,
 };
+pub use task_space::ROW_NAMES;
 pub use task_space::{TaskSpace, TaskSvd, RANK_TOLERANCE};

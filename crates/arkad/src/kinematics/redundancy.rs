@@ -199,6 +199,7 @@ impl DampingSettings {
 
 /// What [`damped_least_squares`] used.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct DampedSolution {
     /// The damping λ (0 away from singularities).
     pub damping: f64,
@@ -277,6 +278,7 @@ pub fn null_space_motion(
 
 /// How well [`joint_velocities`] met the twist.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct VelocitySolution {
     /// Rank of the task Jacobian.
     pub rank: usize,
@@ -368,6 +370,7 @@ pub fn joint_limit_gradient(model: &Model, q: &[f64], out: &mut DVector<f64>) ->
 
 /// The point of the robot nearest to an obstacle, as found by [`obstacle_gradient`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct ObstacleDistance {
     /// The distance (m).
     pub distance: f64,

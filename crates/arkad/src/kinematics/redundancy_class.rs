@@ -60,6 +60,7 @@ impl fmt::Display for RedundancyClass {
 
 /// A robot's redundancy for a task.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct Redundancy {
     /// Number of joints `n`.
     pub joints: usize,

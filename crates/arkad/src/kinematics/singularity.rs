@@ -103,6 +103,7 @@ impl SingularityKind {
 
 /// An operational-space direction the end effector cannot move along.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct LostDirection {
     /// Unit direction in the Jacobian's six coordinates (linear then angular; zero outside the
     /// task rows).
@@ -148,6 +149,7 @@ impl WristPartition {
 
 /// Everything [`analyze_singularity`] finds at one configuration.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct SingularityReport {
     /// The task rows analysed.
     pub task: TaskSpace,

@@ -76,6 +76,7 @@ pub fn frame_joint_torques(
 
 /// The least-squares wrench a torque vector implies, and how well it explains it.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct WrenchEstimate {
     /// `γ = (Jᵀ)†·τ`, world axes at the end-effector origin (zero outside the task rows).
     pub wrench: Vector6<f64>,

@@ -200,6 +200,7 @@ impl FromStr for TaskSpace {
 /// assert_eq!(svd.rank(1e-9), 2);
 /// ```
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct TaskSvd {
     task: TaskSpace,
     /// Task-row indices `0..m` of the task space.

@@ -39,6 +39,7 @@ pub const RANK_TOLERANCE: f64 = 1e-9;
 
 /// The mobility analysis of a [`Mechanism`] (see the module docs).
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Mobility {
     /// The mobility `M = rank(T·N)`: the degrees of freedom at the analysed configuration,
     /// idle freedoms excluded.

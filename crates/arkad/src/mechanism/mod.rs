@@ -18,14 +18,15 @@
 //! as everywhere in arkad: a revolute joint with unit axis `u` through `p` has the screw
 //! `[p × u; u]`, a prismatic joint along `u` has `[u; 0]`.
 
-pub mod builders;
-pub mod description;
-pub mod mobility;
+pub(crate) mod builders;
+pub(crate) mod description;
+pub(crate) mod mobility;
 
 pub use builders::{
     delta_mechanism, four_bar, serial_mechanism, stewart_mechanism, DeltaLegs, StewartLegs,
 };
 pub use description::{from_mechanism_toml_file, from_mechanism_toml_str};
+pub use mobility::RANK_TOLERANCE;
 pub use mobility::{mobility, Mobility};
 
 use nalgebra::{Vector3, Vector6};

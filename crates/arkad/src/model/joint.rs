@@ -145,11 +145,6 @@ impl Drive {
     pub fn reflected_inertia(&self) -> f64 {
         self.gear_ratio * self.gear_ratio * self.motor_inertia
     }
-
-    /// Whether the drive adds nothing to the rigid-body dynamics.
-    pub fn is_ideal(&self) -> bool {
-        self.motor_inertia == 0.0 && self.viscous == 0.0 && self.coulomb == [0.0, 0.0]
-    }
 }
 
 /// How a joint's value follows the configuration vector: `q_joint = multiplier·q[index] + offset`.
@@ -217,12 +212,6 @@ impl Joint {
     /// The unit axis in the joint frame.
     pub fn axis(&self) -> &Unit<Vector3<f64>> {
         &self.axis
-    }
-
-    /// Replaces the axis (normalised by the caller).
-    pub fn set_axis(&mut self, axis: Unit<Vector3<f64>>) {
-        self.axis = axis;
-        self.fast_axis = Axis::classify(&axis);
     }
 
     /// The joint's own value, `multiplier·q[index] + offset`, read from the configuration q.

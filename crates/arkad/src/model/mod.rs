@@ -8,17 +8,18 @@
 //! Builders: [`dh`] (standard and modified Denavit-Hartenberg), [`urdf`], [`toml`]; the
 //! built-in robots are in [`robots`]; [`reduce`] locks joints (Pinocchio's `buildReducedModel`).
 
-pub mod data;
-pub mod dh;
-pub mod frame;
-pub mod joint;
-pub mod reduce;
+pub(crate) mod data;
+pub(crate) mod dh;
+pub(crate) mod frame;
+pub(crate) mod joint;
+pub(crate) mod reduce;
 pub mod robots;
-pub mod sampling;
+pub(crate) mod sampling;
 pub mod toml;
 pub mod urdf;
 
 pub use data::Data;
+pub use dh::inertia_tensor;
 pub use dh::{DhConvention, DhLink, DhTable};
 pub use frame::Frame;
 pub use joint::{Coupling, Drive, Joint, JointKind, JointLimits};

@@ -66,7 +66,7 @@
 pub mod delta;
 pub mod robots;
 pub mod stewart;
-pub mod workspace;
+pub(crate) mod workspace;
 
 pub use delta::{
     delta_fk, delta_ik, delta_jacobian, delta_torques, delta_workspace, delta_workspace_bounds,
@@ -81,4 +81,5 @@ pub use stewart::{
     LimitViolation, NewtonFk, NewtonFkSettings, NewtonFkStatus, SemiRegular, SingularityMeasure,
     StewartAssemblies, StewartIk, StewartIkStatus, StewartJointLimits, StewartPlatform,
 };
+pub use workspace::MAX_RESOLUTION;
 pub use workspace::{Workspace, WorkspaceSettings};

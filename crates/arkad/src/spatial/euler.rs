@@ -180,6 +180,7 @@ pub enum EulerKind {
 /// [`rotation_to_euler`] and [`rotation_to_rpy`]. Angles are listed in sequence order and lie
 /// in `(−π, π]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct EulerSolution {
     /// The branch whose middle angle θ lies in `[0, π]` (proper sequences) or `[−π/2, π/2]`
     /// (Tait-Bryan sequences).

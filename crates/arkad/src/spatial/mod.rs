@@ -8,11 +8,11 @@
 //! - Quaternions are written `{η, ε}` = `(w, x, y, z)`; constructors name the order.
 //! - Roll-pitch-yaw is `R = Rz(yaw)·Ry(pitch)·Rx(roll)` and is always listed roll, pitch, yaw.
 
-pub mod axis_angle;
-pub mod euler;
-pub mod quaternion;
-pub mod rotation;
-pub mod transform;
+pub(crate) mod axis_angle;
+pub(crate) mod euler;
+pub(crate) mod quaternion;
+pub(crate) mod rotation;
+pub(crate) mod transform;
 
 pub use axis_angle::{axis_angle_to_rotation, exp_so3, log_so3, rotation_to_axis_angle, AxisAngle};
 pub use euler::{
@@ -26,11 +26,12 @@ pub use quaternion::{
 pub use rotation::{rot_x, rot_y, rot_z, skew, vee};
 pub use transform::orthonormalize;
 pub use transform::{Transform, TransformExt};
-pub mod inertia;
+pub(crate) mod inertia;
 pub use inertia::Inertia;
-pub mod force;
-pub mod motion;
-pub mod spatial_inertia;
+pub(crate) mod force;
+pub(crate) mod motion;
+pub(crate) mod spatial_inertia;
 pub use force::Force;
 pub use motion::Motion;
 pub use spatial_inertia::{ArticulatedInertia, SpatialInertia};
+pub use transform::ORTHONORMALITY_TOLERANCE;

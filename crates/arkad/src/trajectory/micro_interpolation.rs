@@ -30,6 +30,7 @@ pub const TOLERANCE_BISECTION_STEPS: usize = 8;
 
 /// A knot-sampled, linearly interpolated joint trajectory and its Cartesian deviation.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct MicroInterpolation {
     /// The knot period `h` (s); the last segment may be shorter.
     pub knot_spacing: f64,

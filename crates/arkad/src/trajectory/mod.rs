@@ -28,25 +28,46 @@
 //! Conventions: time in s; joint values in rad or m; outside `[0, T]` a law holds its boundary
 //! state (positions continue with the boundary velocity only where a type says so).
 
-pub mod arc;
-pub mod composite;
-pub mod double_s;
-pub mod frenet;
-pub mod knots;
-pub mod line;
-pub mod micro_interpolation;
-pub mod multipoint;
-pub mod operational;
-pub mod orientation;
+pub(crate) mod arc;
+pub(crate) mod composite;
+pub(crate) mod double_s;
+pub(crate) mod frenet;
+pub(crate) mod knots;
+pub(crate) mod line;
+pub(crate) mod micro_interpolation;
+pub(crate) mod multipoint;
+pub(crate) mod operational;
+pub(crate) mod orientation;
 pub mod otg;
-pub mod path;
-pub mod piecewise;
-pub mod polynomial;
-pub mod sample;
-pub mod spline;
-pub mod spline_path;
-pub mod sync;
-pub mod trapezoidal;
+pub(crate) mod path;
+pub(crate) mod piecewise;
+pub(crate) mod polynomial;
+pub(crate) mod sample;
+pub(crate) mod spline;
+pub(crate) mod spline_path;
+pub(crate) mod sync;
+pub(crate) mod trapezoidal;
+pub use arc::Arc;
+pub use composite::{BlendedPolyline, Piece};
+pub use double_s::{DoubleS, Move, Reversal};
+pub use frenet::{frames_along, frenet, Frame, MIN_CURVATURE};
+pub use knots::{allocate, TimeAllocation};
+pub use line::Line;
+pub use micro_interpolation::{
+    micro_interpolate, spacing_for_tolerance, MicroInterpolation, SpacingChoice,
+    TOLERANCE_BISECTION_STEPS,
+};
+pub use multipoint::{computed_velocities, CubicSegments};
+pub use operational::{to_joint_space, CartesianSample, CartesianTrajectory, JointPath, Violation};
+pub use orientation::{OrientationInterp, OrientationPoint};
+pub use path::{Path, PathPoint};
+pub use piecewise::{Piecewise, MAX_PIECES};
+pub use polynomial::{PolyKind, Polynomial};
+pub use sample::{sample, Samples};
+pub use spline::{global_polynomial, CubicSpline, EndConditions};
+pub use spline_path::SplinePath;
+pub use sync::{synchronise, JointLaw, LawKind, SyncOptions};
+pub use trapezoidal::Trapezoidal;
 
 /// Position, velocity, acceleration and jerk of one coordinate at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

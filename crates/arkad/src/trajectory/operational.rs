@@ -18,6 +18,7 @@ use crate::Model;
 
 /// One Cartesian sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct CartesianSample {
     /// Time (s).
     pub t: f64,
@@ -108,6 +109,7 @@ impl<P: Path, L: TimingLaw> CartesianTrajectory<P, L> {
 
 /// What a joint did wrong at one sample.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Violation {
     /// Sample index.
     pub sample: usize,

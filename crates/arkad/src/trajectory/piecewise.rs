@@ -81,16 +81,6 @@ impl Piecewise {
         self.n
     }
 
-    /// The final state.
-    pub fn end_point(&self) -> Point {
-        Point {
-            q: self.end[0],
-            qd: self.end[1],
-            qdd: 0.0,
-            qddd: 0.0,
-        }
-    }
-
     /// The same law mirrored: `q ↦ 2c − q` around `c` (every derivative changes sign).
     pub fn mirrored(&self, c: f64) -> Self {
         let mut m = *self;

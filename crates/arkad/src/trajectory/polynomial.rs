@@ -203,11 +203,6 @@ impl Polynomial {
         self.kind
     }
 
-    /// The coefficients in normalised time `τ = t/T` (lowest degree first).
-    pub fn normalised_coefficients(&self) -> &[f64] {
-        &self.c[..=self.kind.degree()]
-    }
-
     /// `max |q̇|`, `max |q̈|`, `max |q⃛|` over `[0, T]`: each derivative's extrema are at the ends
     /// or at roots of the next derivative, located on 64 subintervals and refined by
     /// bisection.

@@ -38,6 +38,7 @@ impl Default for DexterousSettings {
 
 /// A sampled dexterous workspace.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct DexterousWorkspace {
     /// The tested points (voxel centres of the reachable workspace), m.
     pub points: Vec<Vector3<f64>>,

@@ -69,6 +69,7 @@ impl ManipulabilitySettings {
 
 /// A near-singular sample and its analysis.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct NearSingular {
     /// The configuration.
     pub q: Vec<f64>,
@@ -83,6 +84,7 @@ pub struct NearSingular {
 
 /// The samples and their conditioning.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct ManipulabilityMap {
     /// The task rows of the measure.
     pub task: TaskSpace,

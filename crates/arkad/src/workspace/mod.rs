@@ -17,10 +17,11 @@
 //! Sampling runs in parallel with `rayon`, in fixed chunks with their own seeds, so the result
 //! does not depend on the number of threads.
 
-pub mod dexterous;
-pub mod manipulability_map;
-pub mod reachable;
+pub(crate) mod dexterous;
+pub(crate) mod manipulability_map;
+pub(crate) mod reachable;
 
+pub use dexterous::POSE_TOLERANCE;
 pub use dexterous::{dexterous_workspace, orientation_set, DexterousSettings, DexterousWorkspace};
 pub use manipulability_map::{
     manipulability_map, ManipulabilityMap, ManipulabilitySettings, NearSingular, ProjectedCell,

@@ -44,6 +44,7 @@ impl Default for ReachableSettings {
 
 /// A sampled reachable workspace.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct ReachableWorkspace {
     /// The voxel grid over the bounding box of the sampled end-effector positions.
     pub grid: VoxelGrid,

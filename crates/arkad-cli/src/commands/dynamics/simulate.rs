@@ -5,7 +5,7 @@ use std::io::{IsTerminal, Write};
 use std::ops::ControlFlow;
 use std::path::PathBuf;
 
-use arkad::dynamics::integrate::AdaptiveSettings;
+use arkad::dynamics::AdaptiveSettings;
 use arkad::dynamics::{
     simulate, FrictionModel, Integrator, JointTrajectory, LimitPolicy, SimulationReport,
     SimulationSettings, SimulationStatus, TorqueLaw,

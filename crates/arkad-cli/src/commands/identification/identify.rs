@@ -10,7 +10,7 @@
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-use arkad::identification::data::DEFAULT_MIN_VELOCITY;
+use arkad::identification::DEFAULT_MIN_VELOCITY;
 use arkad::identification::{
     estimate, model_with_parameters, parameters, prepare, read_log_file, BaseParameterSettings,
     BaseParameters, Estimate, EstimationSettings, LambdaChoice, Method, Observations, ParameterSet,

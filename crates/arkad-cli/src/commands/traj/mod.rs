@@ -6,11 +6,11 @@ use std::path::PathBuf;
 
 pub mod spline;
 
-use arkad::trajectory::double_s::{Move, Reversal};
-use arkad::trajectory::sample::{sample, Samples};
-use arkad::trajectory::sync::{synchronise, JointLaw, LawKind, SyncOptions};
-use arkad::trajectory::trapezoidal::Trapezoidal;
+use arkad::trajectory::Trapezoidal;
+use arkad::trajectory::{sample, Samples};
+use arkad::trajectory::{synchronise, JointLaw, LawKind, SyncOptions};
 use arkad::trajectory::{JointLaws, Limits, Trajectory};
+use arkad::trajectory::{Move, Reversal};
 use serde_json::json;
 
 use crate::args::parse_list;

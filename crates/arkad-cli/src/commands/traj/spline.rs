@@ -4,9 +4,9 @@
 use std::path::PathBuf;
 
 use arkad::io::Table;
-use arkad::trajectory::knots::{allocate, TimeAllocation};
-use arkad::trajectory::multipoint::CubicSegments;
-use arkad::trajectory::spline::{global_polynomial, CubicSpline, EndConditions};
+use arkad::trajectory::CubicSegments;
+use arkad::trajectory::{allocate, TimeAllocation};
+use arkad::trajectory::{global_polynomial, CubicSpline, EndConditions};
 use arkad::trajectory::{JointLaws, TimingLaw};
 
 use super::{emit, per_joint, OutputArgs};

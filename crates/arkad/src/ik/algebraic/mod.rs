@@ -120,6 +120,7 @@ impl fmt::Display for AlgebraicStatus {
 
 /// One algebraic solution.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct AlgebraicSolution {
     /// Joint values.
     pub q: [f64; 6],
@@ -143,6 +144,7 @@ impl AlgebraicSolution {
 
 /// Diagnostics of the last solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct AlgebraicDiagnostics {
     /// `min |r_kk| / max |r_kk|` of Q's QR factor (0 when rank deficient).
     pub elimination_rank_ratio: f64,
@@ -157,6 +159,7 @@ pub struct AlgebraicDiagnostics {
 
 /// The solutions of one algebraic solve in a fixed buffer, with status and diagnostics.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct AlgebraicSolutions {
     len: usize,
     items: [AlgebraicSolution; MAX_ALGEBRAIC_SOLUTIONS],
@@ -227,6 +230,7 @@ impl AlgebraicSolutions {
 /// Conditioning of one configuration's root, for judging whether a solve can be expected to
 /// find it (see [`AlgebraicSolver::conditioning`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct RootConditioning {
     /// κ of θ₃ (rad per unit relative perturbation; infinite at a double root).
     pub condition: f64,

@@ -97,6 +97,7 @@ impl fmt::Display for AnalyticKind {
 
 /// One analytic solution.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct AnalyticSolution {
     /// Joint values (the first `nq` entries are used).
     pub q: [f64; MAX_ANALYTIC_DOF],
@@ -125,6 +126,7 @@ impl AnalyticSolution {
 
 /// The solutions of one analytic solve, in a fixed-size buffer.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct AnalyticSolutions {
     nq: usize,
     len: usize,

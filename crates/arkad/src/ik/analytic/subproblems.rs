@@ -168,6 +168,7 @@ pub fn sp4(
 
 /// One solution of subproblem 2.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct Sp2Solution {
     /// Angle about the first (outer) axis.
     pub theta1: f64,

@@ -54,6 +54,7 @@ pub enum DeltaFkStatus {
 
 /// Platform position for a set of actuator angles.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct DeltaFk {
     /// The valid branch (below the plane of the sphere centres); NaN when unreachable.
     pub position: Vector3<f64>,

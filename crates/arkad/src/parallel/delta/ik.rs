@@ -44,6 +44,7 @@ pub enum DeltaIkStatus {
 
 /// The actuator angles for a platform position.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct DeltaIk {
     /// `θᵢ`, rad, in `(−π, π]`; NaN for an arm that cannot reach.
     pub angles: [f64; 3],

@@ -36,6 +36,7 @@ pub const DELTA_SINGULARITY_TOLERANCE: f64 = 1e-8;
 
 /// The Jacobian of a delta configuration and its distances to the two kinds of singularity.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct DeltaJacobian {
     /// `J = A⁻¹B` with `ṗ = J θ̇` (m/rad); `None` at a parallel singularity.
     pub jacobian: Option<Matrix3<f64>>,

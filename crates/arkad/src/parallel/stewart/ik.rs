@@ -22,6 +22,7 @@ pub enum StewartIkStatus {
 
 /// Leg vectors and lengths of a platform pose.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct StewartIk {
     /// `lᵢ = t + R·pᵢ − bᵢ`, base frame, m.
     pub legs: [Vector3<f64>; 6],

@@ -28,6 +28,7 @@ pub const SINGULARITY_TOLERANCE: f64 = 1e-8;
 
 /// How close a pose is to a singularity.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct SingularityMeasure {
     /// `det J` (m³).
     pub det: f64,

@@ -44,6 +44,7 @@ impl AllSolutionsMethod {
 
 /// One real assembly.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct Assembly {
     /// The platform pose, polished by Newton's method.
     pub pose: Transform,
@@ -57,6 +58,7 @@ pub struct Assembly {
 
 /// Every assembly of a platform for a set of leg lengths.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct StewartAssemblies {
     /// The real assemblies, those within the limits first, then by decreasing height.
     pub assemblies: Vec<Assembly>,

@@ -81,6 +81,7 @@ pub enum NewtonFkStatus {
 
 /// The outcome of [`stewart_fk_newton`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct NewtonFk {
     /// The last iterate: the platform pose when converged.
     pub pose: Transform,
