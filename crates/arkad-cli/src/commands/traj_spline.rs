@@ -1,7 +1,7 @@
 //! `arkad traj spline`: a cubic spline per joint through the points of a CSV file (header
 //! `t,q1,…,qn`, or `q1,…,qn` with `--times` and `--duration`).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use arkad::io::Table;
 use arkad::trajectory::knots::{allocate, TimeAllocation};
@@ -98,7 +98,7 @@ type Points = (Option<Vec<f64>>, Vec<Vec<f64>>);
 
 /// Reads the points file (`arkad::io::csv`): optional times (shifted to start at 0) and rows of
 /// joint values.
-fn read_points(path: &PathBuf) -> Result<Points, CliError> {
+fn read_points(path: &Path) -> Result<Points, CliError> {
     let table = Table::read_file(path)?;
     let names = table.header();
     let has_t = names.first().is_some_and(|n| n == "t");

@@ -171,7 +171,8 @@ pub fn simulate_measurements(
         .map(|q| {
             let t = cal.pose(p_true, q)?;
             let dp = Vector3::from_fn(|_, _| position_noise * rng.sample::<f64, _>(StandardNormal));
-            let dw = Vector3::from_fn(|_, _| orientation_noise * rng.sample::<f64, _>(StandardNormal));
+            let dw =
+                Vector3::from_fn(|_, _| orientation_noise * rng.sample::<f64, _>(StandardNormal));
             Ok(Measurement {
                 q: q.clone(),
                 position: t.translation.vector + dp,

@@ -443,7 +443,9 @@ pub fn optimize_excitation(
     let mut best = f64::INFINITY;
     let mut evals = 0;
     for _ in 0..starts {
-        let z: Vec<f64> = (0..d).map(|_| rng.sample::<f64, _>(StandardNormal)).collect();
+        let z: Vec<f64> = (0..d)
+            .map(|_| rng.sample::<f64, _>(StandardNormal))
+            .collect();
         let (c, _) = problem.cost(&problem.trajectory(&z))?;
         evals += 1;
         progress(evals, total);

@@ -89,11 +89,7 @@ impl Table {
                 return Err(table.error(
                     line,
                     None,
-                    format!(
-                        "{} values for {} columns",
-                        record.len(),
-                        table.header.len()
-                    ),
+                    format!("{} values for {} columns", record.len(), table.header.len()),
                 ));
             } else {
                 table.rows.push(Row { line, record });
@@ -201,7 +197,12 @@ impl Table {
     ///
     /// # Panics
     /// If `row >= len()`.
-    pub fn row_error(&self, row: usize, column: Option<usize>, message: impl Into<String>) -> Error {
+    pub fn row_error(
+        &self,
+        row: usize,
+        column: Option<usize>,
+        message: impl Into<String>,
+    ) -> Error {
         self.error(self.line(row), column, message)
     }
 
@@ -241,8 +242,7 @@ impl LineCounter {
 /// A whitespace-only line (one empty cell after trimming) or a comment: a line whose first
 /// cell starts with `#` after trimming.
 fn is_blank_or_comment(record: &StringRecord) -> bool {
-    (record.len() == 1 && record[0].is_empty())
-        || record.get(0).is_some_and(|c| c.starts_with('#'))
+    (record.len() == 1 && record[0].is_empty()) || record.get(0).is_some_and(|c| c.starts_with('#'))
 }
 
 #[cfg(test)]

@@ -132,6 +132,9 @@ mod tests {
     fn a_point_range_gives_the_point() {
         use rand::SeedableRng;
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        assert_eq!(limits(0.25, 0.25).sample(JointKind::Revolute, &mut rng), 0.25);
+        assert_eq!(
+            limits(0.25, 0.25).sample(JointKind::Revolute, &mut rng),
+            0.25
+        );
     }
 }
