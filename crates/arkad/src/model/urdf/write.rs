@@ -166,20 +166,7 @@ impl<'m> Exporter<'m> {
         let frames = model.frames();
         let joints = model.joints();
         let (nf, n) = (frames.len(), joints.len());
-        // Each body's link: a frame at the body origin if there is one, else a new link.
-        let body_frame: Vec<Option<usize>> = (0..n)
-            .map(|i| {
-                let at_origin = |k: usize| {
-                    frames[k].parent == Some(i) && is_identity(&frames[k].joint_from_frame)
-                };
-                let lf = model.link_frames()[i];
-                if at_origin(lf) {
-                    Some(lf)
-                } else {
-                    (1..nf).find(|&k| at_origin(k))
-                }
-            })
-            .collect();
+        let body_frame = body_frames(model);
         let mut taken_links: HashSet<String> = frames.iter().map(|f| f.name.clone()).collect();
         let mut link_name: Vec<String> = frames.iter().map(|f| f.name.clone()).collect();
         let mut body_of_frame = vec![None; nf];
@@ -385,6 +372,24 @@ impl<'m> Exporter<'m> {
         let _ = writeln!(out, "    </inertial>");
         let _ = writeln!(out, "  </link>");
     }
+}
+
+/// Each body's link frame: the frame at the body origin, preferring the joint's reported
+/// frame, else `None` (a new link `body{i}` is written).
+fn body_frames(model: &Model) -> Vec<Option<usize>> {
+    let frames = model.frames();
+    (0..model.joints().len())
+        .map(|i| {
+            let at_origin =
+                |k: usize| frames[k].parent == Some(i) && is_identity(&frames[k].joint_from_frame);
+            let lf = model.link_frames()[i];
+            if at_origin(lf) {
+                Some(lf)
+            } else {
+                (1..frames.len()).find(|&k| at_origin(k))
+            }
+        })
+        .collect()
 }
 
 /// A revolute joint with no position limits, written as URDF's `continuous`.
