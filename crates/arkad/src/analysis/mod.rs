@@ -5,11 +5,11 @@
 //!
 //! | file | what |
 //! |---|---|
-//! | [`demonstration`] | the home configuration, the demonstration moves and their limits |
-//! | [`profile`] | σ_min, manipulability and RNEA torques along sampled joint states |
-//! | [`tracking`] | computed-torque simulation along a reference, and its tracking error |
-//! | [`conditioning`] | parallel robots: conditioning over a sampled workspace, seeded IK/DK round trips |
-//! | [`line_profile`] | parallel robots: a straight platform motion, its actuator positions, rates and conditioning |
+//! | `demonstration.rs` | the home configuration, the demonstration moves and their limits |
+//! | `profile.rs` | σ_min, manipulability and RNEA torques along sampled joint states |
+//! | `tracking.rs` | computed-torque simulation along a reference, and its tracking error |
+//! | `conditioning.rs` | parallel robots: conditioning over a sampled workspace, seeded IK/DK round trips |
+//! | `line_profile.rs` | parallel robots: a straight platform motion, its actuator positions, rates and conditioning |
 
 pub(crate) mod conditioning;
 pub(crate) mod demonstration;

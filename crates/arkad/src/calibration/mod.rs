@@ -4,12 +4,12 @@
 //!
 //! | module | what |
 //! |---|---|
-//! | [`parameterisation`] | the parameters and the forward kinematics they define |
-//! | [`mod@identification_jacobian`] | ∂(measured pose)/∂(parameters), analytic; the residual |
-//! | [`solver`] | Levenberg-Marquardt, standard deviations, residuals before and after |
-//! | [`mod@identifiability`] | the identifiable set, why the others are not, observability indices |
-//! | [`pose_selection`] | greedy choice of configurations that maximises the observability |
-//! | [`measurements`] | measurements, their CSV form, synthetic data from a perturbed robot |
+//! | `parameterisation.rs` | the parameters and the forward kinematics they define |
+//! | `identification_jacobian.rs` | ∂(measured pose)/∂(parameters), analytic; the residual |
+//! | `solver.rs` | Levenberg-Marquardt, standard deviations, residuals before and after |
+//! | `identifiability.rs` | the identifiable set, why the others are not, observability indices |
+//! | `pose_selection.rs` | greedy choice of configurations that maximises the observability |
+//! | `measurements.rs` | measurements, their CSV form, synthetic data from a perturbed robot |
 //!
 //! **Why Hayati's parameter.** When two consecutive joint axes are parallel, the DH common
 //! normal is anywhere along them: a tilt of a few hundredths of a degree moves the DH frame

@@ -7,7 +7,7 @@
 //! ```
 //!
 //! `M` includes the reflected motor inertia `G²·Jm` on its diagonal and
-//! `τ_f = G²·B·q̇ + |G|·c(q̇)` is the torque each drive spends on friction ([`friction`]), unless
+//! `τ_f = G²·B·q̇ + |G|·c(q̇)` is the torque each drive spends on friction (`friction.rs`), unless
 //! [`DynamicsOptions`] leave them out ([`DynamicsOptions::RIGID`]); `h = C·q̇ + g` never
 //! includes friction; `h_e` is the wrench the robot exerts on its environment.
 //!
@@ -15,22 +15,22 @@
 //! |---|---|---|
 //! | [`rnea`] | `τ(q, q̇, q̈)`, `g(q)`, `h(q, q̇)`, in body frames | Featherstone 2008, RBDA Table 5.1 |
 //! | [`crba`] | `M(q)`, full and symmetric | RBDA Table 6.2 (composite rigid bodies) |
-//! | [`lagrange`] | `M(q)` and `g(q)` from link Jacobians | Siciliano et al. 2009, eq. 7.32, 7.39 |
+//! | `lagrange.rs` | `M(q)` and `g(q)` from link Jacobians | Siciliano et al. 2009, eq. 7.32, 7.39 |
 //! | [`coriolis`] | `∂M/∂q`, `C(q, q̇)` from Christoffel symbols and recursively | Siciliano eq. 7.44–7.45 |
 //! | [`aba`] | `q̈ = M⁻¹(τ − h − τ_f)` | RBDA Table 7.1 (articulated bodies) |
-//! | [`cholesky`] | the same by `M = L·Lᵀ` | Featherstone 2008, §6.3 |
+//! | `cholesky.rs` | the same by `M = L·Lᵀ` | Featherstone 2008, §6.3 |
 //! | [`minv`] | `M⁻¹(q)` directly | Carpentier 2018, *Analytical inverse of the JSIM* |
-//! | [`derivatives`] | `∂τ/∂q`, `∂τ/∂q̇`, `∂q̈/∂q`, `∂q̈/∂q̇`, `∂q̈/∂τ` | Carpentier & Mansard 2018 |
-//! | [`friction`] | `τ_f(q̇)` | Corke 2017, §9.1.1 (Robotics Toolbox) |
+//! | `derivatives.rs` | `∂τ/∂q`, `∂τ/∂q̇`, `∂q̈/∂q`, `∂q̈/∂q̇`, `∂q̈/∂τ` | Carpentier & Mansard 2018 |
+//! | `friction.rs` | `τ_f(q̇)` | Corke 2017, §9.1.1 (Robotics Toolbox) |
 //! | [`energy`] | kinetic and potential energy | Siciliano eq. 7.10, 7.24 |
-//! | [`integrate`] | Euler, semi-implicit Euler, RK4, Dormand-Prince 5(4) | Hairer et al. 1993, §II.1–II.6; Dormand & Prince 1980 |
+//! | `integrate.rs` | Euler, semi-implicit Euler, RK4, Dormand-Prince 5(4) | Hairer et al. 1993, §II.1–II.6; Dormand & Prince 1980 |
 //! | [`simulate`] | a robot under a torque law | — |
 //!
 //! Symbols in the algorithm bodies follow Featherstone's Tables 5.1 and 7.1: `s` the motion
 //! subspace of a joint (constant in its body frame), `x` the transform parent ← child, `v`, `a`
 //! body velocities and accelerations, `f` body forces, `ia`, `pa` articulated inertias and
 //! bias forces, `u`, `d` the projections `IA·s` and `sᵀ·IA·s`. Spatial vectors are
-//! [`Motion`](crate::spatial::Motion) and [`Force`](crate::spatial::Force) (linear part first in
+//! [`Motion`] and [`Force`] (linear part first in
 //! every public 6-vector). Algorithms marked *world* work in the world frame (as Pinocchio's
 //! `WORLD` convention), where composite quantities add without transforms.
 //!
@@ -119,8 +119,8 @@ impl Default for DynamicsOptions {
 /// | block | filled by |
 /// |---|---|
 /// | `joint` | every algorithm (joint rates gathered from q̇, q̈, joint torques) |
-/// | `body` | [`crba`](crba::crba) (`x`, `inertia`), [`rnea`](rnea::rnea), [`gravity`](rnea::gravity), [`nonlinear_effects`](rnea::nonlinear_effects), [`kinetic_energy`](energy::kinetic_energy) |
-/// | `world` | [`coriolis`](coriolis::coriolis), [`rnea_derivatives`](derivatives::rnea_derivatives), [`aba`](aba::aba), [`minv`](minv::minv), [`mass_matrix_derivatives`](coriolis::mass_matrix_derivatives) |
+/// | `body` | [`crba`](crba::crba) (`x`, `inertia`), [`rnea`](rnea::rnea), [`gravity`], [`nonlinear_effects`], [`kinetic_energy`] |
+/// | `world` | [`coriolis`](coriolis::coriolis), [`rnea_derivatives`], [`aba`](aba::aba), [`minv`](minv::minv), [`mass_matrix_derivatives`] |
 /// | `articulated` | [`aba`](aba::aba), [`minv`](minv::minv) |
 /// | results | the algorithm named in each field's documentation |
 #[derive(Debug, Clone)]
@@ -134,35 +134,35 @@ pub struct DynamicsData {
     pub world: WorldBlock,
     /// Articulated-body quantities.
     pub articulated: ArticulatedBlock,
-    /// Joint torque τ ([`rnea`](rnea::rnea), [`rnea_derivatives`](derivatives::rnea_derivatives)).
+    /// Joint torque τ ([`rnea`](rnea::rnea), [`rnea_derivatives`]).
     pub tau: DVector<f64>,
-    /// Gravity torque g(q) ([`gravity`](rnea::gravity), [`gravity_lagrange`](lagrange::gravity_lagrange)).
+    /// Gravity torque g(q) ([`gravity`], [`gravity_lagrange`]).
     pub gravity: DVector<f64>,
-    /// Nonlinear effects h = C·q̇ + g ([`nonlinear_effects`](rnea::nonlinear_effects)).
+    /// Nonlinear effects h = C·q̇ + g ([`nonlinear_effects`]).
     pub nle: DVector<f64>,
-    /// Friction torque τ_f ([`friction_torque`](friction::friction_torque)).
+    /// Friction torque τ_f ([`friction_torque`]).
     pub friction: DVector<f64>,
-    /// Joint acceleration q̈ ([`aba`](aba::aba), [`forward_dynamics_cholesky`](cholesky::forward_dynamics_cholesky)).
+    /// Joint acceleration q̈ ([`aba`](aba::aba), [`forward_dynamics_cholesky`]).
     pub qdd: DVector<f64>,
-    /// Joint-space inertia M ([`crba`](crba::crba), [`mass_matrix_lagrange`](lagrange::mass_matrix_lagrange), [`rnea_derivatives`](derivatives::rnea_derivatives)).
+    /// Joint-space inertia M ([`crba`](crba::crba), [`mass_matrix_lagrange`], [`rnea_derivatives`]).
     pub mass_matrix: DMatrix<f64>,
-    /// M⁻¹ ([`minv`](minv::minv), [`aba_derivatives`](derivatives::aba_derivatives)).
+    /// M⁻¹ ([`minv`](minv::minv), [`aba_derivatives`]).
     pub minv: DMatrix<f64>,
-    /// Coriolis matrix C ([`coriolis`](coriolis::coriolis), [`coriolis_christoffel`](coriolis::coriolis_christoffel), [`rnea_derivatives`](derivatives::rnea_derivatives)).
+    /// Coriolis matrix C ([`coriolis`](coriolis::coriolis), [`coriolis_christoffel`], [`rnea_derivatives`]).
     pub coriolis: DMatrix<f64>,
-    /// ∂M/∂q_k for each k ([`mass_matrix_derivatives`](coriolis::mass_matrix_derivatives)).
+    /// ∂M/∂q_k for each k ([`mass_matrix_derivatives`]).
     pub mass_matrix_derivatives: Vec<DMatrix<f64>>,
-    /// ∂τ/∂q ([`rnea_derivatives`](derivatives::rnea_derivatives)).
+    /// ∂τ/∂q ([`rnea_derivatives`]).
     pub dtau_dq: DMatrix<f64>,
-    /// ∂τ/∂q̇ ([`rnea_derivatives`](derivatives::rnea_derivatives)).
+    /// ∂τ/∂q̇ ([`rnea_derivatives`]).
     pub dtau_dqd: DMatrix<f64>,
-    /// ∂q̈/∂q ([`aba_derivatives`](derivatives::aba_derivatives)).
+    /// ∂q̈/∂q ([`aba_derivatives`]).
     pub dqdd_dq: DMatrix<f64>,
-    /// ∂q̈/∂q̇ ([`aba_derivatives`](derivatives::aba_derivatives)).
+    /// ∂q̈/∂q̇ ([`aba_derivatives`]).
     pub dqdd_dqd: DMatrix<f64>,
-    /// The Cholesky factor L of M (lower triangle; [`forward_dynamics_cholesky`](cholesky::forward_dynamics_cholesky)).
+    /// The Cholesky factor L of M (lower triangle; [`forward_dynamics_cholesky`]).
     pub cholesky: DMatrix<f64>,
-    /// A 6×nq Jacobian scratch ([`mass_matrix_lagrange`](lagrange::mass_matrix_lagrange), [`gravity_lagrange`](lagrange::gravity_lagrange)).
+    /// A 6×nq Jacobian scratch ([`mass_matrix_lagrange`], [`gravity_lagrange`]).
     pub jacobian: Matrix6xX<f64>,
 }
 

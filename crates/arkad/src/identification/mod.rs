@@ -6,23 +6,23 @@
 //! Robots*, ch. 12):
 //!
 //! 1. the dynamics are linear in the parameters, `τ = Y(q, q̇, q̈)·π` ([`regressor`], with π
-//!    ordered and referred as [`params`] states);
-//! 2. only some combinations of π are identifiable: the base parameters ([`base_params`]);
-//! 3. an excitation trajectory makes them well determined ([`excitation`]);
-//! 4. the measured log is filtered and differentiated ([`data`]);
+//!    ordered and referred as `params.rs` states);
+//! 2. only some combinations of π are identifiable: the base parameters (`base_params.rs`);
+//! 3. an excitation trajectory makes them well determined (`excitation.rs`);
+//! 4. the measured log is filtered and differentiated (`data.rs`);
 //! 5. least squares estimate them, with their standard deviations ([`estimate`]), optionally
-//!    under physical-consistency constraints ([`consistency`]);
+//!    under physical-consistency constraints (`consistency.rs`);
 //! 6. the identified model predicts the torques of another log (validation).
 //!
 //! | file | computes | source |
 //! |---|---|---|
 //! | [`regressor`] | `Y(q, q̇, q̈)`, recursively in body frames | Atkeson, An & Hollerbach 1986; Featherstone 2008, Table 5.1 |
-//! | [`params`] | π ↔ model inertias and drives; pseudo-inertia | Wensing, Kim & Slotine 2017 |
-//! | [`base_params`] | base parameters by pivoted QR, regrouping, names | Gautier 1991 |
+//! | `params.rs` | π ↔ model inertias and drives; pseudo-inertia | Wensing, Kim & Slotine 2017 |
+//! | `base_params.rs` | base parameters by pivoted QR, regrouping, names | Gautier 1991 |
 //! | [`estimate`] | OLS, WLS, damped LS (GCV, L-curve), consistent; σ of each estimate | Gautier 1997; Hansen 1998 |
-//! | [`consistency`] | the semidefinite least-squares problem, log-barrier interior point | Boyd & Vandenberghe 2004, §11 |
-//! | [`excitation`] | optimised finite Fourier series | Swevers, Ganseman et al. 1997 |
-//! | [`data`] | CSV logs, zero-phase filtering, central differences, decimation | Gustafsson 1996 |
+//! | `consistency.rs` | the semidefinite least-squares problem, log-barrier interior point | Boyd & Vandenberghe 2004, §11 |
+//! | `excitation.rs` | optimised finite Fourier series | Swevers, Ganseman et al. 1997 |
+//! | `data.rs` | CSV logs, zero-phase filtering, central differences, decimation | Gustafsson 1996 |
 
 pub(crate) mod base_params;
 pub(crate) mod consistency;

@@ -5,16 +5,16 @@
 //! |---|---|
 //! | [`algebraic`] | every real solution of a general 6R arm (up to 16) from the Raghavan-Roth equations and a 24 × 24 eigenvalue problem (Manocha & Canny) |
 //! | [`analytic`] | closed forms returning every solution: OPW arms, the Puma 560, UR-type arms, Pieper's decoupling, SCARA, planar 2R/3R, Cartesian gantries; the structure is detected from the geometry ([`analytic::dispatch`]) |
-//! | [`pose_error`] | the task ([`Task`]: pose, position, 5-DOF axis alignment, world rows) and the orientation error ([`OrientationError`]: rotation vector, quaternion, Euler angles) |
-//! | [`numeric`] | Newton-Raphson, Jacobian transpose, damped least squares / Levenberg-Marquardt; steps that never leave the joint limits |
-//! | [`restarts`] | [`IkSolver`]: analytic dispatch, or numeric attempts from the seed and from deterministic random restarts within a budget |
-//! | [`nullspace`] | secondary goals of redundant arms in the null space of the task |
+//! | `pose_error.rs` | the task ([`Task`]: pose, position, 5-DOF axis alignment, world rows) and the orientation error ([`OrientationError`]: rotation vector, quaternion, Euler angles) |
+//! | `numeric.rs` | Newton-Raphson, Jacobian transpose, damped least squares / Levenberg-Marquardt; steps that never leave the joint limits |
+//! | `restarts.rs` | [`IkSolver`]: analytic dispatch, or numeric attempts from the seed and from deterministic random restarts within a budget |
+//! | `nullspace.rs` | secondary goals of redundant arms in the null space of the task |
 //! | [`clik`] | closed-loop IK along a sampled end-effector trajectory |
 //!
 //! # Outcomes and errors
 //!
 //! Bad input (a seed of the wrong length, a NaN in the target, invalid settings) is an
-//! [`Error`](crate::Error). A solver that ran but did not succeed reports an [`IkStatus`] inside
+//! [`Error`]. A solver that ran but did not succeed reports an [`IkStatus`] inside
 //! `Ok`: success ([`IkStatus::Converged`]) is only reported after the residual of the returned
 //! configuration was checked against the tolerances, and a configuration is only returned when
 //! it lies inside the joint limits (with [`LimitHandling::Enforce`], the default).

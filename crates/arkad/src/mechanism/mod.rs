@@ -11,8 +11,8 @@
 //! | file | what |
 //! |---|---|
 //! | [`mobility`] | Grübler-Kutzbach count and the rank of the loop-constraint Jacobian |
-//! | [`builders`] | mechanisms of serial models, Stewart platforms, delta robots and a four-bar |
-//! | [`description`] | the TOML description of a general mechanism |
+//! | `builders.rs` | mechanisms of serial models, Stewart platforms, delta robots and a four-bar |
+//! | `description.rs` | the TOML description of a general mechanism |
 //!
 //! Twists are linear-first, `[v; ω]`, with `v` the velocity of the point at the world origin,
 //! as everywhere in arkad: a revolute joint with unit axis `u` through `p` has the screw

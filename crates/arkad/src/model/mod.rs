@@ -5,8 +5,8 @@
 //! `i`, whose frame is the joint frame after the motion. Named [`Frame`]s ride on bodies (URDF
 //! links, DH frames, tool points). The end effector is a frame plus a tool transform.
 //!
-//! Builders: [`dh`] (standard and modified Denavit-Hartenberg), [`urdf`], [`toml`]; the
-//! built-in robots are in [`robots`]; [`reduce`] locks joints (Pinocchio's `buildReducedModel`).
+//! Builders: `dh.rs` (standard and modified Denavit-Hartenberg), [`urdf`], [`toml`]; the
+//! built-in robots are in [`robots`]; `reduce.rs` locks joints (Pinocchio's `buildReducedModel`).
 
 pub(crate) mod data;
 pub(crate) mod dh;

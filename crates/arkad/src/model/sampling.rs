@@ -25,7 +25,7 @@ fn unlimited_half_span(kind: JointKind) -> f64 {
 
 impl JointLimits {
     /// The interval `[a, b]` a joint of this `kind` is sampled over (module docs of
-    /// [`crate::model::sampling`]): the position limits when both are finite, otherwise a
+    /// `sampling.rs`): the position limits when both are finite, otherwise a
     /// span of 2π rad (revolute) or 2 m (prismatic) centred on 0 or starting at the one
     /// finite limit. A non-finite (or NaN) limit counts as missing.
     pub fn sampling_range(&self, kind: JointKind) -> [f64; 2] {

@@ -18,13 +18,13 @@
 //! | [`delta::ik`], [`delta::fk`] | closed-form inverse and direct kinematics |
 //! | [`delta::jacobian`] | Jacobian, statics, parallel and serial singularities |
 //! | [`delta::workspace`] | reachable workspace and its volume |
-//! | [`workspace`] | the sampled-grid workspace shared by both |
+//! | `workspace.rs` | the sampled-grid workspace shared by both |
 //! | [`robots`] | built-ins `stewart-6-6`, `stewart-6-3`, `delta`, and loading of TOML files |
 //!
 //! The path tracker and the polynomial root finder behind the all-solutions methods are
 //! general numerics, crate-private in `numeric/`; the analyses over a sampled workspace and
 //! along a straight motion that `arkad report` shows are in [`crate::analysis`]
-//! ([`crate::analysis::conditioning`], [`crate::analysis::line_profile`]).
+//! (`crate::analysis::conditioning`, `crate::analysis::line_profile`).
 //!
 //! Solver outcomes — a pose whose legs are outside their limits, a position out of reach,
 //! Newton not converging — are statuses inside `Ok`; malformed input is an [`crate::Error`].

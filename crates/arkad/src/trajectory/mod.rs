@@ -8,20 +8,20 @@
 //!
 //! | module | what |
 //! |---|---|
-//! | [`polynomial`] | cubic, quintic and 7th-order point-to-point laws |
-//! | [`trapezoidal`] | trapezoidal velocity: from duration and acceleration or velocity, or minimum time |
-//! | [`double_s`] | double-S (jerk-limited) with boundary velocities, minimum time or stretched |
-//! | [`piecewise`] | the constant-jerk segments trapezoidal and double-S laws are made of |
-//! | [`sync`] | n joints finishing together (time or phase synchronisation) |
-//! | [`multipoint`] | cubic segments through via points, imposed or computed velocities |
-//! | [`spline`] | cubic splines (natural, clamped, virtual points), O(N) |
-//! | [`knots`] | time allocation of the knots: uniform, chord length, centripetal |
-//! | [`path`], [`line`], [`arc`], [`spline_path`] | operational-space paths by arc length |
-//! | [`composite`] | segments through via points with circular blends |
+//! | `polynomial.rs` | cubic, quintic and 7th-order point-to-point laws |
+//! | `trapezoidal.rs` | trapezoidal velocity: from duration and acceleration or velocity, or minimum time |
+//! | `double_s.rs` | double-S (jerk-limited) with boundary velocities, minimum time or stretched |
+//! | `piecewise.rs` | the constant-jerk segments trapezoidal and double-S laws are made of |
+//! | `sync.rs` | n joints finishing together (time or phase synchronisation) |
+//! | `multipoint.rs` | cubic segments through via points, imposed or computed velocities |
+//! | `spline.rs` | cubic splines (natural, clamped, virtual points), O(N) |
+//! | `knots.rs` | time allocation of the knots: uniform, chord length, centripetal |
+//! | `path.rs`, [`line`], `arc.rs`, `spline_path.rs` | operational-space paths by arc length |
+//! | `composite.rs` | segments through via points with circular blends |
 //! | [`frenet`] | Frenet frames, rotation-minimising where undefined |
-//! | [`orientation`] | orientation interpolation (axis-angle, = slerp) |
-//! | [`operational`] | path + timing law + orientation, sampled; joint space by IK with violations |
-//! | [`micro_interpolation`] | IK at coarse knots, joints linear in time between them; deviation and knot period for a tolerance |
+//! | `orientation.rs` | orientation interpolation (axis-angle, = slerp) |
+//! | `operational.rs` | path + timing law + orientation, sampled; joint space by IK with violations |
+//! | `micro_interpolation.rs` | IK at coarse knots, joints linear in time between them; deviation and knot period for a tolerance |
 //! | [`otg`] | time-optimal state-to-state jerk-limited motion of n joints (the Ruckig problem) |
 //! | [`sample`] | sampling at a step Δt, CSV |
 //!

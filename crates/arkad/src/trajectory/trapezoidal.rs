@@ -156,7 +156,7 @@ impl Trapezoidal {
     }
 
     /// Minimum time with non-zero boundary velocities (B&M §3.2.3): the double-S law with
-    /// `j_max = ∞`, same infeasibility rules (module docs of [`super::double_s`]).
+    /// `j_max = ∞`, same infeasibility rules (module docs of `double_s.rs`).
     pub fn min_time_moving(m: Move, max_velocity: f64, max_acceleration: f64) -> Result<Self> {
         let lim = Limits::new(max_velocity, max_acceleration, f64::INFINITY);
         DoubleS::min_time(m, lim).map(Self::from_double_s)

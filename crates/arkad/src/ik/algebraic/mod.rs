@@ -1,6 +1,6 @@
 //! Algebraic inverse kinematics of a general 6R arm: every real solution (up to 16) from a
 //! generalised eigenvalue problem — the third IK method, after the closed forms
-//! ([`analytic`](super::analytic)) and the numeric iterations ([`numeric`](super::numeric)).
+//! ([`analytic`](super::analytic)) and the numeric iterations ([`NumericSolver`](super::NumericSolver)).
 //!
 //! | step | file | source |
 //! |---|---|---|
@@ -21,7 +21,7 @@
 //! special poses can break either; the solve then reports [`AlgebraicStatus::Degenerate`] with
 //! the reason and returns no solution rather than guessing. A target that no real root reaches
 //! is [`AlgebraicStatus::NoSolution`]. A model that is not a serial chain of six revolute joints
-//! is an [`Error`](crate::Error) when the solver is built.
+//! is an [`Error`] when the solver is built.
 //!
 //! ```
 //! use arkad::ik::algebraic::{AlgebraicSolutions, AlgebraicSolver, AlgebraicStatus};

@@ -6,7 +6,7 @@
 //! At orientation `R`, leg `i` needs `‖t + R·pᵢ − bᵢ‖ ∈ [L_min, L_max]`: the position `t` lies
 //! in a spherical shell about `bᵢ − R·pᵢ`, and the workspace is the intersection of the six
 //! shells, cut by the joint-angle limits. It is sampled on a grid
-//! ([`crate::parallel::workspace`]); by default the box is the intersection of the six shells'
+//! (`workspace.rs`); by default the box is the intersection of the six shells'
 //! bounding boxes, which contains the workspace.
 
 use nalgebra::Rotation3;
