@@ -383,5 +383,24 @@ fn calibration(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, fk, jacobian, dynamics, ik, trajectory, calibration);
+/// Time-optimal path parameterisation (TOPP-RA) of a 7-joint panda path, N = 100 grid
+/// intervals, under joint velocity, acceleration and torque limits (60 % of the rated
+/// torques, so that they bind); the `topp` key of `arkad bench`.
+fn topp(c: &mut Criterion) {
+    use arkad::dynamics::DynamicsOptions;
+    use arkad::trajectory::topp::{topp, JointPath, ToppConstraints, ToppSettings, ToppWorkspace};
+    let model = builtin("panda").unwrap();
+    let mut data = model.data();
+    let waypoints: Vec<Vec<f64>> = pool(&model).into_iter().take(5).collect();
+    let path = JointPath::through_waypoints(&waypoints, None).unwrap();
+    let mut cons = ToppConstraints::from_model(&model, DynamicsOptions::RIGID, 0.6).unwrap();
+    cons.acceleration = Some(vec![15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0]);
+    let settings = ToppSettings::default();
+    let mut ws = ToppWorkspace::new(&model, settings.intervals);
+    c.bench_function("topp/panda_n100_torque", |b| {
+        b.iter(|| black_box(topp(&model, &mut data, &path, &cons, &settings, &mut ws).unwrap()))
+    });
+}
+
+criterion_group!(benches, fk, jacobian, dynamics, ik, trajectory, calibration, topp);
 criterion_main!(benches);

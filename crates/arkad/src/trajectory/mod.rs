@@ -23,6 +23,7 @@
 //! | [`operational`] | path + timing law + orientation, sampled; joint space by IK with violations |
 //! | [`micro_interpolation`] | IK at coarse knots, joints linear in time between them; deviation and knot period for a tolerance |
 //! | [`otg`] | time-optimal state-to-state jerk-limited motion of n joints (the Ruckig problem) |
+//! | [`topp`] | time-optimal parameterisation of a joint path under velocity, acceleration and torque limits (TOPP-RA) |
 //! | [`sample`] | sampling at a step Δt, CSV |
 //!
 //! Conventions: time in s; joint values in rad or m; outside `[0, T]` a law holds its boundary
@@ -46,6 +47,7 @@ pub mod sample;
 pub mod spline;
 pub mod spline_path;
 pub mod sync;
+pub mod topp;
 pub mod trapezoidal;
 
 /// Position, velocity, acceleration and jerk of one coordinate at one instant.
