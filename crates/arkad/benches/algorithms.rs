@@ -402,5 +402,14 @@ fn topp(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, fk, jacobian, dynamics, ik, trajectory, calibration, topp);
+criterion_group!(
+    benches,
+    fk,
+    jacobian,
+    dynamics,
+    ik,
+    trajectory,
+    calibration,
+    topp
+);
 criterion_main!(benches);

@@ -105,13 +105,19 @@ impl ToppConstraints {
         for (what, v) in [
             ("velocity limits", self.velocity.as_deref()),
             ("acceleration limits", self.acceleration.as_deref()),
-            ("torque limits", self.torque.as_ref().map(|t| t.limits.as_slice())),
+            (
+                "torque limits",
+                self.torque.as_ref().map(|t| t.limits.as_slice()),
+            ),
         ] {
             let Some(v) = v else { continue };
             any = true;
             check_len(what, v.len(), nq)?;
             if let Some(k) = v.iter().position(|x| x.is_nan() || *x <= 0.0) {
-                return Err(Error::invalid(what, format!("element {k} is {} (must be > 0)", v[k])));
+                return Err(Error::invalid(
+                    what,
+                    format!("element {k} is {} (must be > 0)", v[k]),
+                ));
             }
         }
         if let Some(v) = self.ee_speed {
@@ -123,7 +129,10 @@ impl ToppConstraints {
         if let Some(t) = &self.torque {
             t.dynamics.validate()?;
             let bounded = self.ee_speed.is_some()
-                || self.velocity.as_ref().is_some_and(|v| v.iter().all(|x| x.is_finite()));
+                || self
+                    .velocity
+                    .as_ref()
+                    .is_some_and(|v| v.iter().all(|x| x.is_finite()));
             if t.viscous == ViscousFriction::BoundByVelocityLimit && !bounded {
                 return Err(Error::invalid(
                     "viscous friction",
@@ -147,7 +156,13 @@ pub(crate) struct RowScratch {
 
 impl RowScratch {
     pub fn resize(&mut self, nq: usize) {
-        for v in [&mut self.zeros, &mut self.a, &mut self.b, &mut self.c, &mut self.viscous] {
+        for v in [
+            &mut self.zeros,
+            &mut self.a,
+            &mut self.b,
+            &mut self.c,
+            &mut self.viscous,
+        ] {
             v.clear();
             v.resize(nq, 0.0);
         }
@@ -160,7 +175,11 @@ impl RowScratch {
 fn push_two_sided(rows: &mut Vec<HalfPlane>, a: f64, b: f64, c: f64, bound: f64) {
     if bound.is_finite() {
         rows.push(HalfPlane { a, b, g: bound - c });
-        rows.push(HalfPlane { a: -a, b: -b, g: bound + c });
+        rows.push(HalfPlane {
+            a: -a,
+            b: -b,
+            g: bound + c,
+        });
     }
 }
 

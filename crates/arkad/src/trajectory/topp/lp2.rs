@@ -150,7 +150,10 @@ mod tests {
             let want = brute(&rows, 0.0, 10.0);
             match (got, want) {
                 (Some(g), Some(w)) => {
-                    assert!((g.0 - w.0).abs() < 1e-7 && (g.1 - w.1).abs() < 1e-7, "{rows:?}");
+                    assert!(
+                        (g.0 - w.0).abs() < 1e-7 && (g.1 - w.1).abs() < 1e-7,
+                        "{rows:?}"
+                    );
                     checked += 1;
                 }
                 (None, None) => {}

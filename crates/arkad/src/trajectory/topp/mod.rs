@@ -20,7 +20,10 @@
 //! The durations are `t_{i+1} − t_i = 2Δ_i/(ṡ_i + ṡ_{i+1})`. An exact solve puts the path
 //! velocity on the boundary of the constraints; toppra 0.6.10 instead lowers each forward
 //! step to `max(x − 1e-8, 0.9999·x)` against rounding, which [`StepMargin::Toppra`]
-//! reproduces for comparisons (the exact solve is never slower).
+//! reproduces for comparisons. The two differ by up to ~1e-3 in duration where ṡ nearly
+//! vanishes under torque limits, either way: with collocated constraints the greedy step's
+//! reach `x + 2Δ·u_max(x)` need not grow with `x`, so a slightly lower `x_i` can even be
+//! faster later.
 //!
 //! Infeasible paths are a [`ToppStatus::Infeasible`] naming the grid point, not an error.
 //!
@@ -97,9 +100,15 @@ impl ToppSettings {
         if self.intervals == 0 {
             return Err(Error::invalid("grid intervals", "0 (must be ≥ 1)"));
         }
-        for (what, v) in [("start path velocity", self.sd_start), ("end path velocity", self.sd_end)] {
+        for (what, v) in [
+            ("start path velocity", self.sd_start),
+            ("end path velocity", self.sd_end),
+        ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(Error::invalid(what, format!("{v} (must be finite and ≥ 0)")));
+                return Err(Error::invalid(
+                    what,
+                    format!("{v} (must be finite and ≥ 0)"),
+                ));
             }
         }
         Ok(())
@@ -186,7 +195,8 @@ impl ToppWorkspace {
         let points = intervals + 1;
         self.grid.resize(nq, intervals);
         // Two rows per joint for accelerations and torques, and two for the window.
-        self.rows.resize_with(points, || Vec::with_capacity(4 * nq + 2));
+        self.rows
+            .resize_with(points, || Vec::with_capacity(4 * nq + 2));
         for v in [&mut self.x_hi, &mut self.k_lo, &mut self.k_hi, &mut self.x] {
             v.resize(points, 0.0);
         }

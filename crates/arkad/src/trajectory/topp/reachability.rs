@@ -67,7 +67,8 @@ impl Passes<'_> {
         // The end state must be admissible at the last point itself.
         match x_range(&self.rows[n], 0.0, self.x_hi[n]) {
             Some((lo, hi)) if lo <= x_end && x_end <= hi => {}
-            _ => return Err((n, InfeasibleCause::EndVelocity)),
+            Some(_) => return Err((n, InfeasibleCause::EndVelocity)),
+            None => return Err((self.first_inadmissible(n), InfeasibleCause::Uncontrollable)),
         }
         self.k_lo[n] = x_end;
         self.k_hi[n] = x_end;
@@ -97,7 +98,11 @@ impl Passes<'_> {
     }
 
     /// (R3), with toppra's step lowering when `margin` asks for it.
-    pub fn forward(&mut self, x_start: f64, margin: StepMargin) -> Result<(), (usize, InfeasibleCause)> {
+    pub fn forward(
+        &mut self,
+        x_start: f64,
+        margin: StepMargin,
+    ) -> Result<(), (usize, InfeasibleCause)> {
         let n = self.s.len() - 1;
         let tol = FORWARD_ROUNDING * self.k_hi[0].max(1.0);
         if x_start < self.k_lo[0] - tol || x_start > self.k_hi[0] + tol {

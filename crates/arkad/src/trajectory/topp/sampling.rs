@@ -75,8 +75,14 @@ pub fn sample(
         let (mut q, mut dq, mut ddq) = (vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]);
         path.eval_into(s, &mut q, &mut dq, &mut ddq);
         let qd: Vec<f64> = dq.iter().map(|d| d * sd).collect();
-        let qdd: Vec<f64> = dq.iter().zip(&ddq).map(|(d, dd)| d * u + dd * sd * sd).collect();
-        let torque = rnea(model, data, &q, &qd, &qdd, dynamics)?.as_slice().to_vec();
+        let qdd: Vec<f64> = dq
+            .iter()
+            .zip(&ddq)
+            .map(|(d, dd)| d * u + dd * sd * sd)
+            .collect();
+        let torque = rnea(model, data, &q, &qd, &qdd, dynamics)?
+            .as_slice()
+            .to_vec();
         out.push(ToppSample {
             t,
             s,
