@@ -370,14 +370,24 @@ fn random_case(rng: &mut impl Rng, model: &Model) -> (JointPath, ToppConstraints
     (path, cons, rng.random_range(10..150))
 }
 
+/// toppra's step lowering moves `x_{i+1}` after `u_i` was chosen, so where a lower bound on
+/// `s̈` binds, the recomputed `u_i` dips under it: by up to ~1e-6 relative on these paths.
+const TOPPRA_MARGIN_TOL: f64 = 1e-5;
+
 fn limits_hold_on_random_paths(paths: usize, seed: u64) {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let mut solvers = [Solver::new("panda"), Solver::new("puma560")];
-    let (mut feasible, mut worst) = (0, 0.0f64);
+    let (mut feasible, mut worst) = (0, [0.0f64; 2]);
     for k in 0..paths {
         let solver = &mut solvers[k % 2];
         let (path, cons, n) = random_case(&mut rng, &solver.model);
-        for margin in [StepMargin::Exact, StepMargin::Toppra] {
+        for (m, (margin, tol)) in [
+            (StepMargin::Exact, LIMIT_TOL),
+            (StepMargin::Toppra, TOPPRA_MARGIN_TOL),
+        ]
+        .into_iter()
+        .enumerate()
+        {
             let p = solver.solve(&path, &cons, n, margin);
             if !p.status.is_ok() {
                 continue;
@@ -385,18 +395,20 @@ fn limits_hold_on_random_paths(paths: usize, seed: u64) {
             feasible += 1;
             let r = grid_ratio(solver, &path, &p, &cons);
             assert!(
-                r <= 1.0 + LIMIT_TOL,
+                r <= 1.0 + tol,
                 "path {k} (seed {seed}, N = {n}, {margin:?}): ratio {r}"
             );
-            worst = worst.max(r);
+            worst[m] = worst[m].max(r);
         }
     }
     println!(
-        "{paths} paths, {feasible} feasible solves; largest limit ratio at grid points {worst:.9}"
+        "{paths} paths, {feasible} feasible solves; largest limit ratio at grid points: \
+         exact {:.10}, with toppra's margin {:.10}",
+        worst[0], worst[1]
     );
     assert!(feasible > paths / 2);
     // The solution is time-optimal, so some limit is reached.
-    assert!(worst > 1.0 - 1e-6, "no limit reached: {worst}");
+    assert!(worst[0] > 1.0 - 1e-6, "no limit reached: {worst:?}");
 }
 
 fn env_count(var: &str) -> Option<usize> {
