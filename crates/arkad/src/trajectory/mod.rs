@@ -16,14 +16,15 @@
 //! | `multipoint.rs` | cubic segments through via points, imposed or computed velocities |
 //! | `spline.rs` | cubic splines (natural, clamped, virtual points), O(N) |
 //! | `knots.rs` | time allocation of the knots: uniform, chord length, centripetal |
-//! | `path.rs`, [`line`], `arc.rs`, `spline_path.rs` | operational-space paths by arc length |
+//! | `path.rs`, `line.rs`, `arc.rs`, `spline_path.rs` | operational-space paths by arc length |
 //! | `composite.rs` | segments through via points with circular blends |
-//! | [`frenet`] | Frenet frames, rotation-minimising where undefined |
+//! | `frenet.rs` | Frenet frames, rotation-minimising where undefined |
 //! | `orientation.rs` | orientation interpolation (axis-angle, = slerp) |
 //! | `operational.rs` | path + timing law + orientation, sampled; joint space by IK with violations |
 //! | `micro_interpolation.rs` | IK at coarse knots, joints linear in time between them; deviation and knot period for a tolerance |
 //! | [`otg`] | time-optimal state-to-state jerk-limited motion of n joints (the Ruckig problem) |
-//! | [`sample`] | sampling at a step Δt, CSV |
+//! | [`topp`] | time-optimal parameterisation of a joint path under velocity, acceleration and torque limits (TOPP-RA) |
+//! | `sample.rs` | sampling at a step Δt, CSV |
 //!
 //! Conventions: time in s; joint values in rad or m; outside `[0, T]` a law holds its boundary
 //! state (positions continue with the boundary velocity only where a type says so).
@@ -46,6 +47,7 @@ pub(crate) mod sample;
 pub(crate) mod spline;
 pub(crate) mod spline_path;
 pub(crate) mod sync;
+pub mod topp;
 pub(crate) mod trapezoidal;
 pub use arc::Arc;
 pub use composite::{BlendedPolyline, Piece};
