@@ -4,7 +4,6 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
-use rayon::prelude::*;
 
 use super::ReachableWorkspace;
 use crate::error::{Error, Result};
@@ -105,34 +104,34 @@ pub fn dexterous_workspace(
         .collect();
     let rotations = orientation_set();
     let done = AtomicUsize::new(0);
-    let dexterity: Vec<f64> = points
-        .par_iter()
-        .map_init(
-            || {
-                let solver = IkSolver::new(model, settings.ik.clone()).expect("checked above");
-                (solver, model.data())
-            },
-            |(solver, data), p| -> Result<f64> {
-                let mut solved = 0;
-                for r in &rotations {
-                    let target = Transform::from_parts(Translation3::from(*p), *r);
-                    if solver.solve(&target, None)?.status != IkStatus::Converged {
-                        continue;
-                    }
-                    // The whole pose counts, whatever the model's IK task: a position-only
-                    // solver's "converged" says nothing about the orientation.
-                    let reached = ee_pose(model, data, solver.q())?;
-                    let position_error = (reached.translation.vector - p).norm();
-                    let rotation_error = reached.rotation.angle_to(r);
-                    if position_error <= POSE_TOLERANCE && rotation_error <= POSE_TOLERANCE {
-                        solved += 1;
-                    }
+    let dexterity: Vec<f64> = super::par::map_with_state(
+        &points,
+        || {
+            let solver = IkSolver::new(model, settings.ik.clone()).expect("checked above");
+            (solver, model.data())
+        },
+        |(solver, data), p| -> Result<f64> {
+            let mut solved = 0;
+            for r in &rotations {
+                let target = Transform::from_parts(Translation3::from(*p), *r);
+                if solver.solve(&target, None)?.status != IkStatus::Converged {
+                    continue;
                 }
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1);
-                Ok(solved as f64 / rotations.len() as f64)
-            },
-        )
-        .collect::<Result<_>>()?;
+                // The whole pose counts, whatever the model's IK task: a position-only
+                // solver's "converged" says nothing about the orientation.
+                let reached = ee_pose(model, data, solver.q())?;
+                let position_error = (reached.translation.vector - p).norm();
+                let rotation_error = reached.rotation.angle_to(r);
+                if position_error <= POSE_TOLERANCE && rotation_error <= POSE_TOLERANCE {
+                    solved += 1;
+                }
+            }
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+            Ok(solved as f64 / rotations.len() as f64)
+        },
+    )
+    .into_iter()
+    .collect::<Result<_>>()?;
     let dexterous_points = dexterity.iter().filter(|&&d| d == 1.0).count();
     let n = points.len().max(1) as f64;
     Ok(DexterousWorkspace {

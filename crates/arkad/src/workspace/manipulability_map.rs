@@ -14,7 +14,6 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::Vector3;
-use rayon::prelude::*;
 
 use super::reachable::{chunk_rng, CHUNK};
 use crate::error::{Error, Result};
@@ -189,27 +188,26 @@ pub fn manipulability_map(
     let chunks = settings.samples.div_ceil(CHUNK);
     let done = AtomicUsize::new(0);
     type Chunk = Vec<(Vec<f64>, Vector3<f64>, f64, f64)>;
-    let parts: Vec<Chunk> = (0..chunks)
-        .into_par_iter()
-        .map(|c| -> Result<Chunk> {
-            let count = CHUNK.min(settings.samples - c * CHUNK);
-            let mut rng = chunk_rng(settings.seed, c);
-            let mut data = model.data();
-            let mut q = vec![0.0; model.nq()];
-            let mut out = Vec::with_capacity(count);
-            for _ in 0..count {
-                model.sample_configuration(&mut rng, &mut q)?;
-                compute_ee_jacobian(model, &mut data, &q)?;
-                update_frames(model, &mut data);
-                let p = data.world_from_ee.translation.vector;
-                data.jacobian.svd.compute(&data.jacobian.ee, task)?;
-                let svd = &data.jacobian.svd;
-                out.push((q.clone(), p, manipulability(svd), isotropy(svd)));
-            }
-            progress(done.fetch_add(count, Ordering::Relaxed) + count);
-            Ok(out)
-        })
-        .collect::<Result<_>>()?;
+    let parts: Vec<Chunk> = super::par::map_indices(chunks, |c| -> Result<Chunk> {
+        let count = CHUNK.min(settings.samples - c * CHUNK);
+        let mut rng = chunk_rng(settings.seed, c);
+        let mut data = model.data();
+        let mut q = vec![0.0; model.nq()];
+        let mut out = Vec::with_capacity(count);
+        for _ in 0..count {
+            model.sample_configuration(&mut rng, &mut q)?;
+            compute_ee_jacobian(model, &mut data, &q)?;
+            update_frames(model, &mut data);
+            let p = data.world_from_ee.translation.vector;
+            data.jacobian.svd.compute(&data.jacobian.ee, task)?;
+            let svd = &data.jacobian.svd;
+            out.push((q.clone(), p, manipulability(svd), isotropy(svd)));
+        }
+        progress(done.fetch_add(count, Ordering::Relaxed) + count);
+        Ok(out)
+    })
+    .into_iter()
+    .collect::<Result<_>>()?;
     let all: Chunk = parts.into_iter().flatten().collect();
     let mut low: Vec<usize> = (0..all.len())
         .filter(|&i| all[i].3 < settings.singular_isotropy)

@@ -14,11 +14,12 @@
 //!   fraction of orientations solved, and the dexterous workspace is the set of points with
 //!   dexterity 1.
 //!
-//! Sampling runs in parallel with `rayon`, in fixed chunks with their own seeds, so the result
+//! Sampling runs in parallel with `rayon` (the default feature of that name; sequential without it), in fixed chunks with their own seeds, so the result
 //! does not depend on the number of threads.
 
 pub(crate) mod dexterous;
 pub(crate) mod manipulability_map;
+mod par;
 pub(crate) mod reachable;
 
 pub use dexterous::POSE_TOLERANCE;

@@ -6,7 +6,6 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 
 use super::VoxelGrid;
 use crate::error::{Error, Result};
@@ -122,9 +121,8 @@ pub fn reachable_workspace(
     }
     let chunks = settings.samples.div_ceil(CHUNK);
     let done = AtomicUsize::new(0);
-    let points: Vec<Vec<Vector3<f64>>> = (0..chunks)
-        .into_par_iter()
-        .map(|c| -> Result<Vec<Vector3<f64>>> {
+    let points: Vec<Vec<Vector3<f64>>> =
+        super::par::map_indices(chunks, |c| -> Result<Vec<Vector3<f64>>> {
             let count = CHUNK.min(settings.samples - c * CHUNK);
             let mut rng = chunk_rng(settings.seed, c);
             let mut data = model.data();
@@ -137,6 +135,7 @@ pub fn reachable_workspace(
             progress(done.fetch_add(count, Ordering::Relaxed) + count);
             Ok(out)
         })
+        .into_iter()
         .collect::<Result<_>>()?;
     let all: Vec<Vector3<f64>> = points.into_iter().flatten().collect();
     let mut bounds = [[f64::INFINITY, f64::NEG_INFINITY]; 3];
