@@ -19,12 +19,14 @@
 //! `[p × u; u]`, a prismatic joint along `u` has `[u; 0]`.
 
 pub(crate) mod builders;
+#[cfg(feature = "toml")]
 pub(crate) mod description;
 pub(crate) mod mobility;
 
 pub use builders::{
     delta_mechanism, four_bar, serial_mechanism, stewart_mechanism, DeltaLegs, StewartLegs,
 };
+#[cfg(feature = "toml")]
 pub use description::{from_mechanism_toml_file, from_mechanism_toml_str};
 pub use mobility::RANK_TOLERANCE;
 pub use mobility::{mobility, Mobility};

@@ -28,8 +28,9 @@ use crate::error::{check_finite, Error, Result};
 use crate::spatial::{rot_x, rot_y, rot_z, Inertia, Transform, TransformExt};
 
 /// Which Denavit-Hartenberg convention a table follows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum DhConvention {
     /// `A = Rz(θ)·Tz(d)·Tx(a)·Rx(α)`.
     Standard,

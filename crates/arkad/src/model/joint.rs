@@ -12,8 +12,9 @@ use nalgebra::{Matrix3, Rotation3, Translation3, Unit, Vector3};
 use crate::spatial::Transform;
 
 /// What a joint does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum JointKind {
     /// Rotation about the axis; q in radians.
     Revolute,

@@ -13,9 +13,12 @@ pub(crate) mod dh;
 pub(crate) mod frame;
 pub(crate) mod joint;
 pub(crate) mod reduce;
+#[cfg(all(feature = "urdf", feature = "toml"))]
 pub mod robots;
 pub(crate) mod sampling;
+#[cfg(feature = "toml")]
 pub mod toml;
+#[cfg(feature = "urdf")]
 pub mod urdf;
 
 pub use data::Data;

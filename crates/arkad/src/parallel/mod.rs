@@ -64,6 +64,7 @@
 //! Kinematics: Analysis and Control*, Kluwer 1998, pp. 7–16.
 
 pub mod delta;
+#[cfg(feature = "toml")]
 pub mod robots;
 pub mod stewart;
 pub(crate) mod workspace;
@@ -72,6 +73,7 @@ pub use delta::{
     delta_fk, delta_ik, delta_jacobian, delta_torques, delta_workspace, delta_workspace_bounds,
     DeltaFk, DeltaFkStatus, DeltaIk, DeltaIkStatus, DeltaJacobian, DeltaRobot,
 };
+#[cfg(feature = "toml")]
 pub use robots::{ParallelKind, ParallelRobot};
 pub use stewart::{
     leg_forces, platform_wrench, pose_from_xyz_rpy, pose_to_xyz_rpy, stewart_fk_all,

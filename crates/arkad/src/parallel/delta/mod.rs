@@ -53,9 +53,11 @@ pub use ik::{delta_ik, DeltaIk, DeltaIkStatus};
 pub use jacobian::{delta_jacobian, delta_torques, DeltaJacobian};
 pub use workspace::{delta_workspace, delta_workspace_bounds};
 
+#[cfg(feature = "toml")]
 use std::path::Path;
 
 use nalgebra::Vector3;
+#[cfg(feature = "toml")]
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -73,6 +75,7 @@ pub struct DeltaRobot {
     home: Vector3<f64>,
 }
 
+#[cfg(feature = "toml")]
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct DeltaFile {
@@ -263,6 +266,7 @@ impl DeltaRobot {
     }
 
     /// Reads the TOML description of the module docs.
+    #[cfg(feature = "toml")]
     pub fn from_toml_str(text: &str, source_name: &str) -> Result<Self> {
         let file: DeltaFile = toml::from_str(text).map_err(|e| Error::Parse {
             source_name: source_name.to_string(),
@@ -302,6 +306,7 @@ impl DeltaRobot {
     }
 
     /// Reads a TOML description from a file.
+    #[cfg(feature = "toml")]
     pub fn from_toml_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
             path: path.to_path_buf(),
@@ -311,6 +316,7 @@ impl DeltaRobot {
     }
 
     /// The TOML description (with `kind = "delta"`).
+    #[cfg(feature = "toml")]
     pub fn to_toml(&self) -> String {
         let file = DeltaFile {
             kind: Some("delta".into()),

@@ -62,9 +62,11 @@ pub use singularity::{stewart_singularity, SingularityMeasure};
 pub use workspace::{stewart_workspace, stewart_workspace_bounds};
 
 use std::fmt;
+#[cfg(feature = "toml")]
 use std::path::Path;
 
 use nalgebra::{Rotation3, Translation3, Vector3};
+#[cfg(feature = "toml")]
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -144,14 +146,24 @@ impl fmt::Display for LimitViolation {
 }
 
 /// Cone limits of the leg joints (see the module docs); `None` means unlimited.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(
+    feature = "toml",
+    derive(Serialize, Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct StewartJointLimits {
     /// Largest angle between a leg and the base +z axis, rad.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(
+        feature = "toml",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub universal: Option<f64>,
     /// Largest angle between a leg (pointing down to the base) and the platform −z axis, rad.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(
+        feature = "toml",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub spherical: Option<f64>,
 }
 
@@ -196,6 +208,7 @@ pub struct StewartPlatform {
     home: Transform,
 }
 
+#[cfg(feature = "toml")]
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct StewartFile {
@@ -583,6 +596,7 @@ impl StewartPlatform {
     }
 
     /// Reads the TOML description of the module docs. `source_name` names the text in errors.
+    #[cfg(feature = "toml")]
     pub fn from_toml_str(text: &str, source_name: &str) -> Result<Self> {
         let file: StewartFile = toml::from_str(text).map_err(|e| Error::Parse {
             source_name: source_name.to_string(),
@@ -626,6 +640,7 @@ impl StewartPlatform {
     }
 
     /// Reads a TOML description from a file.
+    #[cfg(feature = "toml")]
     pub fn from_toml_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
             path: path.to_path_buf(),
@@ -635,6 +650,7 @@ impl StewartPlatform {
     }
 
     /// The TOML description (with `kind = "stewart"` and the home pose).
+    #[cfg(feature = "toml")]
     pub fn to_toml(&self) -> String {
         let file = StewartFile {
             kind: Some("stewart".into()),
