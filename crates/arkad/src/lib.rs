@@ -34,7 +34,7 @@ pub use nalgebra;
 
 /// The crate README's Rust example, compiled and run as a doctest. It is the crate's own
 /// README (inside the package, so the published crate's doctests still build);
-/// `tests/readme.rs` checks that the workspace README shows the same example.
+/// `tests/it/readme.rs` checks that the workspace README shows the same example.
 #[doc = include_str!("../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;

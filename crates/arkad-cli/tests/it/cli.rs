@@ -1,10 +1,8 @@
 //! The `arkad` binary as scripts use it: exit codes, JSON keys, one line per error.
 
-mod common;
-
 use std::process::Output;
 
-use common::*;
+use crate::common::*;
 use serde_json::Value;
 
 #[test]

@@ -1,9 +1,7 @@
 //! `arkad ik --method algebraic`: all 16 solutions of the Manocha & Canny example, the batch
 //! contract, degenerate special arms, non-6R models, and the `ik_algebraic` bench key.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use serde_json::Value;
 
 /// Manocha & Canny 1994's hand pose (four decimals; the CLI makes the rotation orthonormal).

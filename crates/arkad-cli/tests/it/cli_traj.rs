@@ -1,9 +1,7 @@
 //! `arkad traj`, `arkad otg` and `arkad path` as scripts use them: the JSON keys, the CSV
 //! header, exit codes and one-line errors.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use serde_json::Value;
 
 fn tmp(name: &str) -> std::path::PathBuf {

@@ -2,15 +2,13 @@
 //! XHTML), with its sections and plots, numbers equal to the library's at the printed
 //! precision, the same page for the same seed outside the timing section, and one-line errors.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 
 use arkad::analysis::{home_configuration, point_to_point};
 use arkad::dynamics::{rnea, DynamicsOptions};
 use arkad::kinematics::ee_pose;
 use arkad::model::robots::builtin;
-use common::*;
+use crate::common::*;
 
 /// Workspace samples per report: enough for every section to have content, few enough for the
 /// whole file to run in seconds in the test profile.

@@ -2,15 +2,13 @@
 //! requests, trajectories written by `arkad traj` / `arkad path`), and an end-to-end test in
 //! headless Chromium that moves a slider and reads the pose the page shows.
 
-mod common;
-
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use common::*;
+use crate::common::*;
 use serde_json::{json, Value};
 
 /// A running `arkad view`, stopped when dropped.

@@ -16,7 +16,7 @@
 //! friction off and τ = 0 the total energy is conserved, which measures the integrators
 //! (1000 steps per second, 10 s of free fall from `q = (0.3, −0.5, 0.8, −1.2, 0.4, 0.9)` rad
 //! on `puma560 --rigid`; `E(10 s) − E(0)`,
-//! printed by `cargo test -p arkad --test dynamics_simulation energy_drift -- --nocapture`):
+//! printed by `cargo test -p arkad --test it dynamics_simulation::energy_drift -- --nocapture`):
 //!
 //! | integrator | steps | energy drift after 10 s |
 //! |---|---:|---:|

@@ -45,7 +45,7 @@
 //! back at `v_c` over `h_c(v_c) ≤ 0` and ends with the transition to `v₁`. A forward law is used
 //! whenever one exists, otherwise the fastest reversing law. With reversal allowed the minimum
 //! time from moving boundary states equals Ruckig's time-optimal duration (tested over random
-//! moves, `tests/trajectory_laws.rs`). Reversing laws also reach durations the forward ones
+//! moves, `tests/it/trajectory_laws.rs`). Reversing laws also reach durations the forward ones
 //! cannot: when the joint cannot stop before `q₁` (`h_c(0) < 0`), cruising back slower and
 //! slower (`v_c → 0⁻`) reaches every long duration.
 //!

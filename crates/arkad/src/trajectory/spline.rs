@@ -23,7 +23,7 @@
 //!
 //! [`global_polynomial`] is the single polynomial of degree N + 3 through the same points with
 //! the same four end conditions: it oscillates between the points (Runge), which the spline
-//! does not (the test `global_polynomial_oscillates` in `tests/trajectory_multipoint.rs`
+//! does not (the test `global_polynomial_oscillates` in `tests/it/trajectory_multipoint.rs`
 //! measures it). `docs/spline_vs_polynomial.svg` shows both through twelve points with two
 //! dwells, made by `arkad traj spline --points dwell.csv --bc virtual --compare-polynomial
 //! --svg docs/spline_vs_polynomial.svg` (`dwell.csv`: `t,q1` with q = 0,0,0,0,1,1,1,1,1,2,2,2

@@ -13,8 +13,8 @@ fn first_rust_block(markdown: &str) -> Option<String> {
 
 #[test]
 fn workspace_and_crate_readmes_show_the_same_example() {
-    let workspace = include_str!("../../../README.md");
-    let krate = include_str!("../README.md");
+    let workspace = include_str!("../../../../README.md");
+    let krate = include_str!("../../README.md");
     let a = first_rust_block(workspace).expect("the workspace README has a Rust example");
     let b = first_rust_block(krate).expect("the crate README has a Rust example");
     assert_eq!(

@@ -6,7 +6,7 @@
 //! `a_max ∈ [1, 5]`, `j_max ∈ [2, 20]`, positions in `[-3, 3]`, `|v| ≤ 0.8 v_max` and
 //! `|a| ≤ 0.8 a_max` for both states, kept when Ruckig's own input validation accepts them.
 //! `ARKAD_OTG_CASES` sets the count (default 3,000 state-to-state and 1,000 rest-to-rest;
-//! run `ARKAD_OTG_CASES=100000 cargo test --release -p arkad --test trajectory_otg` before a
+//! run `ARKAD_OTG_CASES=100000 cargo test --release -p arkad --test it trajectory_otg::` before a
 //! release).
 
 use arkad::trajectory::otg::{KinematicState, Otg, OtgInput, OtgStatus, OtgTrajectory};
