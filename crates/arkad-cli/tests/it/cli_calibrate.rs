@@ -4,12 +4,12 @@
 //! Tolerance: `arkad eval` on the written TOML reproduces the calibrated model's forward
 //! kinematics (rebuilt from the JSON errors, which serde_json prints exactly) to 1e-12.
 
+use crate::common::*;
 use arkad::calibration::read_measurements_file;
 use arkad::calibration::CalibrationModel;
 use arkad::kinematics::ee_pose;
 use arkad::model::robots::builtin;
 use arkad::spatial::{Transform, TransformExt};
-use crate::common::*;
 use serde_json::Value;
 
 fn tmp(name: &str) -> std::path::PathBuf {

@@ -4,11 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::common::*;
 use arkad::analysis::{home_configuration, point_to_point};
 use arkad::dynamics::{rnea, DynamicsOptions};
 use arkad::kinematics::ee_pose;
 use arkad::model::robots::builtin;
-use crate::common::*;
 
 /// Workspace samples per report: enough for every section to have content, few enough for the
 /// whole file to run in seconds in the test profile.
