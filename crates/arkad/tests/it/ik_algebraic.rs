@@ -180,7 +180,7 @@ fn random_arms_return_the_generating_configuration() {
         }
         found += usize::from(hit);
         assert!(
-            out.len() <= 16 && out.len() % 2 == 0 || !well_conditioned(&c),
+            out.len() <= 16 && out.len().is_multiple_of(2) || !well_conditioned(&c),
             "case {case}: {} solutions",
             out.len()
         );
