@@ -17,6 +17,18 @@ mod report;
 
 use std::process::ExitCode;
 
+/// The pure parts of the commands, callable without a process or a socket: what the fuzz
+/// targets drive.
+pub mod entry_points {
+    /// `arkad view`: the viewer's state, its request handler, and the whole exchange of one
+    /// connection from bytes to bytes.
+    pub mod view {
+        pub use crate::commands::view::{
+            answer_bytes, handle, Request, Response, Viewer, MAX_BODY_BYTES,
+        };
+    }
+}
+
 use clap::{Parser, Subcommand};
 
 /// What a command can fail with, and the exit code that goes with it.

@@ -379,6 +379,200 @@ fn the_page_needs_no_network() {
     }
 }
 
+/// Sends `request` and reads the answer without closing the sending side first, as a client
+/// that still has a body to send would: (status, body, time to the answer).
+fn raw_open(port: u16, request: &[u8]) -> (u16, String, Duration) {
+    let start = Instant::now();
+    let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
+    s.set_read_timeout(Some(Duration::from_secs(20))).unwrap();
+    s.write_all(request).unwrap();
+    let mut answer = Vec::new();
+    let _ = s.read_to_end(&mut answer);
+    let elapsed = start.elapsed();
+    let text = String::from_utf8_lossy(&answer).to_string();
+    let status = text
+        .split_whitespace()
+        .nth(1)
+        .and_then(|c| c.parse().ok())
+        .unwrap_or(0);
+    let body = text
+        .split_once("\r\n\r\n")
+        .map_or(String::new(), |(_, b)| b.to_string());
+    (status, body, elapsed)
+}
+
+#[test]
+fn a_huge_declared_body_is_refused_from_its_header() {
+    // tiny_http allocated the declared remainder (here 1 TB) to discard it and aborted.
+    let v = start(&["puma560"]);
+    let request = format!(
+        "POST /api/state HTTP/1.1\r\nHost: 127.0.0.1:{}\r\nContent-Length: 1000000000000\r\n\r\n{{",
+        v.port
+    );
+    let (status, body, _) = raw_open(v.port, request.as_bytes());
+    assert_eq!(status, 413, "{body}");
+    assert!(body.contains("1000000000000 bytes declared"), "{body}");
+    // A length too long for any integer, and a chunked body (whose length is unknown).
+    let request = format!(
+        "POST /api/state HTTP/1.1\r\nHost: 127.0.0.1:{}\r\nContent-Length: 99999999999999999999999999\r\n\r\n{{",
+        v.port
+    );
+    assert_eq!(raw_open(v.port, request.as_bytes()).0, 413);
+    let request = format!(
+        "POST /api/state HTTP/1.1\r\nHost: 127.0.0.1:{}\r\nTransfer-Encoding: chunked\r\n\r\n1\r\n{{\r\n",
+        v.port
+    );
+    assert_eq!(raw_open(v.port, request.as_bytes()).0, 411);
+    let (status, _) = http(v.port, "GET", "/api/state", "");
+    assert_eq!(status, 200, "the server is still up");
+}
+
+/// Medians of five `GET /api/state` round trips, each checked to take under 5 s.
+fn healthy_request_time(port: u16) -> Duration {
+    let mut times: Vec<Duration> = (0..5)
+        .map(|_| {
+            let start = Instant::now();
+            let (status, _) = http(port, "GET", "/api/state", "");
+            assert_eq!(status, 200);
+            let t = start.elapsed();
+            assert!(t < Duration::from_secs(5), "a healthy request took {t:?}");
+            t
+        })
+        .collect();
+    times.sort();
+    times[2]
+}
+
+#[test]
+fn stalled_clients_do_not_delay_a_healthy_request() {
+    // Before, bodies were read on the one serving thread without a timeout: one client that
+    // declared 2000 bytes and sent 1 held up every other client.
+    let v = start(&["puma560"]);
+    let baseline = healthy_request_time(v.port);
+    let head = format!(
+        "POST /api/state HTTP/1.1\r\nHost: 127.0.0.1:{}\r\nContent-Length: 2000\r\n\r\n{{",
+        v.port
+    );
+    let stalled: Vec<TcpStream> = (0..100)
+        .map(|_| {
+            let mut s = TcpStream::connect(("127.0.0.1", v.port)).unwrap();
+            s.write_all(head.as_bytes()).unwrap();
+            s
+        })
+        .collect();
+    // Let the server accept them all and block in their reads.
+    std::thread::sleep(Duration::from_millis(300));
+    let loaded = healthy_request_time(v.port);
+    // The issue's bound; the machine's noise on a loopback round trip is a few ms.
+    assert!(
+        loaded < baseline + Duration::from_millis(100),
+        "100 stalled clients: {loaded:?} against {baseline:?} alone"
+    );
+    // The stalled clients were served too, in the end: their bodies end short, 400.
+    for mut s in stalled {
+        s.shutdown(std::net::Shutdown::Write).unwrap();
+        s.set_read_timeout(Some(Duration::from_secs(20))).unwrap();
+        let mut answer = String::new();
+        let _ = s.read_to_string(&mut answer);
+        assert!(answer.starts_with("HTTP/1.1 400"), "{answer:?}");
+    }
+}
+
+#[test]
+fn connections_beyond_the_cap_get_503_and_the_server_recovers() {
+    let v = start(&["planar2r"]);
+    let head = format!(
+        "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1:{}\r\n",
+        v.port
+    );
+    let mut open = Vec::new();
+    for _ in 0..256 {
+        let mut s = TcpStream::connect(("127.0.0.1", v.port)).unwrap();
+        s.write_all(head.as_bytes()).unwrap();
+        open.push(s);
+    }
+    // The server counts a connection once it has accepted it: give it the time to.
+    let mut busy = 0;
+    for _ in 0..50 {
+        std::thread::sleep(Duration::from_millis(100));
+        let request = format!("{head}Connection: close\r\n\r\n");
+        let (status, body, elapsed) = raw_open(v.port, request.as_bytes());
+        if status == 503 {
+            assert!(body.contains("more than 256 connections"), "{body}");
+            assert!(elapsed < Duration::from_secs(2), "{elapsed:?}");
+            busy += 1;
+            break;
+        }
+    }
+    assert_eq!(busy, 1, "the 257th connection was not refused");
+    drop(open);
+    let deadline = Instant::now() + Duration::from_secs(10);
+    loop {
+        let request = format!("{head}Connection: close\r\n\r\n");
+        if raw_open(v.port, request.as_bytes()).0 == 200 {
+            break;
+        }
+        assert!(Instant::now() < deadline, "not served after the others closed");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+#[test]
+fn a_request_not_sent_in_time_gets_408() {
+    let v = start(&["planar2r"]);
+    let request = format!("GET /api/state HTTP/1.1\r\nHost: 127.0.0.1:{}\r\n", v.port);
+    let (status, body, elapsed) = raw_open(v.port, request.as_bytes());
+    assert_eq!(status, 408, "{body}");
+    // The read timeout is 10 s.
+    assert!(
+        elapsed >= Duration::from_secs(9) && elapsed < Duration::from_secs(19),
+        "{elapsed:?}"
+    );
+}
+
+#[test]
+fn another_sites_page_cannot_change_the_state() {
+    let v = start(&["puma560"]);
+    let (_, before) = http(v.port, "GET", "/api/state", "");
+    let post = |extra: &str, body: &str| {
+        let request = format!(
+            "POST /api/state HTTP/1.1\r\nHost: 127.0.0.1:{}\r\nConnection: close\r\nContent-Type: text/plain\r\n{extra}Content-Length: {}\r\n\r\n{body}",
+            v.port,
+            body.len()
+        );
+        raw(v.port, request.as_bytes())
+    };
+    let q = r#"{"q": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]}"#;
+    for extra in [
+        "Origin: http://attacker.example\r\n",
+        "Origin: null\r\n",
+        &format!("Origin: http://127.0.0.1:{}\r\n", v.port + 1),
+        "Sec-Fetch-Site: cross-site\r\n",
+        &format!(
+            "Origin: http://127.0.0.1:{}\r\nSec-Fetch-Site: cross-site\r\n",
+            v.port
+        ),
+    ] {
+        let (status, body) = post(extra, q);
+        assert_eq!(status, 403, "{extra}: {body}");
+        assert!(body.contains("another site"), "{body}");
+    }
+    let (_, after) = http(v.port, "GET", "/api/state", "");
+    assert_eq!(after["q"], before["q"]);
+    // The viewer's own page, and curl (no Origin), are served; so is a GET from anywhere.
+    let own = format!(
+        "Origin: http://127.0.0.1:{}\r\nSec-Fetch-Site: same-origin\r\n",
+        v.port
+    );
+    assert_eq!(post(&own, q).0, 200);
+    assert_eq!(post("", q).0, 200);
+    let get = format!(
+        "GET /api/model HTTP/1.1\r\nHost: 127.0.0.1:{}\r\nOrigin: http://attacker.example\r\nConnection: close\r\n\r\n",
+        v.port
+    );
+    assert_eq!(raw(v.port, get.as_bytes()).0, 200);
+}
+
 // ---------------------------------------------------------------------------------------
 // The browser
 

@@ -3,7 +3,7 @@
 //! A local HTTP server, bound to 127.0.0.1 only, serves one page (three.js, bundled and
 //! embedded in the binary: no network needed) and a small JSON API. Every number on the page
 //! comes from the library through the API; the page only places the transforms and points it
-//! is given. Requests are answered one at a time and share one state: the current
+//! is given. Requests share one state: the current
 //! configuration (starting at the middle of the limits) and the loaded trajectory.
 //!
 //! # API
@@ -42,16 +42,30 @@
 //! 300 evenly spaced frames; samples outside a slider range are shown and warned about.
 //!
 //! A bad request gets a 4xx status and `{"error": message}`: 400 for malformed JSON, a wrong
-//! count, an unknown joint or a value outside its range (the state is then unchanged), 403
-//! for a Host header that is not the loopback server (DNS rebinding), 404 for an unknown
-//! path, 405 for a wrong method, 413 for a body over 64 MiB.
+//! count, an unknown joint or a value outside its range (the state is then unchanged), or a
+//! malformed request; 403 for a Host header that is not the loopback server (DNS rebinding),
+//! or for a request other than GET or HEAD whose `Origin` is not this server or whose
+//! `Sec-Fetch-Site` is not `same-origin` (another site's page; requests without these headers,
+//! from curl or scripts, are served); 404 for an unknown path, 405 for a wrong method, 408 for
+//! a request not sent within 60 s (or a 10 s pause), 411 for a body without a
+//! `Content-Length`, 413 for a body declared over 64 MiB (refused before it is read), 431 for
+//! a head over 64 KiB or 64 headers; 503 when 256 connections are already open.
+//!
+//! Every connection is served on its own thread and answered with `Connection: close`; the
+//! state is shared behind a lock, so a client that stalls holds up only itself.
 //!
 //! URDF `<visual>` meshes are never read: the robot is drawn as its kinematic skeleton, so
 //! mesh files that are absent change nothing.
 
 mod api;
 mod assets;
+mod http;
+mod routes;
 mod server;
+
+pub use api::Viewer;
+pub use http::{answer_bytes, Request, Response, MAX_BODY_BYTES};
+pub use routes::handle;
 
 use std::path::PathBuf;
 
@@ -74,7 +88,7 @@ pub struct Args {
 /// Starts the server, prints its URL and serves until interrupted.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(false)?.model;
-    let mut viewer = api::Viewer::new(model)?;
+    let mut viewer = Viewer::new(model)?;
     if let Some(path) = &args.traj {
         let text = std::fs::read_to_string(path)
             .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
@@ -92,6 +106,6 @@ pub fn run(args: Args) -> CliResult {
         args.robot.robot,
         listening.port
     )?;
-    server::serve(listening, &mut viewer);
+    server::serve(listening, viewer);
     Ok(())
 }

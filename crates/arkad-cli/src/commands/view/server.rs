@@ -1,214 +1,124 @@
-//! The HTTP side of `arkad view`: binds to loopback, routes each request to the page, its
-//! bundle or the [`Viewer`] API, and answers JSON. One request at a time on the calling thread
-//! (`tiny_http` reads the connections on its own threads and queues their requests), so the
-//! viewer's state needs no lock.
+//! The sockets of `arkad view`: binds to loopback and serves every connection on its own
+//! thread, at most [`MAX_CONNECTIONS`] at once, each with read and write timeouts and a
+//! deadline for its request, so that a client that stalls holds up only itself. The viewer's
+//! state is shared behind a lock, taken only while a handler runs (never while a body is read).
 
 use std::io::Read;
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::net::{Shutdown, TcpListener, TcpStream};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 
-use serde_json::{json, Value};
-use tiny_http::{Header, Method, Request, Response, Server};
+use super::api::Viewer;
+use super::http::{exchange, Response};
 
-use super::api::{ApiError, Viewer};
-use super::assets;
+/// Connections served at once; one more is answered 503 and closed. Far above what a browser
+/// opens (six per host), and a thread each, so memory stays bounded.
+pub const MAX_CONNECTIONS: usize = 256;
 
-/// Request bodies (a trajectory CSV is the largest) are refused above this size (bytes).
-pub const MAX_BODY_BYTES: usize = 64 << 20;
+/// A read that waits this long for a byte gives up (408).
+const READ_TIMEOUT: Duration = Duration::from_secs(10);
+
+/// A write to a client that does not read gives up after this long.
+const WRITE_TIMEOUT: Duration = Duration::from_secs(10);
+
+/// The whole request (head and body) must arrive within this time: a 64 MiB body takes well
+/// under a second on loopback, and a client trickling a byte per read timeout is cut off.
+const REQUEST_DEADLINE: Duration = Duration::from_secs(60);
+
+/// After answering, what the client still sends (a body refused unread) is read and dropped
+/// for at most this long and this many bytes, so that closing the socket does not reset the
+/// connection before the client has read the answer.
+const LINGER: Duration = Duration::from_secs(1);
+const LINGER_BYTES: u64 = 1 << 20;
 
 /// The listening server and the port it got.
 pub struct Listening {
-    server: Server,
+    listener: TcpListener,
     /// The port bound on 127.0.0.1 (the one asked for, or the free one picked for 0).
     pub port: u16,
 }
 
 /// Binds 127.0.0.1:`port` (0: a free port).
 pub fn bind(port: u16) -> Result<Listening, String> {
-    let server = Server::http(("127.0.0.1", port))
+    let listener = TcpListener::bind(("127.0.0.1", port))
         .map_err(|e| format!("cannot listen on 127.0.0.1:{port}: {e}"))?;
-    let port = server
-        .server_addr()
-        .to_ip()
-        .map(|a| a.port())
-        .ok_or_else(|| "the server has no IP address".to_string())?;
-    Ok(Listening { server, port })
+    let port = listener
+        .local_addr()
+        .map_err(|e| format!("the server has no address: {e}"))?
+        .port();
+    Ok(Listening { listener, port })
 }
 
-/// What a handler answers: status, content type, body.
-struct Reply {
-    status: u16,
-    content_type: &'static str,
-    body: Vec<u8>,
-    allow: Option<&'static str>,
+/// Counts a connection as active until dropped.
+struct Active(Arc<AtomicUsize>);
+
+impl Drop for Active {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::SeqCst);
+    }
 }
 
-impl Reply {
-    fn json(status: u16, v: &Value) -> Self {
-        Self {
-            status,
-            content_type: "application/json",
-            body: v.to_string().into_bytes(),
-            allow: None,
+/// Serves connections until the process ends.
+pub fn serve(listening: Listening, viewer: Viewer) {
+    let Listening { listener, port } = listening;
+    let viewer = Arc::new(Mutex::new(viewer));
+    let active = Arc::new(AtomicUsize::new(0));
+    for stream in listener.incoming() {
+        let Ok(stream) = stream else {
+            // Out of file descriptors, say: wait for connections to close rather than spin.
+            std::thread::sleep(Duration::from_millis(10));
+            continue;
+        };
+        if active.load(Ordering::SeqCst) >= MAX_CONNECTIONS {
+            refuse(stream);
+            continue;
         }
-    }
-
-    fn error(status: u16, message: impl Into<String>) -> Self {
-        Self::json(status, &json!({ "error": message.into() }))
-    }
-
-    fn asset(content_type: &'static str, body: &'static str) -> Self {
-        Self {
-            status: 200,
-            content_type,
-            body: body.as_bytes().to_vec(),
-            allow: None,
-        }
+        active.fetch_add(1, Ordering::SeqCst);
+        let guard = Active(Arc::clone(&active));
+        let viewer = Arc::clone(&viewer);
+        // If no thread can be started, the closure (the stream and the guard) is dropped: the
+        // connection closes and stops counting.
+        let _ = std::thread::Builder::new()
+            .name("arkad-view".into())
+            .spawn(move || {
+                let _guard = guard;
+                serve_connection(stream, &viewer, port);
+            });
     }
 }
 
-impl From<ApiError> for Reply {
-    fn from(e: ApiError) -> Self {
-        Reply::error(e.status, e.message)
-    }
+/// Answers 503 on the accepting thread, without reading: the answer fits the empty send
+/// buffer of a new socket, so this does not block.
+fn refuse(mut stream: TcpStream) {
+    let _ = stream.set_write_timeout(Some(Duration::from_millis(100)));
+    let busy = Response::error(
+        503,
+        format!("more than {MAX_CONNECTIONS} connections at once"),
+    );
+    let _ = std::io::Write::write_all(&mut stream, &busy.to_bytes());
 }
 
-fn answer(r: Result<Value, ApiError>) -> Reply {
-    match r {
-        Ok(v) => Reply::json(200, &v),
-        Err(e) => e.into(),
+/// One connection: one request and its answer, then a lingering close.
+fn serve_connection(mut stream: TcpStream, viewer: &Mutex<Viewer>, port: u16) {
+    if stream.set_read_timeout(Some(READ_TIMEOUT)).is_err()
+        || stream.set_write_timeout(Some(WRITE_TIMEOUT)).is_err()
+    {
+        return; // no timeouts, no service: the connection closes
     }
-}
-
-/// Serves requests until the process ends.
-pub fn serve(listening: Listening, viewer: &mut Viewer) {
-    let Listening { server, port } = listening;
-    for mut request in server.incoming_requests() {
-        // A bug in a handler must not take the viewer down: it answers 500 and the loop goes on.
-        let reply = catch_unwind(AssertUnwindSafe(|| handle(&mut request, viewer, port)))
-            .unwrap_or_else(|_| Reply::error(500, "internal error (see the terminal)"));
-        // Always a Content-Length, never chunked: the body is in memory anyway.
-        let mut response = Response::from_data(reply.body)
-            .with_status_code(reply.status)
-            .with_chunked_threshold(usize::MAX);
-        for (name, value) in [
-            ("Content-Type", reply.content_type),
-            ("Cache-Control", "no-store"),
-            ("X-Content-Type-Options", "nosniff"),
-        ]
-        .into_iter()
-        .chain(reply.allow.map(|a| ("Allow", a)))
-        {
-            if let Ok(h) = Header::from_bytes(name, value) {
-                response.add_header(h);
+    let deadline = Instant::now() + REQUEST_DEADLINE;
+    let complete = exchange(&mut stream, viewer, port, Some(deadline));
+    let _ = stream.shutdown(Shutdown::Write);
+    if !complete {
+        let _ = stream.set_read_timeout(Some(LINGER));
+        let start = Instant::now();
+        let mut sink = [0u8; 16 << 10];
+        let mut left = (&stream).take(LINGER_BYTES);
+        while start.elapsed() < LINGER {
+            match left.read(&mut sink) {
+                Ok(0) | Err(_) => break,
+                Ok(_) => {}
             }
         }
-        // The client may have gone; nothing to do about it.
-        let _ = request.respond(response);
-    }
-}
-
-/// Whether the Host header names this server on loopback: a page on another site reaching
-/// 127.0.0.1 through a rebound DNS name sends its own host name and is refused.
-fn host_is_loopback(request: &Request, port: u16) -> bool {
-    let Some(host) = request
-        .headers()
-        .iter()
-        .find(|h| h.field.equiv("Host"))
-        .map(|h| h.value.as_str())
-    else {
-        return true; // HTTP/1.0 without Host: nothing to check
-    };
-    ["127.0.0.1", "localhost", "[::1]"]
-        .iter()
-        .any(|name| host == format!("{name}:{port}") || (port == 80 && host == *name))
-}
-
-/// Reads the body as UTF-8 text, refusing more than [`MAX_BODY_BYTES`].
-fn body_text(request: &mut Request) -> Result<String, Reply> {
-    let mut bytes = Vec::new();
-    request
-        .as_reader()
-        .take(MAX_BODY_BYTES as u64 + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| Reply::error(400, format!("reading the body: {e}")))?;
-    if bytes.len() > MAX_BODY_BYTES {
-        return Err(Reply::error(
-            413,
-            format!("the body is larger than {MAX_BODY_BYTES} bytes"),
-        ));
-    }
-    String::from_utf8(bytes).map_err(|_| Reply::error(400, "the body is not UTF-8 text"))
-}
-
-/// The `name` parameter of a query string (`/api/trajectory?name=traj.csv`), undecoded.
-fn query_name(url: &str) -> Option<&str> {
-    url.split_once('?')?
-        .1
-        .split('&')
-        .find_map(|kv| kv.strip_prefix("name="))
-        .filter(|v| !v.is_empty())
-}
-
-fn handle(request: &mut Request, viewer: &mut Viewer, port: u16) -> Reply {
-    if !host_is_loopback(request, port) {
-        return Reply::error(403, "only requests to 127.0.0.1 or localhost are served");
-    }
-    let url = request.url().to_string();
-    let path = url.split('?').next().unwrap_or("");
-    let method = request.method().clone();
-    let allow = |methods: &'static str| Reply {
-        allow: Some(methods),
-        ..Reply::error(405, format!("{path} answers {methods} only"))
-    };
-    match (path, &method) {
-        ("/" | "/index.html", Method::Get) => {
-            Reply::asset("text/html; charset=utf-8", assets::INDEX_HTML)
-        }
-        ("/viewer.js", Method::Get) => {
-            Reply::asset("text/javascript; charset=utf-8", assets::VIEWER_JS)
-        }
-        ("/favicon.ico", Method::Get) => Reply {
-            status: 204,
-            content_type: "image/x-icon",
-            body: Vec::new(),
-            allow: None,
-        },
-        ("/api/model", Method::Get) => Reply::json(200, &viewer.model_json()),
-        ("/api/state", Method::Get) => answer(viewer.state_json()),
-        ("/api/state", Method::Post) => match body_text(request) {
-            Ok(text) => answer(viewer.set_state(&text)),
-            Err(r) => r,
-        },
-        ("/api/joint", Method::Post) => match body_text(request) {
-            Ok(text) => answer(viewer.set_joint(&text)),
-            Err(r) => r,
-        },
-        ("/api/trajectory", Method::Get) => Reply::json(200, &viewer.trajectory_json()),
-        ("/api/trajectory", Method::Post) => match body_text(request) {
-            Ok(text) => {
-                let name = query_name(&url)
-                    .unwrap_or("uploaded trajectory")
-                    .to_string();
-                answer(viewer.load_trajectory(&name, &text))
-            }
-            Err(r) => r,
-        },
-        ("/" | "/index.html" | "/viewer.js" | "/favicon.ico" | "/api/model", _) => allow("GET"),
-        ("/api/state" | "/api/trajectory", _) => allow("GET, POST"),
-        ("/api/joint", _) => allow("POST"),
-        _ => Reply::error(404, format!("no such path: {path}")),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn query_names_are_read() {
-        assert_eq!(query_name("/api/trajectory?name=a.csv"), Some("a.csv"));
-        assert_eq!(query_name("/api/trajectory?x=1&name=b.csv"), Some("b.csv"));
-        assert_eq!(query_name("/api/trajectory?name="), None);
-        assert_eq!(query_name("/api/trajectory"), None);
     }
 }
