@@ -69,6 +69,51 @@ pub struct StateArgs {
     pub qd: Option<String>,
 }
 
+/// Samples of a time series a command computes or writes (`--dt` over a duration): at most
+/// this many, as the library's operational paths. 10⁷ samples are 2.8 hours at 1 kHz.
+pub const MAX_TIME_SAMPLES: f64 = 1e7;
+
+/// Configurations sampled for a workspace (`workspace --samples`, `report --samples`): at
+/// most this many, 100 times the default of `arkad workspace`; their points take 480 MB.
+pub const MAX_WORKSPACE_SAMPLES: f64 = 2e7;
+
+/// Calls of one timed loop times its repetitions (`bench --iters × --reps`, `report
+/// --bench-iters × 3`): at most this many, some minutes for the slowest entry.
+pub const MAX_TIMED_CALLS: f64 = 1e8;
+
+/// Refuses up front a size argument that would exhaust memory or time: `flag`, given as
+/// `value`, implies `size` `what`, which is above `cap`. One line naming all four (exit 2).
+pub fn check_cap(
+    flag: &str,
+    value: impl std::fmt::Display,
+    size: f64,
+    what: &str,
+    cap: f64,
+) -> Result<(), CliError> {
+    over_cap(flag, value, size, what, cap).map_or(Ok(()), |m| Err(CliError::Input(m)))
+}
+
+/// The message of [`check_cap`], `None` within the cap.
+pub fn over_cap(
+    flag: &str,
+    value: impl std::fmt::Display,
+    size: f64,
+    what: &str,
+    cap: f64,
+) -> Option<String> {
+    if size <= cap {
+        return None;
+    }
+    let size = if size.is_finite() {
+        format!("{size:.3e}")
+    } else {
+        "unboundedly many".to_string()
+    };
+    Some(format!(
+        "{flag} {value}: {size} {what}, above the cap of {cap:e}"
+    ))
+}
+
 /// Parses a comma-separated list of numbers.
 pub fn parse_list(what: &str, text: &str) -> Result<Vec<f64>, CliError> {
     text.split(',')
@@ -121,12 +166,13 @@ impl RobotArgs {
     }
 }
 
-/// Parses a configuration for `model`, converting revolute joints from degrees with `deg`.
-pub fn parse_q(model: &Model, text: &str, deg: bool) -> Result<Vec<f64>, CliError> {
-    let mut q = parse_list("--q", text)?;
+/// Parses a configuration for `model` given with `flag` (`--q`, `--seed`, `--q0`, …, named in
+/// the errors), converting revolute joints from degrees with `deg`.
+pub fn parse_q(model: &Model, flag: &str, text: &str, deg: bool) -> Result<Vec<f64>, CliError> {
+    let mut q = parse_list(flag, text)?;
     if q.len() != model.nq() {
         return Err(CliError::Input(format!(
-            "--q: {} has {} joints ({}), got {} values",
+            "{flag}: {} has {} joints ({}), got {} values",
             model.name(),
             model.nq(),
             model.dof_names().join(", "),

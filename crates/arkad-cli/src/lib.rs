@@ -14,12 +14,23 @@ mod bench;
 mod commands;
 mod render;
 mod report;
+mod stream;
 
 use std::process::ExitCode;
 
 /// The pure parts of the commands, callable without a process or a socket: what the fuzz
 /// targets drive.
 pub mod entry_points {
+    /// The JSON-lines streams: the answer to one line (its bytes, without the end of line)
+    /// of `arkad eval`, `arkad ik --batch` and `arkad otg --batch`, and the stream driver
+    /// they share.
+    pub mod streams {
+        pub use crate::commands::eval::answer_line as eval_line;
+        pub use crate::commands::ik::answer_line as ik_line;
+        pub use crate::commands::otg::answer_line as otg_line;
+        pub use crate::stream::{answer_lines, MAX_LINE_BYTES};
+    }
+
     /// `arkad view`: the viewer's state, its request handler, and the whole exchange of one
     /// connection from bytes to bytes.
     pub mod view {

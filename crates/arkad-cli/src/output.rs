@@ -1,4 +1,5 @@
-//! Formatting shared by the commands: poses as matrix, position, RPY, quaternion, axis-angle.
+//! Formatting shared by the commands: poses as matrix, position, RPY, quaternion, axis-angle;
+//! and the up-front check of the files and folders they write.
 
 /// `println!` that reports a failed write (a closed pipe, a full disk) as a
 /// [`CliError::Output`](crate::CliError::Output) instead of panicking: `outln!(…)?`.
@@ -16,6 +17,8 @@ macro_rules! out {
         write!(std::io::stdout().lock(), $($arg)*).map_err(crate::CliError::from)
     }};
 }
+
+use std::path::Path;
 
 use arkad::spatial::rotation_to_axis_angle;
 use arkad::spatial::rotation_to_rpy;
@@ -130,5 +133,57 @@ pub fn print_json(v: &Value) -> Result<(), crate::CliError> {
     let mut out = std::io::stdout().lock();
     serde_json::to_writer(&mut out, v).map_err(|e| crate::CliError::Output(e.to_string()))?;
     writeln!(out)?;
+    Ok(())
+}
+
+/// Checks, before any work, that the output file `path` given with `flag` can be written: a
+/// missing folder, a directory, or a place without write permission is bad input (exit 2,
+/// naming the flag and the path). The file is left as it was: an existing one keeps its
+/// contents (it is opened to append nothing), a new one is removed again. A failure while
+/// writing afterwards (a full disk) stays an output error (exit 1).
+pub fn check_output_file(flag: &str, path: &Path) -> Result<(), crate::CliError> {
+    let fail = |why: String| crate::CliError::Input(format!("{flag} {}: {why}", path.display()));
+    if path.is_dir() {
+        return Err(fail("is a directory, not a file".into()));
+    }
+    let existed = path.symlink_metadata().is_ok();
+    std::fs::OpenOptions::new()
+        .append(true)
+        .create(true)
+        .open(path)
+        .map_err(|e| fail(format!("cannot write this file: {e}")))?;
+    if !existed {
+        let _ = std::fs::remove_file(path);
+    }
+    Ok(())
+}
+
+/// [`check_output_file`] for each path given.
+pub fn check_output_files<'a>(
+    files: impl IntoIterator<Item = (&'a str, Option<&'a Path>)>,
+) -> Result<(), crate::CliError> {
+    files
+        .into_iter()
+        .filter_map(|(flag, path)| path.map(|p| (flag, p)))
+        .try_for_each(|(flag, path)| check_output_file(flag, path))
+}
+
+/// Checks, before any work, that files can be written into the output folder `dir` given
+/// with `flag`, creating it if missing: bad input (exit 2) otherwise, naming both.
+pub fn check_output_dir(flag: &str, dir: &Path) -> Result<(), crate::CliError> {
+    let fail = |e: std::io::Error| {
+        crate::CliError::Input(format!(
+            "{flag} {}: cannot write files into this folder: {e}",
+            dir.display()
+        ))
+    };
+    std::fs::create_dir_all(dir).map_err(fail)?;
+    let probe = dir.join(format!(".arkad-write-check-{}", std::process::id()));
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+        .map_err(fail)?;
+    let _ = std::fs::remove_file(&probe);
     Ok(())
 }

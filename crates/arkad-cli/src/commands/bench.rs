@@ -4,24 +4,28 @@
 use arkad::ik::{AnalyticSolver, Method};
 use serde_json::{json, Map, Value};
 
-use crate::args::RobotArgs;
+use crate::args::{check_cap, RobotArgs, MAX_TIMED_CALLS};
 use crate::bench::serial::{measure, pinocchio_ns, Timings};
 use crate::bench::{ik, parallel, trajectory};
 use crate::output::print_json;
 use crate::{CliError, CliResult};
+
+/// IK targets of the solve-rate statistics: at most this many (up to some minutes of solves
+/// per method).
+const MAX_IK_TARGETS: f64 = 1e6;
 
 /// Options of `arkad bench`.
 #[derive(clap::Args)]
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Calls per timed loop.
+    /// Calls per timed loop (--iters × --reps at most 10⁸).
     #[arg(long, default_value_t = 100_000)]
     iters: usize,
     /// Timed loops; the median is reported.
     #[arg(long, default_value_t = 5)]
     reps: usize,
-    /// IK targets for the solve-rate statistics (0 to skip them).
+    /// IK targets for the solve-rate statistics (0 to skip them; at most 10⁶).
     #[arg(long, default_value_t = 10_000)]
     ik_targets: usize,
     /// Machine-readable output: {"robot": …, "ns_per_call": {"fk": …, …}}.
@@ -34,6 +38,20 @@ pub fn run(args: Args) -> CliResult {
     if args.iters == 0 {
         return Err(CliError::Input("--iters must be at least 1".into()));
     }
+    check_cap(
+        "--iters",
+        format!("{} (with --reps {})", args.iters, args.reps),
+        args.iters as f64 * args.reps as f64,
+        "timed calls per entry",
+        MAX_TIMED_CALLS,
+    )?;
+    check_cap(
+        "--ik-targets",
+        args.ik_targets,
+        args.ik_targets as f64,
+        "IK targets",
+        MAX_IK_TARGETS,
+    )?;
     if let Some(b) = arkad::parallel::robots::find(&args.robot.robot) {
         return run_parallel(b.name, args.iters, args.reps, args.json);
     }

@@ -53,9 +53,13 @@ use arkad::calibration::{
 use arkad::model::toml::to_toml_string;
 use serde_json::{json, Value};
 
-use crate::args::RobotArgs;
-use crate::output::print_json;
+use crate::args::{check_cap, RobotArgs};
+use crate::output::{check_output_files, print_json};
 use crate::{CliError, CliResult};
+
+/// Synthetic measurements of `--simulate`: at most this many (calibrations use tens to
+/// hundreds; the identification Jacobian holds six rows of every one).
+const MAX_SIMULATED_POSES: f64 = 1e5;
 
 /// Options of `arkad calibrate`.
 #[derive(clap::Args)]
@@ -84,7 +88,8 @@ pub struct Args {
     /// Standard deviation of a measured rotation component (rad): the row weight.
     #[arg(long, default_value_t = 1e-4)]
     orientation_sigma: f64,
-    /// Write N synthetic measurements of a randomly perturbed ROBOT to --data instead.
+    /// Write N synthetic measurements of a randomly perturbed ROBOT to --data instead (at
+    /// most 10⁵).
     #[arg(long)]
     simulate: Option<usize>,
     /// --simulate: bound of the length errors (m).
@@ -122,6 +127,14 @@ fn write(path: &PathBuf, text: &str) -> CliResult {
 
 /// Runs `arkad calibrate`.
 pub fn run(a: Args) -> CliResult {
+    check_output_files([("--out", a.out.as_deref())])?;
+    if a.simulate.is_some() {
+        // --simulate writes its measurements to --data and --validate.
+        check_output_files([
+            ("--data", Some(a.data.as_path())),
+            ("--validate", a.validate.as_deref()),
+        ])?;
+    }
     let model = a.robot.load(false)?.model;
     let cal = CalibrationModel::new(&model)?;
     let mut settings = CalibrationSettings::default();
@@ -129,6 +142,13 @@ pub fn run(a: Args) -> CliResult {
     settings.scaling.orientation_sigma = a.orientation_sigma;
     settings.validate()?;
     if let Some(n) = a.simulate {
+        check_cap(
+            "--simulate",
+            n,
+            n as f64,
+            "measurements",
+            MAX_SIMULATED_POSES,
+        )?;
         return simulate(&a, &model, &cal, &settings, n);
     }
     let (data, file_kind) = read_measurements_file(&a.data, cal.nq())?;
@@ -137,7 +157,9 @@ pub fn run(a: Args) -> CliResult {
     } else {
         file_kind
     };
-    let c = calibrate(&cal, &data, kind, &settings)?;
+    // The solver's errors are about the measurements: say which file they came from.
+    let c = calibrate(&cal, &data, kind, &settings)
+        .map_err(|e| CliError::Input(format!("--data {}: {e}", a.data.display())))?;
     if !c.status.usable() {
         return Err(CliError::NoSolution(format!(
             "calibration failed after {} iterations (non-finite cost): nothing written",

@@ -1,9 +1,9 @@
 //! `arkad eval`: the batch interface. Reads JSON lines `{"q": [...], "qd": [...], "qdd": [...],
 //! "tau": [...]}` (only `q` required) from standard input and writes one JSON line per input
 //! line, in order. A key whose inputs are missing from the line is left out; a bad line gets
-//! `{"error": "…"}` and the rest go on.
-
-use std::io::{BufRead, Write};
+//! `{"error": "…"}` and the rest go on: a line that is not UTF-8 or not a JSON object, an
+//! empty line, an unknown key, a wrong count, or inputs so large that a result overflows (no
+//! answer is ever `null`). See [`crate::stream`].
 
 use arkad::kinematics::{forward_kinematics, update_frames};
 use arkad::{Data, Model};
@@ -11,7 +11,11 @@ use serde_json::{json, Map, Value};
 
 use crate::args::RobotArgs;
 use crate::output::rows;
-use crate::{CliError, CliResult};
+use crate::stream::{answer_lines, error_record, line_text};
+use crate::CliResult;
+
+/// The keys a request line may have.
+const KEYS: [&str; 4] = ["q", "qd", "qdd", "tau"];
 
 /// Options of `arkad eval`.
 #[derive(clap::Args)]
@@ -27,19 +31,18 @@ pub struct Args {
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(false)?.model;
     let mut data = model.data();
-    let stdin = std::io::stdin();
-    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-    for line in stdin.lock().lines() {
-        let line = line.map_err(|e| CliError::Input(format!("reading standard input: {e}")))?;
-        let reply = match evaluate(&model, &mut data, &line, args.rigid) {
-            Ok(v) => v,
-            Err(e) => json!({ "error": e }),
-        };
-        serde_json::to_writer(&mut out, &reply).map_err(|e| CliError::Output(e.to_string()))?;
-        writeln!(out)?;
+    answer_lines(std::io::stdin().lock(), std::io::stdout().lock(), |line| {
+        answer_line(&model, &mut data, line, args.rigid)
+    })
+}
+
+/// The answer to one line of the stream (its bytes, without the end of line): the keys its
+/// inputs allow, or an error record. `rigid` leaves out motor inertia and friction.
+pub fn answer_line(model: &Model, data: &mut Data, line: &[u8], rigid: bool) -> Value {
+    match line_text(line).and_then(|text| evaluate(model, data, text, rigid)) {
+        Ok(v) => v,
+        Err(e) => error_record(e),
     }
-    out.flush()?;
-    Ok(())
 }
 
 /// Reads a vector field of the request: absent → `None`; wrong type or length → error.
@@ -65,6 +68,12 @@ fn vector(req: &Map<String, Value>, key: &str, n: usize) -> Result<Option<Vec<f6
 fn evaluate(model: &Model, data: &mut Data, line: &str, rigid: bool) -> Result<Value, String> {
     let req: Value = serde_json::from_str(line).map_err(|e| format!("not a JSON object: {e}"))?;
     let req = req.as_object().ok_or("not a JSON object")?;
+    if let Some(key) = req.keys().find(|k| !KEYS.contains(&k.as_str())) {
+        return Err(format!(
+            "unknown key {key:?} (the keys are {})",
+            KEYS.map(|k| format!("\"{k}\"")).join(", ")
+        ));
+    }
     let n = model.nq();
     let q = vector(req, "q", n)?.ok_or("missing \"q\"")?;
     let qd = vector(req, "qd", n)?;
@@ -73,12 +82,17 @@ fn evaluate(model: &Model, data: &mut Data, line: &str, rigid: bool) -> Result<V
     forward_kinematics(model, data, &q).map_err(|e| e.to_string())?;
     update_frames(model, data);
     let joint_poses: Vec<_> = data.joint_poses(model).map(rows).collect();
-    let mut reply = json!({
-        "ee_pose": rows(&data.world_from_ee),
-        "joint_poses": joint_poses,
-    });
-    let fields = reply.as_object_mut().expect("a JSON object");
-    super::kinematics::jacobian::eval_keys(model, data, &q, qd.as_deref(), qdd.as_deref(), fields)?;
+    let mut fields = Map::new();
+    fields.insert("ee_pose".into(), json!(rows(&data.world_from_ee)));
+    fields.insert("joint_poses".into(), json!(joint_poses));
+    super::kinematics::jacobian::eval_keys(
+        model,
+        data,
+        &q,
+        qd.as_deref(),
+        qdd.as_deref(),
+        &mut fields,
+    )?;
     super::dynamics::eval_keys(
         model,
         data,
@@ -87,7 +101,42 @@ fn evaluate(model: &Model, data: &mut Data, line: &str, rigid: bool) -> Result<V
         qdd.as_deref(),
         tau.as_deref(),
         rigid,
-        fields,
+        &mut fields,
     )?;
-    Ok(reply)
+    // Every answer is finite for finite inputs unless they are huge (a qd of 1e155 squares
+    // past f64::MAX in the Coriolis terms); JSON would show the overflow as `null`.
+    if let Some((key, _)) = fields.iter().find(|(_, v)| has_null(v)) {
+        let inputs = [
+            ("q", Some(&q)),
+            ("qd", qd.as_ref()),
+            ("qdd", qdd.as_ref()),
+            ("tau", tau.as_ref()),
+        ];
+        let cause = largest_input(&inputs).map_or(String::new(), |(name, m)| {
+            format!(" (the largest is \"{name}\", magnitude {m:e})")
+        });
+        return Err(format!(
+            "the inputs are too large: \"{key}\" overflows{cause}"
+        ));
+    }
+    Ok(Value::Object(fields))
+}
+
+/// The input with the entry of largest magnitude, and that magnitude: the likely cause of an
+/// overflow.
+fn largest_input<'a>(inputs: &[(&'a str, Option<&Vec<f64>>)]) -> Option<(&'a str, f64)> {
+    inputs
+        .iter()
+        .filter_map(|&(name, v)| Some((name, v?.iter().fold(0.0f64, |m, x| m.max(x.abs())))))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+/// Whether a JSON answer holds a `null`: a number that was not finite.
+fn has_null(v: &Value) -> bool {
+    match v {
+        Value::Null => true,
+        Value::Array(a) => a.iter().any(has_null),
+        Value::Object(o) => o.values().any(has_null),
+        _ => false,
+    }
 }

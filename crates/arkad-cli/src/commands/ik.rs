@@ -11,13 +11,13 @@
 //! printed all the same), 2 for bad input. In batch mode each line `{"pose": [[4×4]], "seed":
 //! [...]}` (seed optional, radians and metres) gets one line `{"status", "q", "residual_pos",
 //! "residual_rot", "iterations", "time_us"}` (with `--all` also `"solutions"`), a bad line
-//! `{"error": "…"}`; the exit status is 0 whenever standard input could be read.
+//! `{"error": "…"}` (also a line that is not UTF-8, or empty: see [`crate::stream`]); the exit
+//! status is 0 whenever standard input could be read.
 //!
 //! `--method algebraic` solves a general 6R arm through its eigenvalue problem (every real
 //! solution, up to 16, with `--all`); where the elimination degenerates (a spherical wrist,
 //! three parallel axes) the status is `"degenerate"` (exit 3).
 
-use std::io::{BufRead, Write};
 use std::time::Instant;
 
 use arkad::ik::{
@@ -30,6 +30,7 @@ use serde_json::{json, Value};
 
 use crate::args::{parse_list, parse_q, show_joint_value, RobotArgs};
 use crate::output::{clean, print_json};
+use crate::stream::{answer_lines, error_record, line_text};
 use crate::{CliError, CliResult};
 
 /// Options of `arkad ik`.
@@ -139,7 +140,7 @@ pub fn run(args: Args) -> CliResult {
     let seed = args
         .seed
         .as_deref()
-        .map(|s| parse_q(&model, s, args.deg))
+        .map(|s| parse_q(&model, "--seed", s, args.deg))
         .transpose()?;
     let started = Instant::now();
     let (report, solutions) = if args.all {
@@ -330,42 +331,37 @@ fn parse_line(model: &Model, line: &str) -> Result<(Transform, Option<Vec<f64>>)
 }
 
 fn batch(model: &Model, solver: &mut IkSolver<'_>, all: bool) -> CliResult {
-    let stdin = std::io::stdin();
-    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-    for line in stdin.lock().lines() {
-        let line = line.map_err(|e| CliError::Input(format!("reading standard input: {e}")))?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let value = match parse_line(model, &line) {
-            Err(e) => json!({ "error": e }),
-            Ok((pose, seed)) => {
-                let started = Instant::now();
-                let result = if all {
-                    solver
-                        .solve_all(&pose, seed.as_deref())
-                        .map(|(r, s)| (r, s.to_vec()))
-                } else {
-                    solver
-                        .solve(&pose, seed.as_deref())
-                        .map(|r| (r, Vec::new()))
-                };
-                let time_us = started.elapsed().as_secs_f64() * 1e6;
-                match result {
-                    Err(e) => json!({ "error": e.to_string() }),
-                    Ok((report, solutions)) => {
-                        let mut v = reply(&report, solver.q(), time_us);
-                        if all {
-                            v["solutions"] = solutions_json(&solutions);
-                        }
-                        v
-                    }
-                }
+    answer_lines(std::io::stdin().lock(), std::io::stdout().lock(), |line| {
+        answer_line(model, solver, line, all)
+    })
+}
+
+/// The answer to one line of `--batch` (its bytes, without the end of line): the solve's
+/// object (with `"solutions"` when `all`), or an error record.
+pub fn answer_line(model: &Model, solver: &mut IkSolver<'_>, line: &[u8], all: bool) -> Value {
+    let (pose, seed) = match line_text(line).and_then(|text| parse_line(model, text)) {
+        Ok(request) => request,
+        Err(e) => return error_record(e),
+    };
+    let started = Instant::now();
+    let result = if all {
+        solver
+            .solve_all(&pose, seed.as_deref())
+            .map(|(r, s)| (r, s.to_vec()))
+    } else {
+        solver
+            .solve(&pose, seed.as_deref())
+            .map(|r| (r, Vec::new()))
+    };
+    let time_us = started.elapsed().as_secs_f64() * 1e6;
+    match result {
+        Err(e) => error_record(e.to_string()),
+        Ok((report, solutions)) => {
+            let mut v = reply(&report, solver.q(), time_us);
+            if all {
+                v["solutions"] = solutions_json(&solutions);
             }
-        };
-        serde_json::to_writer(&mut out, &value).map_err(|e| CliError::Output(e.to_string()))?;
-        writeln!(out)?;
+            v
+        }
     }
-    out.flush()?;
-    Ok(())
 }

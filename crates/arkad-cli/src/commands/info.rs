@@ -9,7 +9,7 @@ use arkad::Model;
 use serde_json::{json, Value};
 
 use crate::args::{parse_q, show_joint_value, OutputFormat, RobotArgs};
-use crate::output::{clean, opt, print_json, rows, PoseSummary};
+use crate::output::{check_output_files, clean, opt, print_json, rows, PoseSummary};
 use crate::{CliError, CliResult};
 
 /// Export formats.
@@ -46,6 +46,7 @@ pub struct Args {
 
 /// Prints or exports the model.
 pub fn run(args: Args) -> CliResult {
+    check_output_files([("--out", args.out.as_deref())])?;
     let model = args.robot.load(args.deg)?.model;
     if let Some(format) = args.export {
         let text = match format {
@@ -54,7 +55,7 @@ pub fn run(args: Args) -> CliResult {
         };
         return match &args.out {
             Some(path) => std::fs::write(path, text)
-                .map_err(|e| CliError::Input(format!("{}: {e}", path.display()))),
+                .map_err(|e| CliError::Output(format!("--out {}: {e}", path.display()))),
             None => {
                 out!("{text}")?;
                 Ok(())
@@ -64,7 +65,7 @@ pub fn run(args: Args) -> CliResult {
     let q = args
         .q
         .as_deref()
-        .map(|t| parse_q(&model, t, args.deg))
+        .map(|t| parse_q(&model, "--q", t, args.deg))
         .transpose()?;
     let redundancy = redundancy_class(&model, args.task_dof)?;
     if args.output.json {

@@ -139,7 +139,7 @@ fn mechanism(args: &Args) -> Result<Mechanism, CliError> {
     }
     let model = robots::load(&args.model, args.ee.as_deref())?.model;
     let q = match &args.q {
-        Some(text) => parse_q(&model, text, args.deg)?,
+        Some(text) => parse_q(&model, "--q", text, args.deg)?,
         None => model.neutral().as_slice().to_vec(),
     };
     Ok(serial_mechanism(&model, &q)?)

@@ -2,9 +2,9 @@
 //! `--batch` reads JSON lines `{"current": {"position", "velocity", "acceleration"}, "target":
 //! {…}, "max_velocity", "max_acceleration", "max_jerk"}` and an optional `"minimum_duration"` (a
 //! missing velocity or acceleration is zero) and writes one line per input: `{"duration": …}` (plus `"samples"` with `--dt`) or
-//! `{"error": …}`. `--input FILE` solves one case.
+//! `{"error": …}` (also a line that is not UTF-8, or empty: see [`crate::stream`]).
+//! `--input FILE` solves one case.
 
-use std::io::{BufRead, Write};
 use std::path::PathBuf;
 
 use arkad::trajectory::otg::{KinematicState, Otg, OtgInput, OtgStatus, OtgTrajectory};
@@ -13,8 +13,11 @@ use arkad::trajectory::Limits;
 use serde::Deserialize;
 use serde_json::{json, Value};
 
+use crate::args::{over_cap, MAX_TIME_SAMPLES};
 use crate::commands::traj::samples_json;
+use crate::output::check_output_files;
 use crate::render;
+use crate::stream::{answer_lines, error_record, line_text};
 use crate::{CliError, CliResult};
 
 /// Options of `arkad otg`.
@@ -26,7 +29,7 @@ pub struct Args {
     /// One case as a JSON file.
     #[arg(long)]
     input: Option<PathBuf>,
-    /// Add samples every dt seconds to the output.
+    /// Add samples every dt seconds to the output (at most 10⁷ over the duration).
     #[arg(long)]
     dt: Option<f64>,
     /// Plot the trajectory (with --input).
@@ -89,10 +92,27 @@ fn solve(input: &OtgInput) -> Result<OtgTrajectory, (bool, String)> {
     }
 }
 
+/// Refuses a `--dt` that would sample `traj` more than [`MAX_TIME_SAMPLES`] times.
+fn check_dt(traj: &OtgTrajectory, dt: f64) -> Result<(), String> {
+    if dt > 0.0 && traj.duration > 0.0 {
+        if let Some(m) = over_cap(
+            "--dt",
+            format!("{dt} over {} s", traj.duration),
+            traj.duration / dt,
+            "samples",
+            MAX_TIME_SAMPLES,
+        ) {
+            return Err(m);
+        }
+    }
+    Ok(())
+}
+
 fn reply(traj: &OtgTrajectory, dt: Option<f64>) -> Result<Value, String> {
     match dt {
         None => Ok(json!({ "duration": traj.duration })),
         Some(dt) => {
+            check_dt(traj, dt)?;
             let s = sample(traj, dt).map_err(|e| e.to_string())?;
             Ok(samples_json(traj.duration, &s))
         }
@@ -101,6 +121,7 @@ fn reply(traj: &OtgTrajectory, dt: Option<f64>) -> Result<Value, String> {
 
 /// Runs `arkad otg`.
 pub fn run(args: Args) -> CliResult {
+    check_output_files([("--svg", args.svg.as_deref())])?;
     if let Some(path) = &args.input {
         let text = std::fs::read_to_string(path)
             .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
@@ -114,6 +135,9 @@ pub fn run(args: Args) -> CliResult {
             }
         })?;
         if let Some(svg) = &args.svg {
+            if let Some(dt) = args.dt {
+                check_dt(&traj, dt).map_err(CliError::Input)?;
+            }
             let s = sample(&traj, args.dt.unwrap_or(traj.duration.max(1e-9) / 1000.0))?;
             let limits: Vec<Limits> = (0..input.dofs())
                 .map(|k| {
@@ -134,22 +158,19 @@ pub fn run(args: Args) -> CliResult {
             "give --batch (JSON lines on standard input) or --input FILE".into(),
         ));
     }
-    let stdin = std::io::stdin();
-    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-    for line in stdin.lock().lines() {
-        let line = line.map_err(|e| CliError::Input(format!("reading standard input: {e}")))?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let v = parse(&line)
-            .and_then(|input| {
-                let traj = solve(&input).map_err(|(_, m)| m)?;
-                reply(&traj, args.dt)
-            })
-            .unwrap_or_else(|e| json!({ "error": e }));
-        serde_json::to_writer(&mut out, &v).map_err(|e| CliError::Output(e.to_string()))?;
-        writeln!(out)?;
-    }
-    out.flush()?;
-    Ok(())
+    answer_lines(std::io::stdin().lock(), std::io::stdout().lock(), |line| {
+        answer_line(line, args.dt)
+    })
+}
+
+/// The answer to one line of `--batch` (its bytes, without the end of line): the duration
+/// (and the samples every `dt` seconds), or an error record.
+pub fn answer_line(line: &[u8], dt: Option<f64>) -> Value {
+    line_text(line)
+        .and_then(parse)
+        .and_then(|input| {
+            let traj = solve(&input).map_err(|(_, m)| m)?;
+            reply(&traj, dt)
+        })
+        .unwrap_or_else(error_record)
 }

@@ -34,6 +34,7 @@ use nalgebra::Vector3;
 use serde_json::json;
 
 use crate::args::{parse_list, RobotArgs};
+use crate::output::check_output_files;
 use crate::{CliError, CliResult};
 
 /// The path primitive.
@@ -152,6 +153,7 @@ pub fn run(a: Args) -> CliResult {
             "--micro-interpolation needs --knot-spacing S or --tolerance T".into(),
         ));
     }
+    check_output_files([("--csv", a.csv.as_deref()), ("--svg", a.svg.as_deref())])?;
     let model = a.robot.load(false)?.model;
     let pts = parse_points(&a.points)?;
     let need = match a.kind {
@@ -168,7 +170,7 @@ pub fn run(a: Args) -> CliResult {
         )));
     }
     let seed = match &a.seed {
-        Some(s) => crate::args::parse_q(&model, s, false)?,
+        Some(s) => crate::args::parse_q(&model, "--seed", s, false)?,
         None => model.neutral().iter().copied().collect(),
     };
     let mut data = model.data();

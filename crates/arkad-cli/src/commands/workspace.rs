@@ -10,17 +10,20 @@ use arkad::workspace::{
 };
 use serde_json::json;
 
-use crate::args::{OutputFormat, RobotArgs};
-use crate::output::print_json;
+use crate::args::{check_cap, OutputFormat, RobotArgs, MAX_WORKSPACE_SAMPLES};
+use crate::output::{check_output_files, print_json};
 use crate::render;
 use crate::CliResult;
+
+/// Points of `--dexterous`: at most this many (each takes 24 inverse kinematics solves).
+const MAX_DEXTERITY_POINTS: f64 = 1e5;
 
 /// Options of `arkad workspace`.
 #[derive(clap::Args)]
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Configurations to draw, uniformly inside the joint limits.
+    /// Configurations to draw, uniformly inside the joint limits (at most 2·10⁷).
     #[arg(long, default_value_t = 200_000)]
     samples: usize,
     /// Voxels along the longest side of the bounding box.
@@ -32,7 +35,7 @@ pub struct Args {
     /// Also test reachable points with 24 orientations by inverse kinematics.
     #[arg(long)]
     dexterous: bool,
-    /// With --dexterous: how many reachable points to test.
+    /// With --dexterous: how many reachable points to test (at most 10⁵; 24 IK solves each).
     #[arg(long, default_value_t = 300)]
     points: usize,
     /// Draw the cross-sections through the workspace's centre in the three coordinate planes.
@@ -56,6 +59,21 @@ pub fn bar(total: usize) -> indicatif::ProgressBar {
 
 /// Samples, prints and draws.
 pub fn run(args: Args) -> CliResult {
+    check_output_files([("--svg", args.svg.as_deref())])?;
+    check_cap(
+        "--samples",
+        args.samples,
+        args.samples as f64,
+        "configurations",
+        MAX_WORKSPACE_SAMPLES,
+    )?;
+    check_cap(
+        "--points",
+        args.points,
+        args.points as f64,
+        "dexterity points",
+        MAX_DEXTERITY_POINTS,
+    )?;
     let model = args.robot.load(false)?.model;
     let settings = ReachableSettings {
         samples: args.samples,

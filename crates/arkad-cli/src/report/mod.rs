@@ -19,7 +19,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::args::RobotArgs;
+use crate::args::{check_cap, RobotArgs, MAX_TIMED_CALLS, MAX_WORKSPACE_SAMPLES};
 use crate::{CliError, CliResult};
 
 /// Options of `arkad report`.
@@ -31,13 +31,14 @@ pub struct Args {
     #[arg(long)]
     out: PathBuf,
     /// Configurations sampled for the workspace (serial arms; parallel robots: cells of the
-    /// workspace grid, about this many).
+    /// workspace grid, about this many); at most 2·10⁷.
     #[arg(long, default_value_t = 50_000)]
     samples: usize,
     /// Seed of the workspace sampler.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Calls per timed loop in the timing section (0 skips the timing).
+    /// Calls per timed loop in the timing section (0 skips the timing); three loops per
+    /// entry, at most 10⁸ calls in all.
     #[arg(long, default_value_t = 10_000)]
     bench_iters: usize,
 }
@@ -76,6 +77,20 @@ pub fn run(args: Args) -> CliResult {
         Some(_) => None,
         None => Some(args.robot.load(false)?.model),
     };
+    check_cap(
+        "--samples",
+        args.samples,
+        args.samples as f64,
+        "workspace samples",
+        MAX_WORKSPACE_SAMPLES,
+    )?;
+    check_cap(
+        "--bench-iters",
+        args.bench_iters,
+        args.bench_iters as f64 * BENCH_REPS as f64,
+        "timed calls per entry",
+        MAX_TIMED_CALLS,
+    )?;
     if args.samples < 8 {
         return Err(CliError::Input(format!(
             "--samples {}: need at least 8",

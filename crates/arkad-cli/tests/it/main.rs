@@ -14,5 +14,6 @@ mod cli_calibrate;
 mod cli_ik_algebraic;
 mod cli_traj;
 mod common;
+mod hardening;
 mod report;
 mod view;

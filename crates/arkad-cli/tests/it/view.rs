@@ -481,10 +481,7 @@ fn stalled_clients_do_not_delay_a_healthy_request() {
 #[test]
 fn connections_beyond_the_cap_get_503_and_the_server_recovers() {
     let v = start(&["planar2r"]);
-    let head = format!(
-        "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1:{}\r\n",
-        v.port
-    );
+    let head = format!("GET /api/state HTTP/1.1\r\nHost: 127.0.0.1:{}\r\n", v.port);
     let mut open = Vec::new();
     for _ in 0..256 {
         let mut s = TcpStream::connect(("127.0.0.1", v.port)).unwrap();
@@ -512,7 +509,10 @@ fn connections_beyond_the_cap_get_503_and_the_server_recovers() {
         if raw_open(v.port, request.as_bytes()).0 == 200 {
             break;
         }
-        assert!(Instant::now() < deadline, "not served after the others closed");
+        assert!(
+            Instant::now() < deadline,
+            "not served after the others closed"
+        );
         std::thread::sleep(Duration::from_millis(50));
     }
 }

@@ -234,9 +234,10 @@ pub fn calibrate(
         return Err(Error::invalid(
             "measurements",
             format!(
-                "{} measurements give {rows} equations for {} identifiable parameters: more are needed",
+                "{} measurements give {rows} equations for {} identifiable parameters: at least {} measurements are needed",
                 measurements.len(),
-                free.len()
+                free.len(),
+                free.len() / rows_per_pose(kind) + 1
             ),
         ));
     }

@@ -32,7 +32,7 @@ pub struct Args {
 /// Prints q̈ = M⁻¹(τ − h − τ_f).
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(false)?.model;
-    let q = parse_q(&model, &args.state.q, false)?;
+    let q = parse_q(&model, "--q", &args.state.q, false)?;
     let qd = parse_vector(&model, "--qd", args.state.qd.as_deref())?;
     let tau = parse_vector(&model, "--tau", args.tau.as_deref())?;
     let o = options(args.rigid);

@@ -119,7 +119,7 @@ fn parts(
 /// Prints τ and its parts, M, C and g.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(false)?.model;
-    let q = parse_q(&model, &args.state.q, false)?;
+    let q = parse_q(&model, "--q", &args.state.q, false)?;
     let qd = parse_vector(&model, "--qd", args.state.qd.as_deref())?;
     let qdd = parse_vector(&model, "--qdd", args.qdd.as_deref())?;
     let mut data = model.data();

@@ -15,9 +15,9 @@ use nalgebra::DVector;
 use rand::{Rng, SeedableRng};
 use serde_json::json;
 
-use crate::args::{parse_list, parse_q, RobotArgs};
+use crate::args::{check_cap, parse_list, parse_q, RobotArgs, MAX_TIME_SAMPLES};
 use crate::commands::dynamics::{options, parse_vector};
-use crate::output::print_json;
+use crate::output::{check_output_files, print_json};
 use crate::render;
 use crate::{CliError, CliResult};
 
@@ -93,7 +93,8 @@ pub struct Args {
     /// Reference of `--control ctc`: CSV with header t,q1…,qd1…,qdd1… (other columns ignored).
     #[arg(long)]
     reference: Option<PathBuf>,
-    /// Simulated time (s); 2 by default, the reference's last time with `--control ctc`.
+    /// Simulated time (s); 2 by default, the reference's last time with `--control ctc`. At
+    /// most 10⁷ steps of --dt.
     #[arg(long)]
     duration: Option<f64>,
     /// Output interval and fixed step (s).
@@ -208,16 +209,26 @@ fn settings(args: &Args, law: &TorqueLaw) -> Result<SimulationSettings, CliError
             args.noise
         )));
     }
+    let duration = match (args.duration, law) {
+        (Some(d), _) => d,
+        (None, TorqueLaw::ComputedTorque { reference, .. }) => reference
+            .times()
+            .last()
+            .copied()
+            .unwrap_or(DEFAULT_DURATION),
+        (None, _) => DEFAULT_DURATION,
+    };
+    if args.dt > 0.0 && duration > 0.0 {
+        check_cap(
+            "--dt",
+            format!("{} over {duration} s", args.dt),
+            duration / args.dt,
+            "steps",
+            MAX_TIME_SAMPLES,
+        )?;
+    }
     let s = SimulationSettings {
-        duration: match (args.duration, law) {
-            (Some(d), _) => d,
-            (None, TorqueLaw::ComputedTorque { reference, .. }) => reference
-                .times()
-                .last()
-                .copied()
-                .unwrap_or(DEFAULT_DURATION),
-            (None, _) => DEFAULT_DURATION,
-        },
+        duration,
         dt: args.dt,
         integrator: match args.integrator {
             Method::Euler => Integrator::Euler,
@@ -253,11 +264,15 @@ fn header(n: usize) -> String {
 
 /// Runs the simulation, writes the CSV (and SVG) and prints the summary.
 pub fn run(args: Args) -> CliResult {
+    check_output_files([
+        ("--out", args.out.as_deref()),
+        ("--svg", args.svg.as_deref()),
+    ])?;
     let model = args.robot.load(false)?.model;
     let law = law(&args, &model)?;
     let (q0, qd0) = match (&args.q0, &law) {
         (Some(text), _) => (
-            parse_q(&model, text, false)?,
+            parse_q(&model, "--q0", text, false)?,
             parse_vector(&model, "--qd0", args.qd0.as_deref())?,
         ),
         (None, TorqueLaw::ComputedTorque { reference, .. }) => {

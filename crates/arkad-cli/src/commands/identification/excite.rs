@@ -10,9 +10,9 @@ use arkad::identification::{
 };
 use serde_json::json;
 
-use crate::args::{parse_list, RobotArgs};
+use crate::args::{check_cap, parse_list, RobotArgs, MAX_TIME_SAMPLES};
 use crate::commands::dynamics::options;
-use crate::output::print_json;
+use crate::output::{check_output_files, print_json};
 use crate::{CliError, CliResult};
 
 /// Options of `arkad excite`.
@@ -49,7 +49,7 @@ pub struct Args {
     /// Rigid bodies only: condition the base regressor without drive parameters.
     #[arg(long)]
     rigid: bool,
-    /// Sampling interval of the CSV (s).
+    /// Sampling interval of the CSV (s); at most 10⁷ samples over --duration.
     #[arg(long, default_value_t = 1e-3)]
     dt: f64,
     /// The CSV file to write (standard output without it).
@@ -79,6 +79,7 @@ pub fn run(args: Args) -> CliResult {
             "--json needs --out FILE: without it the CSV goes to standard output".into(),
         ));
     }
+    check_output_files([("--out", args.out.as_deref())])?;
     let model = args.robot.load(false)?.model;
     let dyn_options = options(args.rigid);
     if !(args.dt > 0.0 && args.dt.is_finite()) {
@@ -86,6 +87,15 @@ pub fn run(args: Args) -> CliResult {
             "--dt: {} must be positive and finite",
             args.dt
         )));
+    }
+    if args.duration > 0.0 {
+        check_cap(
+            "--dt",
+            format!("{} over {} s", args.dt, args.duration),
+            args.duration / args.dt,
+            "samples",
+            MAX_TIME_SAMPLES,
+        )?;
     }
     let limits = |flag: &str, v: &Option<String>| -> Result<Option<Vec<f64>>, CliError> {
         v.as_deref()

@@ -25,7 +25,7 @@ use serde_json::{json, Value};
 
 use crate::args::RobotArgs;
 use crate::commands::dynamics::options;
-use crate::output::print_json;
+use crate::output::{check_output_dir, check_output_files, print_json};
 use crate::render;
 use crate::{CliError, CliResult};
 
@@ -115,9 +115,32 @@ fn lambda_choice(args: &Args) -> Result<LambdaChoice, CliError> {
     }
 }
 
+/// Reads and prepares a log; errors about its contents (too few samples to filter, uneven
+/// sampling) name the file.
 fn load_samples(path: &Path, model: &Model, pre: &PreprocessSettings) -> Result<Samples, CliError> {
     let log = read_log_file(path, model.nq())?;
-    Ok(prepare(&log, pre)?)
+    prepare(&log, pre).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
+}
+
+/// Refuses a log with fewer equations than base parameters, naming the file and the samples
+/// needed (each sample gives one equation per joint, less the rows dropped below
+/// `--min-velocity`).
+fn check_enough_rows(
+    path: &Path,
+    obs: &Observations,
+    samples: &Samples,
+    base: &BaseParameters,
+) -> CliResult {
+    let (rows, needed) = (obs.rows(), base.count().max(1));
+    if rows >= needed {
+        return Ok(());
+    }
+    Err(CliError::Input(format!(
+        "{}: {} samples give {rows} equations for {needed} base parameters: at least {} samples are needed",
+        path.display(),
+        samples.len(),
+        needed.div_ceil(obs.nq.max(1))
+    )))
 }
 
 fn progress_bar(samples: usize) -> indicatif::ProgressBar {
@@ -160,6 +183,10 @@ fn std_meaning(method: Method) -> &'static str {
 
 /// Identifies the parameters and prints, plots and writes the results.
 pub fn run(args: Args) -> CliResult {
+    check_output_files([("--out", args.out.as_deref())])?;
+    if let Some(dir) = &args.report {
+        check_output_dir("--report", dir)?;
+    }
     let model = args.robot.load(false)?.model;
     let out_format = match &args.out {
         None => None,
@@ -214,6 +241,7 @@ pub fn run(args: Args) -> CliResult {
     let samples = load_samples(&args.data, &model, &pre)?;
     let obs = stack(&model, &args, &samples, args.min_velocity)?;
     let base = BaseParameters::compute(&model, dyn_options, &BaseParameterSettings::default())?;
+    check_enough_rows(&args.data, &obs, &samples, &base)?;
     let est = estimate(&obs, &base, &prior, &settings)?;
 
     let validation = match &args.validate {

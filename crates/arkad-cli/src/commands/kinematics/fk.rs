@@ -24,7 +24,7 @@ pub struct Args {
 /// Prints the end-effector pose.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(args.deg)?.model;
-    let q = parse_q(&model, &args.config.q, args.deg)?;
+    let q = parse_q(&model, "--q", &args.config.q, args.deg)?;
     let warnings = model.limit_violations(&q);
     let mut data = model.data();
     let pose = ee_pose(&model, &mut data, &q)?;

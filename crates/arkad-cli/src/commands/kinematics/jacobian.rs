@@ -82,7 +82,7 @@ fn column_units(model: &Model) -> String {
 /// Prints the Jacobian.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(args.deg)?.model;
-    let q = parse_q(&model, &args.config.q, args.deg)?;
+    let q = parse_q(&model, "--q", &args.config.q, args.deg)?;
     let warnings = model.limit_violations(&q);
     let reference: ReferenceFrame = args.frame.parse()?;
     let analytic: Option<Orientation> = args.analytic.as_deref().map(str::parse).transpose()?;

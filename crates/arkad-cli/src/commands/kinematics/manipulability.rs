@@ -8,7 +8,7 @@ use arkad::kinematics::{analyze_manipulability, EllipsoidPair, ManipulabilityRep
 use serde_json::{json, Value};
 
 use crate::args::{parse_q, AngleUnits, Configuration, OutputFormat, RobotArgs};
-use crate::output::{clean, print_json};
+use crate::output::{check_output_files, clean, print_json};
 use crate::render;
 use crate::CliResult;
 
@@ -98,8 +98,9 @@ fn print_pair(what: &str, p: &EllipsoidPair, v_unit: &str, f_unit: &str) -> CliR
 
 /// Prints the measures and ellipsoids; draws the SVG when asked.
 pub fn run(args: Args) -> CliResult {
+    check_output_files([("--svg", args.svg.as_deref().map(Path::new))])?;
     let model = args.robot.load(args.units.deg)?.model;
-    let q = parse_q(&model, &args.config.q, args.units.deg)?;
+    let q = parse_q(&model, "--q", &args.config.q, args.units.deg)?;
     let task = match &args.task {
         Some(t) => t.parse::<TaskSpace>()?,
         None => TaskSpace::from_structure(&model),

@@ -78,7 +78,7 @@ fn to_json(model: &Model, r: &SingularityReport) -> Value {
 /// Prints the verdict and the lost directions.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(args.units.deg)?.model;
-    let q = parse_q(&model, &args.config.q, args.units.deg)?;
+    let q = parse_q(&model, "--q", &args.config.q, args.units.deg)?;
     let settings = SingularitySettings {
         task: args
             .task

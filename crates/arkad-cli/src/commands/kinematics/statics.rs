@@ -38,7 +38,7 @@ pub struct Args {
 /// Prints τ for a wrench, or the wrench for τ.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(args.units.deg)?.model;
-    let q = parse_q(&model, &args.config.q, args.units.deg)?;
+    let q = parse_q(&model, "--q", &args.config.q, args.units.deg)?;
     let mut data = model.data();
     let n = model.nq();
     let names = model.dof_names();

@@ -11,6 +11,8 @@
 //! Angles are radians, degrees with `--deg`; an unreachable position, angles outside the
 //! actuator range, or angles with no assembly exit with status 3.
 
+use std::path::Path;
+
 use arkad::parallel::robots;
 use arkad::parallel::{
     delta_fk, delta_ik, delta_jacobian, delta_workspace, DeltaFkStatus, DeltaIkStatus, DeltaRobot,
@@ -21,7 +23,7 @@ use serde_json::json;
 
 use super::{angle_out, parse_array, write_svg};
 use crate::args::OutputFormat;
-use crate::output::{clean, print_json};
+use crate::output::{check_output_files, clean, print_json};
 use crate::render;
 use crate::{CliError, CliResult};
 
@@ -96,6 +98,7 @@ pub fn run(args: Args) -> CliResult {
 }
 
 fn load(common: &Common) -> Result<DeltaRobot, CliError> {
+    check_output_files([("--svg", common.svg.as_deref().map(Path::new))])?;
     Ok(robots::delta(&common.model)?)
 }
 

@@ -11,6 +11,7 @@
 //! - `workspace --model M [--orientation roll,pitch,yaw] [--resolution n] --json` →
 //!   `{"volume": m³, "reachable_cells": …, "resolution": n, "bounds": 3×2, "reachable_bounds": 3×2}`.
 
+use std::path::Path;
 use std::time::Instant;
 
 use arkad::parallel::robots;
@@ -25,7 +26,7 @@ use serde_json::json;
 
 use super::{angle_out, parse_array, parse_pose, write_svg};
 use crate::args::OutputFormat;
-use crate::output::{clean, print_json};
+use crate::output::{check_output_files, clean, print_json};
 use crate::render;
 use crate::{CliError, CliResult};
 
@@ -125,6 +126,7 @@ pub fn run(args: Args) -> CliResult {
 }
 
 fn load(common: &Common) -> Result<StewartPlatform, CliError> {
+    check_output_files([("--svg", common.svg.as_deref().map(Path::new))])?;
     Ok(robots::stewart(&common.model)?)
 }
 

@@ -158,7 +158,10 @@ fn parse_head(buf: &[u8]) -> Result<Option<Head>, Response> {
             ))
         }
         Err(httparse::Error::Version) => {
-            return Err(Response::error(505, "only HTTP/1.0 and HTTP/1.1 are served"))
+            return Err(Response::error(
+                505,
+                "only HTTP/1.0 and HTTP/1.1 are served",
+            ))
         }
         Err(e) => return Err(Response::error(400, format!("malformed request: {e}"))),
     };
@@ -295,7 +298,8 @@ fn read_some<S: Read>(
     chunk: &mut [u8],
     deadline: Option<Instant>,
 ) -> Result<usize, ReadFailure> {
-    let timed_out = || ReadFailure::Answer(Response::error(408, "the request was not sent in time"));
+    let timed_out =
+        || ReadFailure::Answer(Response::error(408, "the request was not sent in time"));
     if deadline.is_some_and(|d| Instant::now() >= d) {
         return Err(timed_out());
     }

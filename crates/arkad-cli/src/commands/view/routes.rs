@@ -106,13 +106,7 @@ pub fn handle(viewer: &Mutex<Viewer>, port: u16, request: &Request) -> Response 
 }
 
 /// The routing table: one arm per (method, path), then the 405s of known paths.
-fn route(
-    viewer: &Mutex<Viewer>,
-    method: &str,
-    path: &str,
-    query: &str,
-    body: &[u8],
-) -> Response {
+fn route(viewer: &Mutex<Viewer>, method: &str, path: &str, query: &str, body: &[u8]) -> Response {
     let allow = |methods: &'static str| Response {
         allow: Some(methods),
         ..Response::error(405, format!("{path} answers {methods} only"))

@@ -17,6 +17,12 @@ pub fn arkad(args: &[&str]) -> Output {
 
 /// Runs `arkad` with `args`, feeding `input` on standard input.
 pub fn arkad_stdin(args: &[&str], input: &str) -> Output {
+    arkad_stdin_bytes(args, input.as_bytes())
+}
+
+/// Runs `arkad` with `args`, feeding the bytes `input` (not necessarily UTF-8) on standard
+/// input.
+pub fn arkad_stdin_bytes(args: &[&str], input: &[u8]) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_arkad"))
         .args(args)
         .stdin(Stdio::piped())
@@ -24,12 +30,7 @@ pub fn arkad_stdin(args: &[&str], input: &str) -> Output {
         .stderr(Stdio::piped())
         .spawn()
         .expect("arkad runs");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
+    child.stdin.take().unwrap().write_all(input).unwrap();
     child.wait_with_output().unwrap()
 }
 
@@ -56,4 +57,16 @@ pub fn stderr_line(out: &Output) -> String {
         "{e}"
     );
     e
+}
+
+/// Asserts that the run exited with `code` and printed one readable line; returns it.
+pub fn exits_with(out: &Output, code: i32) -> String {
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "stdout {} stderr {}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stderr_line(out)
 }
