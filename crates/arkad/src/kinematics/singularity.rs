@@ -490,3 +490,59 @@ pub fn planar_singular_configurations(model: &Model) -> Result<[f64; 2]> {
     };
     Ok([wrap(-offset), wrap(std::f64::consts::PI - offset)])
 }
+
+/// The JSON shape of `arkad singularity --json` (without its `robot` key), shared by the CLI
+/// and the Python bindings: a non-finite condition number is `null`, vectors are lists, the
+/// task is its text form (`x,y,z,rx,ry,rz`), the kind and the wrist singularities are names.
+#[cfg(feature = "serde")]
+impl serde::Serialize for SingularityReport {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut st = s.serialize_struct("SingularityReport", 13)?;
+        st.serialize_field("singular", &self.is_singular())?;
+        st.serialize_field("task", &self.task.to_string())?;
+        st.serialize_field("rank", &self.rank)?;
+        st.serialize_field("full_rank", &self.full_rank)?;
+        st.serialize_field("tolerance", &self.tolerance)?;
+        st.serialize_field("singular_values", &self.singular_values)?;
+        let condition = self.condition_number.is_finite().then_some(self.condition_number);
+        st.serialize_field("condition_number", &condition)?;
+        st.serialize_field("smallest_singular_value", &self.smallest_singular_value)?;
+        st.serialize_field("determinant", &self.determinant)?;
+        st.serialize_field("lost_directions", &self.lost_directions)?;
+        let null: Vec<&[f64]> = self.null_motions.iter().map(|v| v.as_slice()).collect();
+        st.serialize_field("null_motions", &null)?;
+        st.serialize_field("aligned_axes", &self.aligned_axes)?;
+        st.serialize_field("wrist_partition", &self.wrist_partition)?;
+        st.end()
+    }
+}
+
+/// `{"direction", "singular_value", "kind", "curvature"}`, as in [`SingularityReport`]'s JSON.
+#[cfg(feature = "serde")]
+impl serde::Serialize for LostDirection {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut st = s.serialize_struct("LostDirection", 4)?;
+        st.serialize_field("direction", self.direction.as_slice())?;
+        st.serialize_field("singular_value", &self.singular_value)?;
+        st.serialize_field("kind", self.kind.name())?;
+        st.serialize_field("curvature", &self.curvature)?;
+        st.end()
+    }
+}
+
+/// `{"wrist_centre", "arm_singular_values", "wrist_singular_values", "singularities"}`, as in
+/// [`SingularityReport`]'s JSON.
+#[cfg(feature = "serde")]
+impl serde::Serialize for WristPartition {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut st = s.serialize_struct("WristPartition", 4)?;
+        st.serialize_field("wrist_centre", self.wrist_centre.as_slice())?;
+        st.serialize_field("arm_singular_values", self.arm_singular_values.as_slice())?;
+        st.serialize_field("wrist_singular_values", self.wrist_singular_values.as_slice())?;
+        st.serialize_field("singularities", &self.names())?;
+        st.end()
+    }
+}

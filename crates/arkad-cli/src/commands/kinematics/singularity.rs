@@ -10,7 +10,7 @@ use serde_json::{json, Value};
 
 use crate::args::{parse_q, AngleUnits, Configuration, OutputFormat, RobotArgs};
 use crate::output::{clean, print_json};
-use crate::CliResult;
+use crate::{CliError, CliResult};
 
 /// Options of `arkad singularity`.
 #[derive(clap::Args)]
@@ -38,41 +38,12 @@ fn list(v: impl IntoIterator<Item = f64>) -> String {
         .join(", ")
 }
 
-fn finite(x: f64) -> Value {
-    if x.is_finite() {
-        json!(x)
-    } else {
-        Value::Null
-    }
-}
-
-fn to_json(model: &Model, r: &SingularityReport) -> Value {
-    json!({
-        "robot": model.name(),
-        "singular": r.is_singular(),
-        "task": r.task.to_string(),
-        "rank": r.rank,
-        "full_rank": r.full_rank,
-        "tolerance": r.tolerance,
-        "singular_values": r.singular_values,
-        "condition_number": finite(r.condition_number),
-        "smallest_singular_value": r.smallest_singular_value,
-        "determinant": r.determinant,
-        "lost_directions": r.lost_directions.iter().map(|l| json!({
-            "direction": l.direction.as_slice(),
-            "singular_value": l.singular_value,
-            "kind": l.kind.name(),
-            "curvature": l.curvature,
-        })).collect::<Vec<_>>(),
-        "null_motions": r.null_motions.iter().map(|v| v.as_slice().to_vec()).collect::<Vec<_>>(),
-        "aligned_axes": r.aligned_axes,
-        "wrist_partition": r.wrist_partition.as_ref().map(|w| json!({
-            "wrist_centre": w.wrist_centre.as_slice(),
-            "arm_singular_values": w.arm_singular_values.as_slice(),
-            "wrist_singular_values": w.wrist_singular_values.as_slice(),
-            "singularities": w.names(),
-        })),
-    })
+/// The JSON of `--json`: the report's own serialisation (shared with the Python bindings) and
+/// the robot's name.
+fn to_json(model: &Model, r: &SingularityReport) -> Result<Value, CliError> {
+    let mut v = serde_json::to_value(r).map_err(|e| CliError::Output(e.to_string()))?;
+    v["robot"] = json!(model.name());
+    Ok(v)
 }
 
 /// Prints the verdict and the lost directions.
@@ -90,7 +61,7 @@ pub fn run(args: Args) -> CliResult {
     let mut data = model.data();
     let r = analyze_singularity(&model, &mut data, &q, &settings)?;
     if args.output.json {
-        return print_json(&to_json(&model, &r));
+        return print_json(&to_json(&model, &r)?);
     }
     let verdict = if r.is_singular() {
         "SINGULAR"

@@ -195,6 +195,13 @@ pub fn load(robot: &str, ee: Option<&str>) -> Result<Loaded> {
             (b.full_model()?, b.default_ee())
         }
     };
+    chain(full, ee, default_ee)
+}
+
+/// Picks the end effector of a loaded model, as [`load`] does: a DH model keeps its tool frame
+/// (and rejects `ee`); a tree model is reduced to the chain from the root to `ee`, else to
+/// `default_ee`, else to its one leaf link (an error listing the leaf links when it branches).
+pub fn chain(full: Model, ee: Option<&str>, default_ee: Option<&str>) -> Result<Loaded> {
     if full.dh().is_some() {
         if let Some(ee) = ee {
             return Err(Error::invalid(
@@ -234,3 +241,4 @@ pub fn load(robot: &str, ee: Option<&str>) -> Result<Loaded> {
     let model = full.reduced_to_chain(&ee_name, None)?;
     Ok(Loaded { model, full })
 }
+
