@@ -42,11 +42,14 @@ pub(crate) fn reference_frame(frame: &str) -> PyResult<ReferenceFrame> {
     frame.parse().map_err(|e| PyValueError::new_err(format!("frame: {e}")))
 }
 
-/// The library's `--ee` flag is the keyword `ee` here.
+/// Errors of the end-effector choice name the keyword `ee` (the library names the CLI's `--ee`).
 fn ee_error(e: arkad::Error) -> PyErr {
     let err = crate::py_err(e);
     Python::attach(|py| {
-        let text = err.value(py).to_string().replace("--ee", "ee");
+        let mut text = err.value(py).to_string().replace("--ee", "ee");
+        if !text.starts_with("invalid ee") {
+            text = format!("ee: {text}");
+        }
         if err.is_instance_of::<crate::ModelError>(py) {
             crate::ModelError::new_err(text)
         } else {

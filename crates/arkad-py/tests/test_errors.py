@@ -73,5 +73,7 @@ def test_model_errors(tmp_path):
     toml.write_text('name = "x"\nconvention = "standard"\n[[links]]\njoint = "spiral"\n')
     with pytest.raises(arkad.ModelError, match=r"bad\.toml:"):
         arkad.Model.from_toml(toml)
-    with pytest.raises(ValueError, match="ee"):
+    with pytest.raises(ValueError, match=r"^ee: unknown frame 'no_such_link'"):
         arkad.Model.from_urdf(DATA / "robots" / "urdf" / "panda.urdf", ee="no_such_link")
+    with pytest.raises(ValueError, match=r"^invalid ee: .* branches: choose the end effector with ee"):
+        arkad.Model.from_urdf(DATA / "robots" / "urdf" / "panda.urdf")
