@@ -7,6 +7,7 @@
 
 mod batch;
 mod convert;
+mod identification;
 mod ik;
 mod model;
 mod parallel;
@@ -58,5 +59,6 @@ fn _arkad(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<ik::IkBatch>()?;
     trajectory::register(m)?;
     parallel::register(m)?;
+    identification::register(m)?;
     Ok(())
 }

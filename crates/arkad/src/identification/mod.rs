@@ -31,6 +31,7 @@ pub(crate) mod estimate;
 pub(crate) mod excitation;
 pub(crate) mod params;
 pub(crate) mod regressor;
+pub(crate) mod summary;
 
 pub use base_params::{
     significant, BASE_RANK_TOLERANCE, COEFFICIENT_TOLERANCE, PIVOT_TIE_TOLERANCE,
@@ -63,3 +64,4 @@ pub use params::{
 };
 pub use params::{model_with_parameters, parameters, ParameterSet};
 pub use regressor::{regressor, Regressor};
+pub use summary::{std_meaning, ConsistencySummary, ParameterSummary, Summary};

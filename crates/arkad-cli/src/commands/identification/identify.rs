@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use arkad::identification::DEFAULT_MIN_VELOCITY;
 use arkad::identification::{
-    estimate, model_with_parameters, parameters, prepare, read_log_file, BaseParameterSettings,
+    estimate, model_with_parameters, std_meaning, parameters, prepare, read_log_file, BaseParameterSettings,
     BaseParameters, Estimate, EstimationSettings, LambdaChoice, Method, Observations, ParameterSet,
     PreprocessSettings, Samples,
 };
@@ -149,14 +149,6 @@ fn stack(
     Ok(obs)
 }
 
-/// What the reported standard deviations mean for each method.
-fn std_meaning(method: Method) -> &'static str {
-    match method {
-        Method::Ols | Method::Wls => "sigma*sqrt(diag((Yb'Yb)^-1)) on the (weighted) base regressor",
-        Method::Damped => "spread of the damped estimator about its mean; leaves out the bias the prior introduces",
-        Method::Consistent => "those of OLS on the same data: the constrained estimator has no closed-form covariance",
-    }
-}
 
 /// Identifies the parameters and prints, plots and writes the results.
 pub fn run(args: Args) -> CliResult {
@@ -243,7 +235,7 @@ pub fn run(args: Args) -> CliResult {
             .map_err(|e| CliError::Output(format!("--out {}: {e}", path.display())))?;
     }
 
-    let summary = summary_json(&model, &base, &est, validation.as_ref().map(|v| &v.1));
+    let summary = summary_json(&model, &base, &est, validation.as_ref().map(|v| &v.1))?;
     let text = summary_text(&model, &base, &est, validation.as_ref().map(|v| &v.1));
     if let Some(dir) = &args.report {
         write_report(
@@ -265,59 +257,18 @@ pub fn run(args: Args) -> CliResult {
     }
 }
 
-fn finite_or_null(v: f64) -> Value {
-    if v.is_finite() {
-        json!(v)
-    } else {
-        Value::Null
-    }
-}
-
+/// The JSON of `--json`: the library's summary (shared with the Python bindings) and the
+/// robot's name.
 fn summary_json(
     model: &Model,
     base: &BaseParameters,
     est: &Estimate,
     rms_validation: Option<&DVector<f64>>,
-) -> Value {
-    let names = base.names();
-    let expressions = base.expressions();
-    let rel = est.relative_std_percent();
-    let parameters: Vec<Value> = (0..base.count())
-        .map(|i| {
-            json!({
-                "name": names[i],
-                "expression": expressions[i],
-                "value": est.base[i],
-                "std": finite_or_null(est.base_std[i]),
-                "relative_std": finite_or_null(rel[i]),
-            })
-        })
-        .collect();
-    let c = &est.consistency;
-    let mut v = json!({
-        "robot": model.name(),
-        "method": est.method.name(),
-        "n_base": base.count(),
-        "parameters": parameters,
-        "rms_residual": est.rms_residual.as_slice(),
-        "sigma": est.sigma.as_slice(),
-        "condition_number": finite_or_null(est.condition),
-        "rows": est.rows,
-        "std_meaning": std_meaning(est.method),
-        "consistency": {
-            "links_consistent": c.links.iter().map(|l| l.consistent).collect::<Vec<_>>(),
-            "exists_near": c.exists_near,
-            "max_deviation_sigma": finite_or_null(c.max_deviation_sigma),
-            "changed_links": c.changed_links.iter().map(|i| i + 1).collect::<Vec<_>>(),
-        },
-    });
-    if let Some(l) = est.lambda {
-        v["lambda"] = json!(l);
-    }
-    if let Some(r) = rms_validation {
-        v["rms_validation"] = json!(r.as_slice());
-    }
-    v
+) -> Result<Value, CliError> {
+    let mut v = serde_json::to_value(est.summary(base, rms_validation))
+        .map_err(|e| CliError::Output(e.to_string()))?;
+    v["robot"] = json!(model.name());
+    Ok(v)
 }
 
 fn summary_text(
