@@ -17,20 +17,30 @@ use arkad::spatial::{Transform, TransformExt};
 /// `numpy.ascontiguousarray`, looked up once.
 static ASCONTIGUOUS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 
+/// Arrays up to this many values are copied out of NumPy rather than borrowed: for the small
+/// vectors of the single calls a copy costs less than NumPy's borrow tracking.
+const COPY_MAX_LEN: usize = 256;
+
+/// An argument's float64 values, borrowed from a C-contiguous array or copied out of it.
+enum Values<'py> {
+    Borrowed(PyReadonlyArrayDyn<'py, f64>),
+    Copied { values: Vec<f64>, shape: Vec<usize> },
+}
+
 /// A float64, C-contiguous array holding an argument's values.
 pub(crate) struct Arg<'py> {
-    array: PyReadonlyArrayDyn<'py, f64>,
+    values: Values<'py>,
     name: &'static str,
 }
 
 impl<'py> Arg<'py> {
     /// Converts `obj` (a NumPy array of any dtype and layout, a list, a tuple…) to float64.
-    /// An array that already is float64 and C-contiguous is used without a copy.
+    /// An array that already is float64 and C-contiguous is used without conversion.
     pub(crate) fn new(obj: &Bound<'py, PyAny>, name: &'static str) -> PyResult<Self> {
         if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
             if a.is_c_contiguous() {
-                if let Ok(array) = a.try_readonly() {
-                    return Ok(Self { array, name });
+                if let Some(values) = Self::take(a) {
+                    return Ok(Self { values, name });
                 }
             }
         }
@@ -45,15 +55,40 @@ impl<'py> Arg<'py> {
         })?;
         let array = converted
             .cast::<PyArrayDyn<f64>>()
-            .map_err(|_| PyValueError::new_err(format!("{name}: expected an array of numbers")))?
-            .try_readonly()
-            .map_err(|e| PyValueError::new_err(format!("{name}: {e}")))?;
-        Ok(Self { array, name })
+            .map_err(|_| PyValueError::new_err(format!("{name}: expected an array of numbers")))?;
+        let values = Self::take(array)
+            .ok_or_else(|| PyValueError::new_err(format!("{name}: the array is being written")))?;
+        Ok(Self { values, name })
+    }
+
+    /// Copies a small array, borrows a large one; `None` when it cannot be read.
+    fn take(a: &Bound<'py, PyArrayDyn<f64>>) -> Option<Values<'py>> {
+        if a.len() <= COPY_MAX_LEN {
+            let values = a.to_vec().ok()?;
+            return Some(Values::Copied {
+                values,
+                shape: a.shape().to_vec(),
+            });
+        }
+        a.try_readonly().ok().map(Values::Borrowed)
     }
 
     /// The shape of the array.
     pub(crate) fn shape(&self) -> &[usize] {
-        self.array.shape()
+        match &self.values {
+            Values::Borrowed(a) => a.shape(),
+            Values::Copied { shape, .. } => shape,
+        }
+    }
+
+    /// The values, row-major.
+    fn all(&self) -> PyResult<&[f64]> {
+        match &self.values {
+            Values::Borrowed(a) => a
+                .as_slice()
+                .map_err(|e| PyValueError::new_err(format!("{}: {e}", self.name))),
+            Values::Copied { values, .. } => Ok(values),
+        }
     }
 
     /// The values, row-major, after checking that the shape is `expected` (`None` = any
@@ -75,10 +110,7 @@ impl<'py> Arg<'py> {
                 tuple(&got)
             )));
         }
-        let values = self
-            .array
-            .as_slice()
-            .map_err(|e| PyValueError::new_err(format!("{}: {e}", self.name)))?;
+        let values = self.all()?;
         if let Some(k) = values.iter().position(|v| !v.is_finite()) {
             return Err(PyValueError::new_err(format!(
                 "{}: non-finite value {} at flat index {k}",
