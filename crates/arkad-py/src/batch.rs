@@ -109,7 +109,11 @@ pub(crate) fn rnea<'py>(
     [q, qd, qdd]: [&Bound<'py, PyAny>; 3],
     options: DynamicsOptions,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let args = [Arg::new(q, "Q")?, Arg::new(qd, "QD")?, Arg::new(qdd, "QDD")?];
+    let args = [
+        Arg::new(q, "Q")?,
+        Arg::new(qd, "QD")?,
+        Arg::new(qdd, "QDD")?,
+    ];
     let nq = model.nq();
     let (n, inputs) = rows(&args, nq)?;
     let out = run(py, model, inputs, n, nq, |m, d, [q, qd, qdd], row| {
@@ -126,7 +130,11 @@ pub(crate) fn aba<'py>(
     [q, qd, tau]: [&Bound<'py, PyAny>; 3],
     options: DynamicsOptions,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let args = [Arg::new(q, "Q")?, Arg::new(qd, "QD")?, Arg::new(tau, "TAU")?];
+    let args = [
+        Arg::new(q, "Q")?,
+        Arg::new(qd, "QD")?,
+        Arg::new(tau, "TAU")?,
+    ];
     let nq = model.nq();
     let (n, inputs) = rows(&args, nq)?;
     let out = run(py, model, inputs, n, nq, |m, d, [q, qd, tau], row| {

@@ -96,7 +96,10 @@ impl<'py> Arg<'py> {
     pub(crate) fn values(&self, expected: &[Option<usize>]) -> PyResult<&[f64]> {
         let shape = self.shape();
         let fits = shape.len() == expected.len()
-            && shape.iter().zip(expected).all(|(s, e)| e.is_none_or(|e| e == *s));
+            && shape
+                .iter()
+                .zip(expected)
+                .all(|(s, e)| e.is_none_or(|e| e == *s));
         if !fits {
             let want: Vec<String> = expected
                 .iter()
@@ -230,5 +233,6 @@ pub(crate) fn json_to_py<'py>(
     py: Python<'py>,
     value: &serde_json::Value,
 ) -> PyResult<Bound<'py, PyAny>> {
-    py.import("json")?.call_method1("loads", (value.to_string(),))
+    py.import("json")?
+        .call_method1("loads", (value.to_string(),))
 }

@@ -2,8 +2,8 @@
 //! the fields of `arkad identify --json`.
 
 use arkad::identification::{
-    estimate, parameters, BaseParameterSettings, BaseParameters, EstimationSettings,
-    LambdaChoice, Method, Observations, ParameterSet, Samples, Summary, DEFAULT_MIN_VELOCITY,
+    estimate, parameters, BaseParameterSettings, BaseParameters, EstimationSettings, LambdaChoice,
+    Method, Observations, ParameterSet, Samples, Summary, DEFAULT_MIN_VELOCITY,
 };
 use nalgebra::DVector;
 use pyo3::exceptions::PyValueError;
@@ -33,11 +33,15 @@ fn lambda(obj: Option<&Bound<'_, PyAny>>, method: Method) -> PyResult<LambdaChoi
         return Ok(LambdaChoice::default());
     };
     if method != Method::Damped {
-        return Err(PyValueError::new_err("lambda_: applies to method='damped' only"));
+        return Err(PyValueError::new_err(
+            "lambda_: applies to method='damped' only",
+        ));
     }
     if let Ok(x) = obj.extract::<f64>() {
         if !(x >= 0.0 && x.is_finite()) {
-            return Err(PyValueError::new_err(format!("lambda_: expected λ ≥ 0, got {x}")));
+            return Err(PyValueError::new_err(format!(
+                "lambda_: expected λ ≥ 0, got {x}"
+            )));
         }
         return Ok(LambdaChoice::Fixed(x));
     }

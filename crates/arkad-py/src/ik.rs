@@ -124,7 +124,10 @@ pub(crate) fn solve(
     let py = target.py();
     let t = convert::transform(target, "T")?;
     let seed = q0.map(|q| Arg::new(q, "q0")).transpose()?;
-    let seed = seed.as_ref().map(|s| s.values(&[Some(model.nq())])).transpose()?;
+    let seed = seed
+        .as_ref()
+        .map(|s| s.values(&[Some(model.nq())]))
+        .transpose()?;
     let mut solver = IkSolver::new(model, settings(method)?).or_py()?;
     let report = solver.solve(&t, seed).or_py()?;
     Ok(result(py, &report, solver.q()))
@@ -140,7 +143,10 @@ pub(crate) fn solve_all(
     let py = target.py();
     let t = convert::transform(target, "T")?;
     let seed = q0.map(|q| Arg::new(q, "q0")).transpose()?;
-    let seed = seed.as_ref().map(|s| s.values(&[Some(model.nq())])).transpose()?;
+    let seed = seed
+        .as_ref()
+        .map(|s| s.values(&[Some(model.nq())]))
+        .transpose()?;
     let mut solver = IkSolver::new(model, settings(method)?).or_py()?;
     let (_, solutions) = solver.solve_all(&t, seed).or_py()?;
     Ok(solutions
@@ -214,7 +220,6 @@ pub(crate) fn solve_batch(
             .unbind(),
         residual_pos: PyArray1::from_iter(py, rows.iter().map(|(r, _)| r.residual_pos)).unbind(),
         residual_rot: PyArray1::from_iter(py, rows.iter().map(|(r, _)| r.residual_rot)).unbind(),
-        iterations: PyArray1::from_iter(py, rows.iter().map(|(r, _)| r.iterations as u64))
-            .unbind(),
+        iterations: PyArray1::from_iter(py, rows.iter().map(|(r, _)| r.iterations as u64)).unbind(),
     })
 }

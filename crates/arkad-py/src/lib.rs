@@ -6,6 +6,7 @@
 //! spread the rows over rayon's workers, one `Data` per worker.
 
 mod batch;
+mod calibration;
 mod convert;
 mod identification;
 mod ik;
@@ -60,5 +61,6 @@ fn _arkad(m: &Bound<'_, PyModule>) -> PyResult<()> {
     trajectory::register(m)?;
     parallel::register(m)?;
     identification::register(m)?;
+    calibration::register(m)?;
     Ok(())
 }

@@ -6,8 +6,7 @@ use std::sync::{Mutex, MutexGuard, PoisonError};
 use arkad::dynamics::{self, DynamicsOptions};
 use arkad::kinematics::{
     self, compute_ee_jacobian, ee_analytic_jacobian, ee_jacobian, ee_jacobian_dot,
-    forward_kinematics, update_frames, Orientation, ReferenceFrame, SingularitySettings,
-    TaskSpace,
+    forward_kinematics, update_frames, Orientation, ReferenceFrame, SingularitySettings, TaskSpace,
 };
 use arkad::model::robots;
 use arkad::{Data, Model};
@@ -39,7 +38,9 @@ pub(crate) fn options(rigid: bool) -> DynamicsOptions {
 
 /// Parses a Jacobian frame argument.
 pub(crate) fn reference_frame(frame: &str) -> PyResult<ReferenceFrame> {
-    frame.parse().map_err(|e| PyValueError::new_err(format!("frame: {e}")))
+    frame
+        .parse()
+        .map_err(|e| PyValueError::new_err(format!("frame: {e}")))
 }
 
 /// Errors of the end-effector choice name the keyword `ee` (the library names the CLI's `--ee`).
@@ -130,14 +131,20 @@ impl PyModel {
     #[staticmethod]
     #[pyo3(signature = (path, ee=None))]
     fn from_toml(path: std::path::PathBuf, ee: Option<&str>) -> PyResult<Self> {
-        toml_chain(arkad::model::toml::from_toml_file(Path::new(&path)).or_py()?, ee)
+        toml_chain(
+            arkad::model::toml::from_toml_file(Path::new(&path)).or_py()?,
+            ee,
+        )
     }
 
     /// An arkad TOML description as text (what `to_toml` writes).
     #[staticmethod]
     #[pyo3(signature = (text, ee=None))]
     fn from_toml_string(text: &str, ee: Option<&str>) -> PyResult<Self> {
-        toml_chain(arkad::model::toml::from_toml_str(text, "<string>").or_py()?, ee)
+        toml_chain(
+            arkad::model::toml::from_toml_str(text, "<string>").or_py()?,
+            ee,
+        )
     }
 
     /// Number of joint coordinates.
@@ -204,9 +211,14 @@ impl PyModel {
     }
 
     /// The end-effector pose world_from_ee at q, (4, 4).
-    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = Arg::new(q, "q")?;
-        let t = kinematics::ee_pose(&self.model, &mut self.data(), self.joint_vector(&q)?).or_py()?;
+        let t =
+            kinematics::ee_pose(&self.model, &mut self.data(), self.joint_vector(&q)?).or_py()?;
         Ok(convert::pose(py, &t))
     }
 
@@ -329,7 +341,11 @@ impl PyModel {
         qdd: &Bound<'py, PyAny>,
         rigid: bool,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (q, qd, qdd) = (Arg::new(q, "q")?, Arg::new(qd, "qd")?, Arg::new(qdd, "qdd")?);
+        let (q, qd, qdd) = (
+            Arg::new(q, "q")?,
+            Arg::new(qd, "qd")?,
+            Arg::new(qdd, "qdd")?,
+        );
         let mut data = self.data();
         let tau = dynamics::rnea(
             &self.model,
@@ -353,7 +369,11 @@ impl PyModel {
         tau: &Bound<'py, PyAny>,
         rigid: bool,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (q, qd, tau) = (Arg::new(q, "q")?, Arg::new(qd, "qd")?, Arg::new(tau, "tau")?);
+        let (q, qd, tau) = (
+            Arg::new(q, "q")?,
+            Arg::new(qd, "qd")?,
+            Arg::new(tau, "tau")?,
+        );
         let mut data = self.data();
         let qdd = dynamics::aba(
             &self.model,
@@ -377,8 +397,13 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = Arg::new(q, "q")?;
         let mut data = self.data();
-        let m = dynamics::crba(&self.model, &mut data, self.joint_vector(&q)?, &options(rigid))
-            .or_py()?;
+        let m = dynamics::crba(
+            &self.model,
+            &mut data,
+            self.joint_vector(&q)?,
+            &options(rigid),
+        )
+        .or_py()?;
         Ok(convert::matrix(py, m))
     }
 
@@ -392,8 +417,13 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = Arg::new(q, "q")?;
         let mut data = self.data();
-        let m = dynamics::minv(&self.model, &mut data, self.joint_vector(&q)?, &options(rigid))
-            .or_py()?;
+        let m = dynamics::minv(
+            &self.model,
+            &mut data,
+            self.joint_vector(&q)?,
+            &options(rigid),
+        )
+        .or_py()?;
         Ok(convert::matrix(py, m))
     }
 
@@ -457,7 +487,11 @@ impl PyModel {
         qdd: &Bound<'py, PyAny>,
         rigid: bool,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        let (q, qd, qdd) = (Arg::new(q, "q")?, Arg::new(qd, "qd")?, Arg::new(qdd, "qdd")?);
+        let (q, qd, qdd) = (
+            Arg::new(q, "q")?,
+            Arg::new(qd, "qd")?,
+            Arg::new(qdd, "qdd")?,
+        );
         let mut data = self.data();
         let d = dynamics::rnea_derivatives(
             &self.model,
@@ -488,7 +522,11 @@ impl PyModel {
         tau: &Bound<'py, PyAny>,
         rigid: bool,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        let (q, qd, tau) = (Arg::new(q, "q")?, Arg::new(qd, "qd")?, Arg::new(tau, "tau")?);
+        let (q, qd, tau) = (
+            Arg::new(q, "q")?,
+            Arg::new(qd, "qd")?,
+            Arg::new(tau, "tau")?,
+        );
         let mut data = self.data();
         let d = dynamics::aba_derivatives(
             &self.model,

@@ -81,8 +81,13 @@ impl Stewart {
             Some(g) => pose(g, "guess")?,
             None => *self.platform.home(),
         };
-        let fk = stewart_fk_newton(&self.platform, &lengths, &guess, &NewtonFkSettings::default())
-            .or_py()?;
+        let fk = stewart_fk_newton(
+            &self.platform,
+            &lengths,
+            &guess,
+            &NewtonFkSettings::default(),
+        )
+        .or_py()?;
         let d = PyDict::new(py);
         d.set_item("pose", convert::pose(py, &fk.pose))?;
         d.set_item("iterations", fk.iterations)?;
@@ -105,8 +110,8 @@ impl Stewart {
         lengths: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let lengths = fixed::<6>(lengths, "lengths")?;
-        let all = stewart_fk_all(&self.platform, &lengths, &AllSolutionsSettings::default())
-            .or_py()?;
+        let all =
+            stewart_fk_all(&self.platform, &lengths, &AllSolutionsSettings::default()).or_py()?;
         let d = PyDict::new(py);
         d.set_item(
             "poses",

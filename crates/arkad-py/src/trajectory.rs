@@ -89,7 +89,7 @@ impl Trajectory {
         let (m, n) = (s.t.len(), self.dofs());
         let d = PyDict::new(py);
         d.set_item("t", convert::vector(py, &s.t))?;
-        let fields: [(&str, fn(&Point) -> f64); 4] = [
+        let fields: [(&str, Component); 4] = [
             ("q", |p| p.q),
             ("qd", |p| p.qd),
             ("qdd", |p| p.qdd),
@@ -111,6 +111,9 @@ impl Trajectory {
     }
 }
 
+/// One component of a sampled point.
+type Component = fn(&Point) -> f64;
+
 /// An (n,) argument, or a scalar for every joint; `default` when absent.
 fn per_joint(
     obj: Option<&Bound<'_, PyAny>>,
@@ -123,7 +126,9 @@ fn per_joint(
     };
     if let Ok(x) = obj.extract::<f64>() {
         if !x.is_finite() {
-            return Err(PyValueError::new_err(format!("{name}: non-finite value {x}")));
+            return Err(PyValueError::new_err(format!(
+                "{name}: non-finite value {x}"
+            )));
         }
         return Ok(vec![x; n]);
     }
@@ -343,7 +348,10 @@ fn spline(
         let qj: Vec<f64> = rows.iter().skip(j).step_by(n).copied().collect();
         let end = match bc {
             "natural" => EndConditions::Natural,
-            "clamped" => EndConditions::Clamped { v0: v0[j], v1: v1[j] },
+            "clamped" => EndConditions::Clamped {
+                v0: v0[j],
+                v1: v1[j],
+            },
             "virtual" => EndConditions::Virtual {
                 v0: v0[j],
                 v1: v1[j],

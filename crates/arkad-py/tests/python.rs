@@ -59,24 +59,45 @@ fn pytest_suite() {
     }
     let pip = |args: &[&str]| {
         let mut c = Command::new(&python);
-        c.args(["-m", "pip", "--disable-pip-version-check", "--timeout", PIP_TIMEOUT, "--retries", "1"])
-            .args(args);
+        c.args([
+            "-m",
+            "pip",
+            "--disable-pip-version-check",
+            "--timeout",
+            PIP_TIMEOUT,
+            "--retries",
+            "1",
+        ])
+        .args(args);
         c
     };
     // pytest and numpy first: a failure here is the package index, not the package.
     let deps = run(pip(&["install", "-q", PYTEST, "numpy"]).current_dir(&root));
     if !deps.status.success() {
-        return skip(&format!("the package index is unreachable: {}", show(&deps)));
+        return skip(&format!(
+            "the package index is unreachable: {}",
+            show(&deps)
+        ));
     }
     // The README's install line; --force-reinstall because the version does not change
     // between builds.
-    let install = run(pip(&["install", "-q", "--no-deps", "--force-reinstall", "./crates/arkad-py"])
-        .current_dir(&root)
-        .env("CARGO_TARGET_DIR", base.join("cargo"))
-        .env_remove("CARGO_BUILD_TARGET_DIR")
-        .env_remove("RUSTFLAGS")
-        .env_remove("CARGO_ENCODED_RUSTFLAGS"));
-    assert!(install.status.success(), "pip install ./crates/arkad-py failed: {}", show(&install));
+    let install = run(pip(&[
+        "install",
+        "-q",
+        "--no-deps",
+        "--force-reinstall",
+        "./crates/arkad-py",
+    ])
+    .current_dir(&root)
+    .env("CARGO_TARGET_DIR", base.join("cargo"))
+    .env_remove("CARGO_BUILD_TARGET_DIR")
+    .env_remove("RUSTFLAGS")
+    .env_remove("CARGO_ENCODED_RUSTFLAGS"));
+    assert!(
+        install.status.success(),
+        "pip install ./crates/arkad-py failed: {}",
+        show(&install)
+    );
     let tests = run(Command::new(&python)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
         .arg(root.join("crates/arkad-py/tests"))

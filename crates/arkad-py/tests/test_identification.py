@@ -38,3 +38,28 @@ def test_identify_errors(puma):
         arkad.identify(puma, q, qd, qdd, tau, method="magic")
     with pytest.raises(ValueError, match="lambda_"):
         arkad.identify(puma, q, qd, qdd, tau, lambda_=0.1)
+
+
+def test_calibrate_recovers_a_changed_base():
+    """Poses measured on the arm moved 2 mm along x: the calibration moves its base by that
+    (the base's x is identifiable) and the position residual drops to round-off."""
+    nominal = arkad.Model.builtin("puma560")
+    text = nominal.to_toml()
+    assert "base" in text or "convention" in text
+    rng = np.random.default_rng(8)
+    mid, half = 0.5 * (nominal.lower + nominal.upper), 0.4 * (nominal.upper - nominal.lower)
+    q = rng.uniform(mid - half, mid + half, size=(40, nominal.nq))
+    poses = nominal.fk_batch(q)
+    poses[:, 0, 3] += 0.002
+    calibrated, report = arkad.calibrate(nominal, q, poses)
+    assert report["status"] == "converged" and report["kind"] == "pose"
+    assert report["rms_position_before"] == pytest.approx(0.002, rel=1e-6)
+    assert report["rms_position_after"] < 1e-9
+    np.testing.assert_allclose(calibrated.fk_batch(q), poses, atol=1e-9)
+    names = [p["name"] for p in report["parameters"]]
+    assert len(names) == len(set(names)) > 6
+    positions = poses[:, :3, 3]
+    _, by_position = arkad.calibrate(nominal, q, positions)
+    assert by_position["kind"] == "position" and by_position["rms_position_after"] < 1e-9
+    with pytest.raises(ValueError):
+        arkad.calibrate(arkad.Model.builtin("panda"), q[:, :6].repeat(2, axis=1)[:, :7], poses)

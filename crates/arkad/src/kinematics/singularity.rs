@@ -505,7 +505,10 @@ impl serde::Serialize for SingularityReport {
         st.serialize_field("full_rank", &self.full_rank)?;
         st.serialize_field("tolerance", &self.tolerance)?;
         st.serialize_field("singular_values", &self.singular_values)?;
-        let condition = self.condition_number.is_finite().then_some(self.condition_number);
+        let condition = self
+            .condition_number
+            .is_finite()
+            .then_some(self.condition_number);
         st.serialize_field("condition_number", &condition)?;
         st.serialize_field("smallest_singular_value", &self.smallest_singular_value)?;
         st.serialize_field("determinant", &self.determinant)?;
@@ -541,7 +544,10 @@ impl serde::Serialize for WristPartition {
         let mut st = s.serialize_struct("WristPartition", 4)?;
         st.serialize_field("wrist_centre", self.wrist_centre.as_slice())?;
         st.serialize_field("arm_singular_values", self.arm_singular_values.as_slice())?;
-        st.serialize_field("wrist_singular_values", self.wrist_singular_values.as_slice())?;
+        st.serialize_field(
+            "wrist_singular_values",
+            self.wrist_singular_values.as_slice(),
+        )?;
         st.serialize_field("singularities", &self.names())?;
         st.end()
     }

@@ -12,9 +12,9 @@ use std::path::{Path, PathBuf};
 
 use arkad::identification::DEFAULT_MIN_VELOCITY;
 use arkad::identification::{
-    estimate, model_with_parameters, std_meaning, parameters, prepare, read_log_file, BaseParameterSettings,
-    BaseParameters, Estimate, EstimationSettings, LambdaChoice, Method, Observations, ParameterSet,
-    PreprocessSettings, Samples,
+    estimate, model_with_parameters, parameters, prepare, read_log_file, std_meaning,
+    BaseParameterSettings, BaseParameters, Estimate, EstimationSettings, LambdaChoice, Method,
+    Observations, ParameterSet, PreprocessSettings, Samples,
 };
 use arkad::model::robots;
 use arkad::model::toml::to_toml_string;
@@ -148,7 +148,6 @@ fn stack(
     bar.finish_and_clear();
     Ok(obs)
 }
-
 
 /// Identifies the parameters and prints, plots and writes the results.
 pub fn run(args: Args) -> CliResult {

@@ -241,4 +241,3 @@ pub fn chain(full: Model, ee: Option<&str>, default_ee: Option<&str>) -> Result<
     let model = full.reduced_to_chain(&ee_name, None)?;
     Ok(Loaded { model, full })
 }
-
