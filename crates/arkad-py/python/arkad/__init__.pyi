@@ -193,3 +193,33 @@ def poly(q0: ArrayLike, q1: ArrayLike, *, order: int = 5, duration: Optional[flo
 
 def spline(t: ArrayLike, q: ArrayLike, *, bc: Literal["natural", "clamped", "virtual"] = "natural", v0: Optional[ArrayLike] = None, v1: Optional[ArrayLike] = None, a0: Optional[ArrayLike] = None, a1: Optional[ArrayLike] = None) -> Trajectory:
     """t (m,), q (m, n): a cubic spline per joint."""
+
+class Stewart:
+    """A Stewart-Gough platform; poses are (4, 4) or (6,) x, y, z, roll, pitch, yaw."""
+    @staticmethod
+    def builtin(name: str) -> Stewart:
+        """"stewart-6-6", "stewart-6-3" or a platform TOML file."""
+    def home(self) -> Array:
+        """(4, 4)"""
+    def ik(self, pose: ArrayLike) -> dict[str, Any]:
+        """"lengths" (6,), "legs" (6, 3), "within_limits"."""
+    def fk(self, lengths: ArrayLike, guess: Optional[ArrayLike] = None) -> dict[str, Any]:
+        """Newton from guess (default home): "pose" (4, 4), "iterations", "residual", "status", "within_limits"."""
+    def fk_all(self, lengths: ArrayLike) -> dict[str, Any]:
+        """Every assembly: "poses" (k, 4, 4), "within_limits" (k,), "complex_solutions"."""
+
+class Delta:
+    """A delta robot."""
+    @staticmethod
+    def builtin(name: str) -> Delta:
+        """"delta" or a delta TOML file."""
+    def ik(self, p: ArrayLike) -> dict[str, Any]:
+        """p (3,) -> "angles" (3,), "status", "reachable"."""
+    def fk(self, angles: ArrayLike) -> dict[str, Any]:
+        """angles (3,) -> "position" (3,), "conditioning", "status", "assembled"."""
+
+def identify(model: Model, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, tau: ArrayLike, method: Literal["ols", "wls", "damped", "consistent"] = "ols", lambda_: Union[float, str, None] = None, rigid: bool = False, min_velocity: float = ...) -> dict[str, Any]:
+    """q, qd, qdd, tau (N, n): the fields of `arkad identify --json`."""
+
+def calibrate(model: Model, q: ArrayLike, poses: ArrayLike) -> tuple[Model, dict[str, Any]]:
+    """q (N, n), poses (N, 4, 4) or positions (N, 3): the calibrated DH model and a report."""
