@@ -1,8 +1,8 @@
 //! Python bindings of arkad: the extension module `arkad._arkad`, re-exported by
 //! `python/arkad/__init__.py` as the package `arkad` (stubs in `python/arkad/__init__.pyi`).
 //!
-//! The bindings add no algorithm: each method converts its arguments ([`convert`]), calls the
-//! library and returns new float64 arrays. The batch calls ([`batch`]) release the GIL and
+//! The bindings add no algorithm: each method converts its arguments (`convert.rs`), calls the
+//! library and returns new float64 arrays. The batch calls (`batch.rs`) release the GIL and
 //! spread the rows over rayon's workers, one `Data` per worker.
 
 mod batch;
