@@ -8,48 +8,70 @@ use arkad::trajectory::{CubicSpline, EndConditions, TimingLaw};
 
 use crate::{assert_finite, text};
 
-/// Target `csv`: the first byte picks the joint count (1 to 6) the readers expect, the rest is
-/// the CSV text, fed to [`Table::from_text`], the identification log reader, the calibration
-/// measurement reader, the simulation's joint-trajectory reader and the spline's points reader
-/// (the last one as `arkad traj spline` reads its file, through a natural cubic spline).
+/// Target `csv`: the first byte picks the reader and the joint count (1 to 6) it expects, the
+/// rest is the CSV text. The readers: [`Table::from_text`] alone, the identification log, the
+/// calibration measurements, the simulation's joint trajectory, and the spline's points file
+/// (as `arkad traj spline` reads it, through a natural cubic spline). One reader per input,
+/// because building the csv crate's reader dominates an execution under coverage
+/// instrumentation.
 pub fn csv(data: &[u8]) {
     let Some((&selector, rest)) = data.split_first() else {
         return;
     };
     let Some(csv) = text(rest) else { return };
     let nq = 1 + usize::from(selector % 6);
-    table(csv);
-    if let Ok(log) = read_log_str(csv, nq, "fuzz.csv") {
-        assert_finite("identification log: t", &log.t);
-        for (what, rows) in [("q", Some(&log.q)), ("qd", log.qd.as_ref())]
-            .into_iter()
-            .chain([("qdd", log.qdd.as_ref()), ("tau", Some(&log.tau))])
-        {
-            for row in rows.into_iter().flatten() {
-                assert_finite(&format!("identification log: {what}"), row.as_slice());
-            }
+    match (selector / 6) % 5 {
+        0 => table(csv),
+        1 => log(csv, nq),
+        2 => measurements(csv, nq),
+        3 => trajectory(csv, nq),
+        _ => spline_points(csv),
+    }
+}
+
+/// An identification log: every value finite.
+fn log(csv: &str, nq: usize) {
+    let Ok(log) = read_log_str(csv, nq, "fuzz.csv") else {
+        return;
+    };
+    assert_finite("identification log: t", &log.t);
+    for (what, rows) in [("q", Some(&log.q)), ("qd", log.qd.as_ref())]
+        .into_iter()
+        .chain([("qdd", log.qdd.as_ref()), ("tau", Some(&log.tau))])
+    {
+        for row in rows.into_iter().flatten() {
+            assert_finite(&format!("identification log: {what}"), row.as_slice());
         }
     }
-    if let Ok((measurements, _)) = measurements_from_csv(csv, "fuzz.csv", nq) {
-        for m in &measurements {
-            assert_finite("calibration measurement: q", &m.q);
-            assert_finite("calibration measurement: position", m.position.as_slice());
-            if let Some(r) = &m.rotation {
-                assert_finite("calibration measurement: rotation", r.matrix().as_slice());
-            }
+}
+
+/// Calibration measurements: every value finite.
+fn measurements(csv: &str, nq: usize) {
+    let Ok((measurements, _)) = measurements_from_csv(csv, "fuzz.csv", nq) else {
+        return;
+    };
+    for m in &measurements {
+        assert_finite("calibration measurement: q", &m.q);
+        assert_finite("calibration measurement: position", m.position.as_slice());
+        if let Some(r) = &m.rotation {
+            assert_finite("calibration measurement: rotation", r.matrix().as_slice());
         }
     }
-    if let Ok(trajectory) = JointTrajectory::from_csv_str(csv, nq, "fuzz.csv") {
-        assert_finite("joint trajectory: times", trajectory.times());
-        let (mut q, mut qd, mut qdd) = (vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]);
-        for &t in trajectory.times() {
-            trajectory.sample(t, &mut q, &mut qd, &mut qdd);
-            assert_finite("joint trajectory: q", &q);
-            assert_finite("joint trajectory: qd", &qd);
-            assert_finite("joint trajectory: qdd", &qdd);
-        }
+}
+
+/// The joint trajectory a simulation tracks: finite times, finite samples at its knots.
+fn trajectory(csv: &str, nq: usize) {
+    let Ok(trajectory) = JointTrajectory::from_csv_str(csv, nq, "fuzz.csv") else {
+        return;
+    };
+    assert_finite("joint trajectory: times", trajectory.times());
+    let (mut q, mut qd, mut qdd) = (vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]);
+    for &t in trajectory.times() {
+        trajectory.sample(t, &mut q, &mut qd, &mut qdd);
+        assert_finite("joint trajectory: q", &q);
+        assert_finite("joint trajectory: qd", &qd);
+        assert_finite("joint trajectory: qdd", &qdd);
     }
-    spline_points(csv);
 }
 
 /// The table alone: every cell that reads as a number is finite.

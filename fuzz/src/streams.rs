@@ -192,6 +192,9 @@ pub fn ik_json(data: &[u8]) {
 /// A kinematic state of an `otg --batch` line; missing velocity or acceleration is zero.
 fn state(req: &Map<String, Value>, key: &str) -> Option<KinematicState> {
     let s = req.get(key)?.as_object()?;
+    if !only_keys(s, &["position", "velocity", "acceleration"]) {
+        return None;
+    }
     let position = numbers(s, "position").ok()??;
     let zeros = vec![0.0; position.len()];
     Some(KinematicState {
@@ -201,7 +204,24 @@ fn state(req: &Map<String, Value>, key: &str) -> Option<KinematicState> {
     })
 }
 
+/// Whether every key is one of `allowed`: the command reads its lines with
+/// `deny_unknown_fields`, so a misspelt key is an error record there, not a default.
+fn only_keys(map: &Map<String, Value>, allowed: &[&str]) -> bool {
+    map.keys().all(|k| allowed.contains(&k.as_str()))
+}
+
 fn otg_input(req: &Map<String, Value>) -> Option<OtgInput> {
+    let keys = [
+        "current",
+        "target",
+        "max_velocity",
+        "max_acceleration",
+        "max_jerk",
+        "minimum_duration",
+    ];
+    if !only_keys(req, &keys) {
+        return None;
+    }
     let minimum_duration = match req.get("minimum_duration") {
         None => None,
         Some(v) => Some(v.as_f64()?),
@@ -220,6 +240,9 @@ fn otg_input(req: &Map<String, Value>) -> Option<OtgInput> {
 /// size of the target state): the profiles are closed forms evaluated in floating point, and
 /// the durations come from root finding to near machine precision.
 pub const OTG_TOLERANCE: f64 = 1e-6;
+
+/// The rounding of a sample time, relative to the time (a few thousand ulps).
+pub const TIME_ROUNDING: f64 = 1e-12;
 
 /// Samples of an OTG answer checked against its limits.
 pub const OTG_SAMPLES: usize = 64;
@@ -249,10 +272,21 @@ pub fn otg_json(data: &[u8]) {
     let (mut q, mut qd, mut qdd, mut qddd) =
         (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let within = |x: f64, bound: f64| x.abs() <= bound * (1.0 + OTG_TOLERANCE);
+    // A sample time carries a rounding of about ulp(t), so a quantity whose derivative is
+    // bounded by `rate` may overshoot by rate·ulp(t); the slack is a few thousand ulps.
+    let within_at = |x: f64, bound: f64, rate: f64, t: f64| {
+        x.abs() <= bound * (1.0 + OTG_TOLERANCE) + rate * (1.0 + t) * TIME_ROUNDING
+    };
+    // From a start at the limits, the velocity the start acceleration implies once the jerk
+    // has brought it to zero (v₀ + a₀|a₀|/(2 j_max), as `OtgInput` states for the target) may
+    // still exceed the velocity limit: such a start brakes first, and only the jerk is bounded.
     let starts_within: Vec<bool> = (0..n)
         .map(|k| {
-            within(input.current.velocity[k], input.max_velocity[k])
-                && within(input.current.acceleration[k], input.max_acceleration[k])
+            let (v, a) = (input.current.velocity[k], input.current.acceleration[k]);
+            let implied = v + a * a.abs() / (2.0 * input.max_jerk[k]);
+            within(v, input.max_velocity[k])
+                && within(implied, input.max_velocity[k])
+                && within(a, input.max_acceleration[k])
         })
         .collect();
     for s in 0..=OTG_SAMPLES {
@@ -270,14 +304,14 @@ pub fn otg_json(data: &[u8]) {
             );
             if starts_within[k] {
                 assert!(
-                    within(qd[k], input.max_velocity[k]),
+                    within_at(qd[k], input.max_velocity[k], input.max_acceleration[k], t),
                     "otg: joint {} velocity {} > {} at t = {t} of {d}",
                     k + 1,
                     qd[k],
                     input.max_velocity[k]
                 );
                 assert!(
-                    within(qdd[k], input.max_acceleration[k]),
+                    within_at(qdd[k], input.max_acceleration[k], input.max_jerk[k], t),
                     "otg: joint {} acceleration {} > {} at t = {t} of {d}",
                     k + 1,
                     qdd[k],
@@ -298,14 +332,18 @@ fn check_arrival(input: &OtgInput, traj: &OtgTrajectory) {
     let (c, g) = (&input.current, &input.target);
     for k in 0..n {
         let span = 1.0 + c.position[k].abs() + g.position[k].abs();
+        // Each quantity's slack: relative to its scale, plus the rounding of the end time
+        // times the bound on its rate (see `within_at` in `otg_json`).
+        let d = 1.0 + traj.duration;
         let checks = [
-            ("position", q[k], g.position[k], span),
-            ("velocity", qd[k], g.velocity[k], input.max_velocity[k]),
-            ("acceleration", qdd[k], g.acceleration[k], input.max_acceleration[k]),
+            ("position", q[k], g.position[k], span, input.max_velocity[k]),
+            ("velocity", qd[k], g.velocity[k], input.max_velocity[k], input.max_acceleration[k]),
+            ("acceleration", qdd[k], g.acceleration[k], input.max_acceleration[k], input.max_jerk[k]),
         ];
-        for (what, got, want, scale) in checks {
+        for (what, got, want, scale, rate) in checks {
             assert!(
-                (got - want).abs() <= OTG_TOLERANCE * (scale + want.abs()),
+                (got - want).abs()
+                    <= OTG_TOLERANCE * (scale + want.abs()) + rate * d * TIME_ROUNDING,
                 "otg: joint {} ends at {what} {got}, target {want} (duration {})",
                 k + 1,
                 traj.duration
