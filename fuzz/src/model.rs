@@ -49,12 +49,20 @@ pub fn check_model(model: &Model) {
     let toml = robot_toml::to_toml_string(model);
     let back = robot_toml::from_toml_str(&toml, "export.toml")
         .unwrap_or_else(|e| panic!("the TOML export does not load back: {e}\n{toml}"));
-    compare(&poses, &poses_of(&back, &configurations, "TOML export"), "TOML export");
+    compare(
+        &poses,
+        &poses_of(&back, &configurations, "TOML export"),
+        "TOML export",
+    );
 
     let xml = urdf::to_urdf_string(model);
     let back = urdf::from_urdf_str(&xml, "export.urdf")
         .unwrap_or_else(|e| panic!("the URDF export does not load back: {e}\n{xml}"));
-    compare(&poses, &poses_of(&back, &configurations, "URDF export"), "URDF export");
+    compare(
+        &poses,
+        &poses_of(&back, &configurations, "URDF export"),
+        "URDF export",
+    );
 }
 
 /// The neutral configuration and three more spread over the limits (or over [−2, 2] for an
@@ -104,9 +112,7 @@ fn poses(model: &Model, configurations: &[Vec<f64>], what: &str) -> Poses {
 /// The poses of a reloaded model, which must have the same joints and frames.
 fn poses_of(back: &Model, configurations: &[Vec<f64>], what: &str) -> Poses {
     assert!(
-        configurations
-            .first()
-            .is_none_or(|q| q.len() == back.nq()),
+        configurations.first().is_none_or(|q| q.len() == back.nq()),
         "{what}: {} degrees of freedom after the round trip, {} before",
         back.nq(),
         configurations.first().map_or(0, Vec::len)

@@ -92,7 +92,10 @@ pub fn eval_json(data: &[u8]) {
     assert_finite("eval: jacobian", j.as_slice());
     if data.jacobian.svd.compute(&j, TaskSpace::FULL).is_ok() {
         assert_finite("eval: singular_values", data.jacobian.svd.singular_values());
-        assert_finite("eval: manipulability", &[manipulability(&data.jacobian.svd)]);
+        assert_finite(
+            "eval: manipulability",
+            &[manipulability(&data.jacobian.svd)],
+        );
     }
     if qd.is_some() {
         assert_finite("eval: jacobian_dot", data.jacobian.ee_dot.as_slice());
@@ -198,7 +201,9 @@ fn state(req: &Map<String, Value>, key: &str) -> Option<KinematicState> {
     let position = numbers(s, "position").ok()??;
     let zeros = vec![0.0; position.len()];
     Some(KinematicState {
-        velocity: numbers(s, "velocity").ok()?.unwrap_or_else(|| zeros.clone()),
+        velocity: numbers(s, "velocity")
+            .ok()?
+            .unwrap_or_else(|| zeros.clone()),
         acceleration: numbers(s, "acceleration").ok()?.unwrap_or(zeros),
         position,
     })
@@ -267,7 +272,10 @@ pub fn otg_json(data: &[u8]) {
     let d = traj.duration;
     assert!(d.is_finite() && d >= 0.0, "otg: duration {d}");
     if let Some(min) = input.minimum_duration {
-        assert!(d >= min * (1.0 - OTG_TOLERANCE), "otg: duration {d} < minimum {min}");
+        assert!(
+            d >= min * (1.0 - OTG_TOLERANCE),
+            "otg: duration {d} < minimum {min}"
+        );
     }
     let (mut q, mut qd, mut qdd, mut qddd) =
         (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -337,8 +345,20 @@ fn check_arrival(input: &OtgInput, traj: &OtgTrajectory) {
         let d = 1.0 + traj.duration;
         let checks = [
             ("position", q[k], g.position[k], span, input.max_velocity[k]),
-            ("velocity", qd[k], g.velocity[k], input.max_velocity[k], input.max_acceleration[k]),
-            ("acceleration", qdd[k], g.acceleration[k], input.max_acceleration[k], input.max_jerk[k]),
+            (
+                "velocity",
+                qd[k],
+                g.velocity[k],
+                input.max_velocity[k],
+                input.max_acceleration[k],
+            ),
+            (
+                "acceleration",
+                qdd[k],
+                g.acceleration[k],
+                input.max_acceleration[k],
+                input.max_jerk[k],
+            ),
         ];
         for (what, got, want, scale, rate) in checks {
             assert!(

@@ -6,8 +6,11 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 
+/// A fuzz target's function.
+type Target = fn(&[u8]);
+
 /// Each target's name (its folder under `corpus/` and `regressions/`) and function.
-const TARGETS: &[(&str, fn(&[u8]))] = &[
+const TARGETS: &[(&str, Target)] = &[
     ("urdf", arkad_fuzz::urdf),
     ("toml_robot", arkad_fuzz::toml_robot),
     ("toml_parallel", arkad_fuzz::toml_parallel),
@@ -32,7 +35,7 @@ fn files(folder: &Path) -> Vec<PathBuf> {
 }
 
 /// Runs `target` on every file of `folder`; returns how many ran and the ones that panicked.
-fn replay(folder: &Path, target: fn(&[u8])) -> (usize, Vec<String>) {
+fn replay(folder: &Path, target: Target) -> (usize, Vec<String>) {
     let mut failures = Vec::new();
     let inputs = files(folder);
     for path in &inputs {
