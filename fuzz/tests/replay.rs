@@ -19,6 +19,10 @@ const TARGETS: &[(&str, Target)] = &[
     ("eval_json", arkad_fuzz::eval_json),
     ("ik_json", arkad_fuzz::ik_json),
     ("otg_json", arkad_fuzz::otg_json),
+    ("cli_eval", arkad_fuzz::cli_eval),
+    ("cli_ik", arkad_fuzz::cli_ik),
+    ("cli_otg", arkad_fuzz::cli_otg),
+    ("view_http", arkad_fuzz::view_http),
 ];
 
 /// The files of `folder`, sorted so that failures list in a stable order; none if absent.

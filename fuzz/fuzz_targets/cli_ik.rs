@@ -1,0 +1,4 @@
+//! libFuzzer entry point of [`arkad_fuzz::cli_ik`]; see `fuzz/README.md`.
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| arkad_fuzz::cli_ik(data));
