@@ -8,9 +8,9 @@
 //! a model that loads has finite kinematics and round-trips through the TOML and URDF exports
 //! to the same kinematics ([`model::check_model`]); a parallel robot round-trips through its
 //! TOML export ([`parallel`]); every answer of an accepted request is finite ([`streams`]); an
-//! OTG answer respects its limits and reaches its target ([`streams::otg_json`]); the viewer
-//! answers every connection with HTTP ([`cli::view_http`]); the command line's own stream answers hold no `null` outside an error
-//! record ([`cli`]).
+//! OTG answer respects its limits and reaches its target ([`streams::otg_json`]); the
+//! command line's own stream answers hold no `null` outside an error record, and the viewer
+//! answers every connection with HTTP ([`cli`]).
 
 pub mod cli;
 pub mod csv;
