@@ -1,10 +1,13 @@
-//! Hot paths allocate nothing once `Data` exists. A counting global allocator counts the
-//! allocations of the test's own thread only: the harness's threads may allocate meanwhile (its
+//! Hot paths allocate nothing once `Data` exists: not even on the first call after
+//! [`Data::reserve_all`](arkad::Data::reserve_all), and not after the first call on a `Data`
+//! fresh from `Model::data()` (which sizes its quadratic blocks on first use; the rule is in
+//! `model/data.rs`). A counting global allocator counts the allocations, and the live and peak
+//! bytes, of the test's own thread only: the harness's threads may allocate meanwhile (its
 //! "running for over 60 seconds" notice does, on a loaded machine).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicIsize, AtomicUsize, Ordering};
 
 use std::hint::black_box;
 
@@ -18,28 +21,44 @@ use arkad::parallel::{
 struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+/// Bytes allocated and not yet freed by counted threads, and the most there ever were.
+static LIVE: AtomicIsize = AtomicIsize::new(0);
+static PEAK: AtomicIsize = AtomicIsize::new(0);
 
 thread_local! {
     // Const-initialised without a destructor: reading it never allocates.
     static COUNTED: Cell<bool> = const { Cell::new(false) };
 }
 
-fn count() {
-    if COUNTED.try_with(Cell::get).unwrap_or(false) {
+fn counted() -> bool {
+    COUNTED.try_with(Cell::get).unwrap_or(false)
+}
+
+fn count(grown: isize) {
+    if counted() {
         ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        let live = LIVE.fetch_add(grown, Ordering::SeqCst) + grown;
+        PEAK.fetch_max(live, Ordering::SeqCst);
+    }
+}
+
+fn freed(bytes: usize) {
+    if counted() {
+        LIVE.fetch_sub(bytes as isize, Ordering::SeqCst);
     }
 }
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
+        count(layout.size() as isize);
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        freed(layout.size());
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
+        count(new_size as isize - layout.size() as isize);
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -54,6 +73,7 @@ fn hot_paths_do_not_allocate() {
     for b in BUILTINS {
         let model = builtin(b.name).unwrap();
         let mut data = model.data();
+        data.reserve_all();
         let q = model.neutral();
         let q = q.as_slice();
         let before = ALLOCATIONS.load(Ordering::SeqCst);
@@ -69,14 +89,65 @@ fn hot_paths_do_not_allocate() {
             b.name
         );
         differential_kinematics_does_not_allocate(&model, &mut data, q);
-        dynamics_does_not_allocate(&model, &mut data, q);
+        dynamics_does_not_allocate(&model, &mut data, q, Warm::Reserved);
         ik_does_not_allocate(&model, &mut data, q);
+        // A fresh Data sizes its blocks on the first calls, and allocates nothing after.
+        let mut fresh = model.data();
+        dynamics_does_not_allocate(&model, &mut fresh, q, Warm::Up);
     }
+}
+
+/// Forward kinematics of a 1000-joint chain, loaded from URDF, peaks below 50 MB: `Data`
+/// sizes no quadratic block for it (the nq × nq × nq of ∂M/∂q alone would be 8 GB, one
+/// nq × nq matrix 8 MB). Loading and the pass are linear, so the peak is a few MB.
+#[test]
+fn forward_kinematics_of_a_long_chain_is_small() {
+    const JOINTS: usize = 1000;
+    const CAP: isize = 50 << 20;
+    let mut urdf = String::from("<robot name=\"long\">\n<link name=\"l0\"/>\n");
+    for i in 1..=JOINTS {
+        urdf += &format!(
+            "<link name=\"l{i}\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\n\
+             <joint name=\"j{i}\" type=\"revolute\"><parent link=\"l{}\"/><child link=\"l{i}\"/>\
+             <origin xyz=\"0 0 0.01\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n",
+            i - 1
+        );
+    }
+    urdf += "</robot>\n";
+    COUNTED.with(|c| c.set(true));
+    let start = LIVE.load(Ordering::SeqCst);
+    PEAK.store(start, Ordering::SeqCst);
+    let model = arkad::model::urdf::from_urdf_str(&urdf, "long.urdf").unwrap();
+    assert_eq!(model.nq(), JOINTS);
+    let mut data = model.data();
+    let q = vec![0.001; JOINTS];
+    forward_kinematics(&model, &mut data, &q).unwrap();
+    update_frames(&model, &mut data);
+    let peak = PEAK.load(Ordering::SeqCst) - start;
+    COUNTED.with(|c| c.set(false));
+    // The chain bends by 0.001 rad a joint: the tip is finite and near 10 m from the base.
+    let tip = data.world_from_ee.translation.vector;
+    assert!(tip.iter().all(|v| v.is_finite()) && (tip.norm() - 10.0).abs() < 1.0);
+    eprintln!("fk of {JOINTS} joints: peak {:.1} MB", peak as f64 / 1e6);
+    assert!(peak < CAP, "fk of {JOINTS} joints peaked at {peak} bytes");
+}
+
+/// Whether the first call of each algorithm counts ([`Warm::Reserved`], after
+/// [`arkad::Data::reserve_all`]) or only a second one ([`Warm::Up`], on a fresh `Data`).
+#[derive(Clone, Copy, PartialEq)]
+enum Warm {
+    Reserved,
+    Up,
 }
 
 /// Every dynamics algorithm, with and without the drive terms, on a robot that has mass (a
 /// massless robot's M is singular, and that error allocates its message).
-fn dynamics_does_not_allocate(model: &arkad::Model, data: &mut arkad::Data, neutral: &[f64]) {
+fn dynamics_does_not_allocate(
+    model: &arkad::Model,
+    data: &mut arkad::Data,
+    neutral: &[f64],
+    warm: Warm,
+) {
     use arkad::dynamics::*;
     if model.total_mass() <= 0.0 {
         return;
@@ -99,9 +170,12 @@ fn dynamics_does_not_allocate(model: &arkad::Model, data: &mut arkad::Data, neut
         ..DynamicsOptions::FULL
     };
     let name = model.name();
-    // Each call is counted on its own, so a failure names the algorithm; the first call
-    // counts too (nothing may be sized lazily).
+    // Each call is counted on its own, so a failure names the algorithm; after reserve_all
+    // the first call counts too, on a fresh Data the second.
     let mut check = |what: &str, f: &mut dyn FnMut(&mut arkad::Data)| {
+        if warm == Warm::Up {
+            f(data);
+        }
         let before = ALLOCATIONS.load(Ordering::SeqCst);
         f(data);
         let after = ALLOCATIONS.load(Ordering::SeqCst);

@@ -100,5 +100,6 @@ pub fn aba<'a>(
         w.a[i] = a + w.s[i] * qdd;
         d.qdd[i] = qdd;
     }
+    super::check_result(model, "q̈", d.qdd.as_slice(), &[("qd", qd), ("tau", tau)])?;
     Ok(&d.qdd)
 }

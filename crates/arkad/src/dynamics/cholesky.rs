@@ -28,11 +28,13 @@ pub fn forward_dynamics_cholesky<'a>(
     nonlinear_effects(model, data, q, qd)?;
     friction_torque(model, data, qd, options.friction)?;
     let d = &mut data.dynamics;
+    super::square(&mut d.cholesky, d.nq);
     factor(&d.mass_matrix, &mut d.cholesky).map_err(|k| singular_inertia(model, k, false))?;
     for k in 0..model.nq() {
         d.qdd[k] = tau[k] - d.nle[k] - d.friction[k];
     }
     solve(&d.cholesky, d.qdd.as_mut_slice());
+    super::check_result(model, "q̈", d.qdd.as_slice(), &[("qd", qd), ("tau", tau)])?;
     Ok(&d.qdd)
 }
 

@@ -51,6 +51,7 @@ pub fn mass_matrix_derivatives<'a>(
     world_bodies_from_q(model, data, q);
     let d = &mut data.dynamics;
     composite_pass(model, d);
+    d.mass_matrix_derivatives_sized();
     let (w, c, dm) = (&d.world, &d.consts, &mut d.mass_matrix_derivatives);
     dm.iter_mut().for_each(|m| m.fill(0.0));
     let joints = model.joints();
@@ -97,6 +98,7 @@ pub fn coriolis_christoffel<'a>(
     check_vector(model, "qd", qd)?;
     mass_matrix_derivatives(model, data, q)?;
     let d = &mut data.dynamics;
+    super::square(&mut d.coriolis, d.nq);
     let (dm, c) = (&d.mass_matrix_derivatives, &mut d.coriolis);
     let n = model.nq();
     for i in 0..n {
@@ -106,6 +108,7 @@ pub fn coriolis_christoffel<'a>(
                 .sum();
         }
     }
+    super::check_result(model, "C(q, q̇)", d.coriolis.as_slice(), &[("qd", qd)])?;
     Ok(&d.coriolis)
 }
 
@@ -136,6 +139,7 @@ pub fn coriolis<'a>(
     d.consts.gather(qd, &mut d.joint.qd);
     world_pass::<false>(model, d);
     fill_coriolis(model, d);
+    super::check_result(model, "C(q, q̇)", d.coriolis.as_slice(), &[("qd", qd)])?;
     Ok(&d.coriolis)
 }
 
@@ -198,6 +202,7 @@ pub(crate) fn world_pass<const ACC: bool>(model: &Model, d: &mut DynamicsData) {
 /// Equation (5) into `d.coriolis`.
 #[inline]
 pub(crate) fn fill_coriolis(model: &Model, d: &mut DynamicsData) {
+    super::square(&mut d.coriolis, d.nq);
     let (w, c, out) = (&d.world, &d.consts, &mut d.coriolis);
     out.fill(0.0);
     let joints = model.joints();

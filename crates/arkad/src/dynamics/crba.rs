@@ -89,6 +89,7 @@ fn local_composites(model: &Model, d: &mut DynamicsData, q: &[f64], chain: bool)
 /// Equations (2)–(4) from `body.inertia` and `body.x`.
 #[inline]
 fn fill_local(model: &Model, d: &mut DynamicsData, options: &DynamicsOptions, chain: bool) {
+    super::square(&mut d.mass_matrix, d.nq);
     let (b, c, m) = (&mut d.body, &d.consts, &mut d.mass_matrix);
     let joints = model.joints();
     let armature = |i: usize| {
@@ -216,6 +217,7 @@ pub(crate) fn world_bodies_from_q(model: &Model, data: &mut Data, q: &[f64]) {
 /// Equations (3)–(4) from `world.alpha` and `world.s`.
 #[inline]
 pub(crate) fn fill_mass_matrix(model: &Model, d: &mut DynamicsData, options: &DynamicsOptions) {
+    super::square(&mut d.mass_matrix, d.nq);
     let (w, c, m) = (&d.world, &d.consts, &mut d.mass_matrix);
     let joints = model.joints();
     if !c.has_mimic {

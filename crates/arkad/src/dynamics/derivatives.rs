@@ -110,6 +110,9 @@ pub fn aba_derivatives<'a>(
     d.consts.gather(d.qdd.as_slice(), &mut d.joint.qdd);
     derivatives_pass(model, data, q, options);
     let d = &mut data.dynamics;
+    for m in [&mut d.cholesky, &mut d.minv, &mut d.dqdd_dq, &mut d.dqdd_dqd] {
+        super::square(m, d.nq);
+    }
     factor(&d.mass_matrix, &mut d.cholesky).map_err(|k| singular_inertia(model, k, false))?;
     inverse(&d.cholesky, &mut d.minv);
     negated_product(&d.minv, &d.dtau_dq, &mut d.dqdd_dq);
@@ -146,6 +149,8 @@ fn derivatives_pass(model: &Model, data: &mut Data, q: &[f64], options: &Dynamic
     world_pass::<true>(model, d);
     fill_mass_matrix(model, d, options);
     fill_coriolis(model, d);
+    super::square(&mut d.dtau_dq, d.nq);
+    super::square(&mut d.dtau_dqd, d.nq);
     let (w, c, joints) = (&d.world, &d.consts, model.joints());
     let (dq, dv, tau) = (&mut d.dtau_dq, &mut d.dtau_dqd, &mut d.tau);
     dq.fill(0.0);

@@ -107,6 +107,7 @@ pub fn friction_torque<'a>(
         let (k, m) = (d.consts.index[i], d.consts.multiplier[i]);
         d.friction[k] += m * joint_friction(&j.drive, m * qd[k], friction);
     }
+    super::check_result(model, "τ_f", d.friction.as_slice(), &[("qd", qd)])?;
     Ok(&d.friction)
 }
 

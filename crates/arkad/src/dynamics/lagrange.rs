@@ -32,6 +32,7 @@ pub fn mass_matrix_lagrange<'a>(
     kinematics_pass(model, data, q);
     let mut jac = std::mem::replace(&mut data.dynamics.jacobian, Matrix6xX::zeros(0));
     let mut m = std::mem::replace(&mut data.dynamics.mass_matrix, DMatrix::zeros(0, 0));
+    super::square(&mut m, model.nq());
     m.fill(0.0);
     let n = model.nq();
     for (i, b) in model.body_inertias().iter().enumerate() {

@@ -41,15 +41,19 @@ pub fn minv<'a>(
         // crba works in body frames; the kinematics blocks are part of this function's output.
         crate::kinematics::forward::forward_pass(model, data, q);
         let d = &mut data.dynamics;
+        super::square(&mut d.cholesky, d.nq);
+        super::square(&mut d.minv, d.nq);
         factor(&d.mass_matrix, &mut d.cholesky).map_err(|k| singular_inertia(model, k, false))?;
         inverse(&d.cholesky, &mut d.minv);
         return Ok(&d.minv);
     }
     world_bodies_from_q(model, data, q);
     let d = &mut data.dynamics;
-    let (w, ab, c, out) = (&d.world, &mut d.articulated, &d.consts, &mut d.minv);
     let joints = model.joints();
     let n = joints.len();
+    super::square(&mut d.minv, d.nq);
+    d.articulated.columns_sized(n);
+    let (w, ab, c, out) = (&d.world, &mut d.articulated, &d.consts, &mut d.minv);
     for i in 0..n {
         ab.ia[i] = ArticulatedInertia::from_rigid(&w.inertia[i]);
         ab.pa_cols[i * n + i..(i + 1) * n].fill(Force::zero());

@@ -114,7 +114,19 @@ impl Default for DynamicsOptions {
 }
 
 /// The workspace of the dynamics algorithms, one block per stage; a field of
-/// [`Data`](crate::Data), sized once by [`DynamicsData::new`] so no algorithm allocates.
+/// [`Data`](crate::Data).
+///
+/// **Sizing.** Everything that grows linearly with the number of joints is sized by
+/// [`DynamicsData::new`]. The quadratic and cubic blocks — the nq × nq matrices
+/// (`mass_matrix`, `minv`, `coriolis`, `cholesky`, the four derivative matrices), the nq
+/// matrices of `mass_matrix_derivatives` and the `njoints × njoints` columns of
+/// [`minv`](minv::minv) (`articulated.pa_cols`, `a_cols`) — start empty and are sized by the
+/// first algorithm that writes them, so that a pose of a 1000-joint chain does not pay for
+/// 8 GB of ∂M/∂q it never computes. The rule: the first call of an algorithm on a `Data`
+/// may allocate its blocks; every later call allocates nothing. A caller that may not
+/// allocate even once (a real-time loop) calls [`DynamicsData::reserve_all`] (or
+/// [`Data::reserve_all`](crate::Data::reserve_all)) up front. Until an algorithm has run,
+/// its result fields are empty.
 ///
 /// | block | filled by |
 /// |---|---|
@@ -126,6 +138,8 @@ impl Default for DynamicsOptions {
 #[derive(Debug, Clone)]
 pub struct DynamicsData {
     pub(crate) consts: ModelConstants,
+    /// The model's nq, the side of the lazily sized square blocks.
+    nq: usize,
     /// Joint-level rates and torques.
     pub joint: JointBlock,
     /// The body-frame Newton-Euler pass.
@@ -150,7 +164,7 @@ pub struct DynamicsData {
     pub minv: DMatrix<f64>,
     /// Coriolis matrix C ([`coriolis`](coriolis::coriolis), [`coriolis_christoffel`], [`rnea_derivatives`]).
     pub coriolis: DMatrix<f64>,
-    /// ∂M/∂q_k for each k ([`mass_matrix_derivatives`]).
+    /// ∂M/∂q_k for each k ([`mass_matrix_derivatives`]; nq × nq × nq, so sized only by it).
     pub mass_matrix_derivatives: Vec<DMatrix<f64>>,
     /// ∂τ/∂q ([`rnea_derivatives`]).
     pub dtau_dq: DMatrix<f64>,
@@ -354,14 +368,16 @@ pub struct ArticulatedBlock {
     pub u: Vec<f64>,
     /// Velocity-product acceleration `c_i = v_i × S_i·q̇_i`.
     pub c: Vec<Motion>,
-    /// [`minv`](minv::minv): bias forces of unit torques, `njoints × njoints`, row-major by joint.
+    /// [`minv`](minv::minv): bias forces of unit torques, `njoints × njoints`, row-major by
+    /// joint (empty until `minv` runs on a model without mimic joints).
     pub pa_cols: Vec<Force>,
-    /// [`minv`](minv::minv): accelerations of unit torques, `njoints × njoints`, row-major by joint.
+    /// [`minv`](minv::minv): accelerations of unit torques, `njoints × njoints`, row-major by
+    /// joint (empty until `minv` runs on a model without mimic joints).
     pub a_cols: Vec<Motion>,
 }
 
 impl DynamicsData {
-    /// Buffers sized for `model`.
+    /// Buffers sized for `model`: every linear block; the quadratic ones start empty.
     pub fn new(model: &Model) -> Self {
         let (n, nq) = (model.njoints(), model.nq());
         let joints = model.joints();
@@ -399,9 +415,11 @@ impl DynamicsData {
         };
         let motions = || vec![Motion::zero(); n];
         let forces = || vec![Force::zero(); n];
-        let square = || DMatrix::zeros(nq, nq);
+        // Sized on first use (see the type's documentation).
+        let empty = || DMatrix::zeros(0, 0);
         Self {
             consts,
+            nq,
             joint: JointBlock {
                 qd: vec![0.0; n],
                 qdd: vec![0.0; n],
@@ -437,25 +455,74 @@ impl DynamicsData {
                 d: vec![0.0; n],
                 u: vec![0.0; n],
                 c: motions(),
-                pa_cols: vec![Force::zero(); n * n],
-                a_cols: vec![Motion::zero(); n * n],
+                pa_cols: Vec::new(),
+                a_cols: Vec::new(),
             },
             tau: DVector::zeros(nq),
             gravity: DVector::zeros(nq),
             nle: DVector::zeros(nq),
             friction: DVector::zeros(nq),
             qdd: DVector::zeros(nq),
-            mass_matrix: square(),
-            minv: square(),
-            coriolis: square(),
-            mass_matrix_derivatives: vec![square(); nq],
-            dtau_dq: square(),
-            dtau_dqd: square(),
-            dqdd_dq: square(),
-            dqdd_dqd: square(),
-            cholesky: square(),
+            mass_matrix: empty(),
+            minv: empty(),
+            coriolis: empty(),
+            mass_matrix_derivatives: Vec::new(),
+            dtau_dq: empty(),
+            dtau_dqd: empty(),
+            dqdd_dq: empty(),
+            dqdd_dqd: empty(),
+            cholesky: empty(),
             jacobian: Matrix6xX::zeros(nq),
         }
+    }
+
+    /// Sizes every block that is otherwise sized on first use (the nq × nq matrices, ∂M/∂q and
+    /// the columns of [`minv`](minv::minv)), so that no later call of any algorithm allocates:
+    /// for callers that may not allocate even on the first call. Memory: about
+    /// `8·nq³ + 200·njoints² + 80·nq²` bytes.
+    pub fn reserve_all(&mut self) {
+        let (nq, nj) = (self.nq, self.consts.index.len());
+        for m in [
+            &mut self.mass_matrix,
+            &mut self.minv,
+            &mut self.coriolis,
+            &mut self.dtau_dq,
+            &mut self.dtau_dqd,
+            &mut self.dqdd_dq,
+            &mut self.dqdd_dqd,
+            &mut self.cholesky,
+        ] {
+            square(m, nq);
+        }
+        self.mass_matrix_derivatives_sized();
+        self.articulated.columns_sized(nj);
+    }
+
+    /// `mass_matrix_derivatives`, sized to nq matrices of nq × nq on first use.
+    pub(crate) fn mass_matrix_derivatives_sized(&mut self) {
+        let nq = self.nq;
+        if self.mass_matrix_derivatives.len() != nq {
+            self.mass_matrix_derivatives = vec![DMatrix::zeros(nq, nq); nq];
+        }
+    }
+}
+
+impl ArticulatedBlock {
+    /// `pa_cols` and `a_cols`, sized to `n × n` on first use.
+    pub(crate) fn columns_sized(&mut self, n: usize) {
+        if self.pa_cols.len() != n * n {
+            self.pa_cols = vec![Force::zero(); n * n];
+            self.a_cols = vec![Motion::zero(); n * n];
+        }
+    }
+}
+
+/// Sizes a lazily allocated block to `n × n` (zeros) unless it has that shape already: the
+/// first use allocates, later uses are free (see [`DynamicsData`]'s sizing rule).
+#[inline]
+pub(crate) fn square(m: &mut DMatrix<f64>, n: usize) {
+    if m.shape() != (n, n) {
+        *m = DMatrix::zeros(n, n);
     }
 }
 
@@ -474,6 +541,36 @@ impl ModelConstants {
     pub(crate) fn add(&self, out: &mut DMatrix<f64>, i: usize, j: usize, value: f64) {
         out[(self.index[i], self.index[j])] += self.multiplier[i] * self.multiplier[j] * value;
     }
+}
+
+/// Checks that a result computed from finite inputs is finite: inputs near the top of the
+/// double range (q̇ = 1e200 squares to infinity, gravity 1e308 times a mass) overflow, and
+/// the answer would be NaN. The error names the input of largest magnitude among `inputs`
+/// (the gravity of the model included), the one to make smaller. Allocates only on error.
+pub(crate) fn check_result(
+    model: &Model,
+    result: &str,
+    values: &[f64],
+    inputs: &[(&str, &[f64])],
+) -> Result<()> {
+    if values.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
+    let gravity = ("gravity", model.gravity().as_slice());
+    let largest = |v: &[f64]| v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let (name, values) = inputs
+        .iter()
+        .copied()
+        .chain(std::iter::once(gravity))
+        .max_by(|a, b| largest(a.1).total_cmp(&largest(b.1)))
+        .unwrap_or(gravity);
+    Err(Error::invalid(
+        name,
+        format!(
+            "{result} overflows the double range (it is not finite) with |{name}| up to {:e}: give smaller values",
+            largest(values)
+        ),
+    ))
 }
 
 /// Checks a configuration-space vector argument: `nq` finite values.

@@ -18,7 +18,7 @@
 use nalgebra::{DVector, Vector3};
 
 use super::friction::joint_friction;
-use super::{check_vector, DynamicsData, DynamicsOptions};
+use super::{check_result, check_vector, DynamicsData, DynamicsOptions};
 use crate::error::{Error, Result};
 use crate::kinematics::forward::forward_pass as kinematics_pass;
 use crate::model::{Data, Model};
@@ -73,7 +73,9 @@ pub fn rnea<'a>(
     d.consts.gather(qdd, &mut d.joint.qdd);
     forward_pass::<true, true>(model, d, q);
     backward_pass(model, d);
-    Ok(finish(model, d, options))
+    finish(model, d, options);
+    check_result(model, "τ", d.tau.as_slice(), &[("qd", qd), ("qdd", qdd)])?;
+    Ok(&d.tau)
 }
 
 /// [`rnea`] with external wrenches: `τ = M·q̈ + C·q̇ + g + τ_f + Σ Jᵀ·h_e`. Also fills the
@@ -120,7 +122,18 @@ pub fn rnea_with_wrenches<'a>(
         d.body.f[i] += at_origin.inverse_transform(world_from_body);
     }
     backward_pass(model, d);
-    Ok(finish(model, d, options))
+    finish(model, d, options);
+    let mut largest = [0.0_f64];
+    for w in wrenches {
+        largest[0] = largest[0].max(w.force.amax()).max(w.moment.amax());
+    }
+    check_result(
+        model,
+        "τ",
+        d.tau.as_slice(),
+        &[("qd", qd), ("qdd", qdd), ("wrench", &largest)],
+    )?;
+    Ok(&d.tau)
 }
 
 /// Gravity torque `g(q)` = RNEA(q, 0, 0), into `data.dynamics.gravity`.
@@ -157,6 +170,7 @@ pub fn gravity<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a D
     for (i, t) in d.joint.tau.iter().enumerate() {
         d.gravity[c.index[i]] += c.multiplier[i] * t;
     }
+    check_result(model, "g(q)", d.gravity.as_slice(), &[])?;
     Ok(&d.gravity)
 }
 
@@ -178,6 +192,7 @@ pub fn nonlinear_effects<'a>(
     for (i, t) in d.joint.tau.iter().enumerate() {
         d.nle[d.consts.index[i]] += d.consts.multiplier[i] * t;
     }
+    check_result(model, "h(q, q̇)", d.nle.as_slice(), &[("qd", qd)])?;
     Ok(&d.nle)
 }
 

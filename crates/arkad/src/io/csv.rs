@@ -50,7 +50,7 @@ impl Table {
     /// Reads a table from `reader`; `source_name` names it in errors.
     ///
     /// Errors: no header (an empty file), a row with another number of cells than the
-    /// header, text that is not UTF-8.
+    /// header, text that is not UTF-8. A leading UTF-8 byte-order mark is skipped.
     pub fn read<R: Read>(mut reader: R, source_name: &str) -> Result<Self> {
         let mut table = Table {
             source_name: source_name.to_string(),
@@ -65,20 +65,22 @@ impl Table {
         reader
             .read_to_end(&mut bytes)
             .map_err(|e| table.error(1, None, format!("cannot read: {e}")))?;
+        // A UTF-8 byte-order mark, as spreadsheet programs write it, is not part of the header.
+        let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
         let mut lines = LineCounter::default();
         let mut csv = ReaderBuilder::new()
             .has_headers(false)
             .flexible(true)
             .trim(Trim::All)
-            .from_reader(bytes.as_slice());
+            .from_reader(bytes);
         for record in csv.records() {
             let record = record.map_err(|e| {
-                let line = e.position().map_or(1, |p| lines.line_at(&bytes, p.byte()));
+                let line = e.position().map_or(1, |p| lines.line_at(bytes, p.byte()));
                 table.csv_fault(&e, line)
             })?;
             let line = record
                 .position()
-                .map_or(1, |p| lines.line_at(&bytes, p.byte()));
+                .map_or(1, |p| lines.line_at(bytes, p.byte()));
             if is_blank_or_comment(&record) {
                 continue;
             }

@@ -31,7 +31,7 @@ struct File {
     name: String,
     bodies: Vec<String>,
     #[serde(default)]
-    joints: Vec<JointEntry>,
+    joints: Vec<toml::Spanned<JointEntry>>,
 }
 
 #[derive(Deserialize)]
@@ -104,7 +104,14 @@ pub fn from_mechanism_toml_str(text: &str, source_name: &str) -> Result<Mechanis
         })
     };
     let mut joints = Vec::with_capacity(file.joints.len());
-    for (k, j) in file.joints.iter().enumerate() {
+    for (k, spanned) in file.joints.iter().enumerate() {
+        let j = spanned.get_ref();
+        // Every error about this entry names its line.
+        let line = text
+            .get(..spanned.span().start)
+            .map(|t| t.matches('\n').count() + 1);
+        let parse_error = |_: Option<usize>, message: String| parse_error(line, message);
+        let body = |name: &str| body(name).map_err(|e| parse_error(None, message(e)));
         let name = j.name.clone().unwrap_or_else(|| format!("joint {}", k + 1));
         let kind = match j.kind.as_str() {
             "revolute" => MechanismJointKind::Revolute,
@@ -140,6 +147,14 @@ pub fn from_mechanism_toml_str(text: &str, source_name: &str) -> Result<Mechanis
         joints.push(joint);
     }
     Mechanism::new(file.name, file.bodies, joints).map_err(|e| parse_error(None, e.to_string()))
+}
+
+/// The message of a parse error, to be restated at another line.
+fn message(e: Error) -> String {
+    match e {
+        Error::Parse { message, .. } => message,
+        other => other.to_string(),
+    }
 }
 
 /// Reads a mechanism description file.

@@ -14,8 +14,19 @@
 //! itself, as nearly every algorithm reads them. No other file of the model layer, and no
 //! block type, may import from a lower layer.
 //!
-//! Every buffer is sized by [`Data::new`]; algorithms only write into them. Which algorithm
-//! fills which block:
+//! # Sizing
+//!
+//! [`Data::new`] sizes every buffer whose size is linear in the number of joints: the poses,
+//! the Jacobians, the body, world and articulated-body blocks. The quadratic and cubic blocks
+//! of the dynamics (the nq × nq matrices, ∂M/∂q, the columns of M⁻¹) are sized by the first
+//! algorithm that needs them, so that forward kinematics of a 1000-joint chain takes a few
+//! megabytes, not the 8 GB of ∂M/∂q. The rule for hot paths: **the first call of an
+//! algorithm on a `Data` may allocate the blocks it fills; every later call allocates
+//! nothing**. Callers that may not allocate even once call [`Data::reserve_all`] after
+//! [`Data::new`] (`tests/no_allocation.rs` checks both: first calls after `reserve_all`, and
+//! repeated calls on a fresh `Data`).
+//!
+//! Which algorithm fills which block:
 //!
 //! | block | owned by | filled by |
 //! |---|---|---|
@@ -50,7 +61,7 @@ pub struct Data {
 }
 
 impl Data {
-    /// Buffers sized for `model`.
+    /// Buffers sized for `model`: the linear ones now, the quadratic ones on first use.
     pub fn new(model: &Model) -> Self {
         let n = model.njoints();
         Self {
@@ -62,6 +73,13 @@ impl Data {
             jacobian: JacobianData::new(model),
             dynamics: DynamicsData::new(model),
         }
+    }
+
+    /// Sizes every block that is otherwise sized on first use (see the module's sizing rule),
+    /// so that not even the first call of an algorithm allocates. Costs O(nq³) memory (∂M/∂q):
+    /// about 8 MB for 50 joints, 8 GB for 1000.
+    pub fn reserve_all(&mut self) {
+        self.dynamics.reserve_all();
     }
 
     /// World pose of each joint's reported frame (see [`Model::link_frames`]), valid after

@@ -27,6 +27,8 @@ pub use dh::{DhConvention, DhLink, DhTable};
 pub use frame::Frame;
 pub use joint::{Coupling, Drive, Joint, JointKind, JointLimits};
 
+use std::collections::HashSet;
+
 use nalgebra::{DVector, Vector3};
 
 use crate::error::{check_finite, check_len, Error, Result};
@@ -47,6 +49,10 @@ pub struct Model {
     frames: Vec<Frame>,
     link_frames: Vec<usize>,
     nq: usize,
+    /// For each configuration index, the first joint it drives (so `dof_joint` is O(1)).
+    dof_joints: Vec<usize>,
+    /// What is physically doubtful but computable (see [`Model::warnings`]).
+    warnings: Vec<String>,
     gravity: Vector3<f64>,
     ee_frame: usize,
     tool: Transform,
@@ -80,7 +86,8 @@ pub struct ModelParts {
 }
 
 impl Model {
-    /// Validates and assembles a model.
+    /// Validates and assembles a model. Linear in the size of the description (names are
+    /// checked for duplicates through hash sets): 100 000 joints take well under a second.
     pub fn new(parts: ModelParts) -> Result<Self> {
         let ModelParts {
             name,
@@ -107,15 +114,26 @@ impl Model {
         if frames.is_empty() || frames[0].parent.is_some() {
             return bad("frame 0 must be the world frame".into());
         }
+        let mut joint_names = HashSet::with_capacity(n);
         for (i, j) in joints.iter().enumerate() {
             if let Some(p) = j.parent {
                 if p >= i {
                     return bad(format!("joint '{}' is listed before its parent", j.name));
                 }
             }
-            if joints[..i].iter().any(|o| o.name == j.name) {
+            if !joint_names.insert(j.name.as_str()) {
                 return bad(format!("joint name '{}' is used twice", j.name));
             }
+            if !is_finite_transform(&j.parent_from_joint) {
+                return bad(format!("joint '{}': placement is not finite", j.name));
+            }
+            if !j.axis().iter().all(|v| v.is_finite()) {
+                return bad(format!("joint '{}': axis is not finite", j.name));
+            }
+            check_finite(
+                &format!("{name}: coupling of joint '{}'", j.name),
+                &[j.coupling.multiplier, j.coupling.offset],
+            )?;
             let l = &j.limits;
             if l.lower.is_nan() || l.upper.is_nan() || l.lower > l.upper {
                 return bad(format!(
@@ -130,7 +148,13 @@ impl Model {
                 ("effort", l.effort),
             ] {
                 if let Some(v) = v {
-                    if v.is_nan() || v < 0.0 {
+                    if v.is_nan() {
+                        return bad(format!(
+                            "joint '{}': {what} limit is NaN (must be a non-negative number)",
+                            j.name
+                        ));
+                    }
+                    if v < 0.0 {
                         return bad(format!("joint '{}': negative {what} limit {v}", j.name));
                     }
                 }
@@ -155,20 +179,39 @@ impl Model {
             .map(|j| j.coupling.index + 1)
             .max()
             .unwrap_or(0);
-        for k in 0..nq {
-            if !joints.iter().any(|j| j.coupling.index == k) {
-                return bad(format!("configuration index {k} drives no joint"));
-            }
+        if nq > n {
+            return bad(format!(
+                "configuration index {} but only {n} joints",
+                nq - 1
+            ));
         }
+        let mut dof_joints = vec![usize::MAX; nq];
+        for (i, j) in joints.iter().enumerate().rev() {
+            dof_joints[j.coupling.index] = i;
+        }
+        if let Some(k) = dof_joints.iter().position(|&i| i == usize::MAX) {
+            return bad(format!("configuration index {k} drives no joint"));
+        }
+        let mut warnings = Vec::new();
         for (i, b) in link_inertias.iter().enumerate() {
             validate_inertia(b)
                 .map_err(|m| err(format!("body of joint '{}': {m}", joints[i].name)))?;
+            if let Some(w) = triangle_warning(&b.inertia_com) {
+                warnings.push(format!("{name}: body of joint '{}': {w}", joints[i].name));
+            }
         }
-        for (k, f) in frames.iter().enumerate() {
+        let mut frame_names = HashSet::with_capacity(frames.len());
+        for f in &frames {
             if f.parent.is_some_and(|p| p >= n) {
                 return bad(format!("frame '{}' hangs from a missing joint", f.name));
             }
-            if frames[..k].iter().any(|o| o.name == f.name) {
+            if !is_finite_transform(&f.joint_from_frame) {
+                return bad(format!("frame '{}': placement is not finite", f.name));
+            }
+            if f.parent_frame.is_some_and(|p| p >= frames.len()) {
+                return bad(format!("frame '{}' hangs from a missing frame", f.name));
+            }
+            if !frame_names.insert(f.name.as_str()) {
                 return bad(format!("frame name '{}' is used twice", f.name));
             }
         }
@@ -176,6 +219,9 @@ impl Model {
             return bad("frame index out of range".into());
         }
         check_finite(&format!("{name}: gravity"), gravity.as_slice())?;
+        if !is_finite_transform(&tool) {
+            return bad("tool transform is not finite".into());
+        }
         let mut model = Self {
             name,
             description,
@@ -185,6 +231,8 @@ impl Model {
             frames,
             link_frames,
             nq,
+            dof_joints,
+            warnings,
             gravity,
             ee_frame,
             tool,
@@ -206,6 +254,14 @@ impl Model {
                     self.body_inertias[j].combined(&p.transformed(&frame_from_tool));
             }
         }
+    }
+
+    /// What is doubtful about the description but still computable, one line each: a body
+    /// whose principal moments of inertia violate the triangle inequality (`I₁ + I₂ ≥ I₃`,
+    /// which every real body satisfies; simplified tables such as Corke's Puma 560 break it).
+    /// The CLI prints these to stderr for models read from files.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     /// Robot name.
@@ -234,11 +290,10 @@ impl Model {
     }
 
     /// For each configuration index, the first joint it drives (the master of any mimics).
+    ///
+    /// Panics if `index >= nq`.
     pub fn dof_joint(&self, index: usize) -> &Joint {
-        self.joints
-            .iter()
-            .find(|j| j.coupling.index == index)
-            .expect("validated: every index drives a joint")
+        &self.joints[self.dof_joints[index]]
     }
 
     /// Names of the configuration variables, in q order.
@@ -338,9 +393,13 @@ impl Model {
     /// The frames at the tips of the tree: those that no other frame hangs from (through
     /// [`Frame::parent_frame`]). These are the end effectors a user may pick.
     pub fn leaf_frames(&self) -> Vec<usize> {
-        (1..self.frames.len())
-            .filter(|&k| !self.frames.iter().any(|o| o.parent_frame == Some(k)))
-            .collect()
+        let mut has_child = vec![false; self.frames.len()];
+        for f in &self.frames {
+            if let Some(p) = f.parent_frame {
+                has_child[p] = true;
+            }
+        }
+        (1..self.frames.len()).filter(|&k| !has_child[k]).collect()
     }
 
     /// Whether some joint has two children (the tree branches), so that the chain to the end
@@ -476,5 +535,54 @@ fn validate_inertia(b: &Inertia) -> std::result::Result<(), String> {
             "inertia matrix is not symmetric (asymmetry {asym:.3e})"
         ));
     }
-    Ok(())
+    negative_moment(&b.inertia_com).map_or(Ok(()), Err)
+}
+
+/// Whether every number of a rigid transform is finite.
+fn is_finite_transform(t: &Transform) -> bool {
+    t.translation.vector.iter().all(|v| v.is_finite())
+        && t.rotation.matrix().iter().all(|v| v.is_finite())
+}
+
+/// Relative rounding allowance for the principal moments: a tensor computed in floating point
+/// from a physical body may have moments a few ulps below zero or below the triangle bound.
+const MOMENT_TOLERANCE: f64 = 1e-9;
+
+/// The principal moments of a symmetric rotational inertia, ascending.
+fn principal_moments(tensor: &nalgebra::Matrix3<f64>) -> [f64; 3] {
+    let e = tensor.symmetric_eigenvalues();
+    let mut m = [e[0], e[1], e[2]];
+    m.sort_by(f64::total_cmp);
+    m
+}
+
+/// Why a rotational inertia cannot be a body's: a negative principal moment (a positive
+/// semi-definite tensor is the least any mass distribution gives).
+pub(crate) fn negative_moment(tensor: &nalgebra::Matrix3<f64>) -> Option<String> {
+    if !tensor.iter().all(|v| v.is_finite()) {
+        // Reported as not finite by the caller's own checks; an eigen-solver must not see it.
+        return None;
+    }
+    let m = principal_moments(tensor);
+    let scale = m[2].abs().max(m[0].abs());
+    (m[0] < -MOMENT_TOLERANCE * scale).then(|| {
+        format!(
+            "inertia matrix has a negative principal moment {:.6e} (principal moments {:.6e}, {:.6e}, {:.6e}): it must be positive semi-definite",
+            m[0], m[0], m[1], m[2]
+        )
+    })
+}
+
+/// A warning when the principal moments break the triangle inequality `I₁ + I₂ ≥ I₃`.
+fn triangle_warning(tensor: &nalgebra::Matrix3<f64>) -> Option<String> {
+    if !tensor.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let m = principal_moments(tensor);
+    (m[0] + m[1] < m[2] * (1.0 - MOMENT_TOLERANCE)).then(|| {
+        format!(
+            "principal moments {:.6e}, {:.6e}, {:.6e} violate the triangle inequality ({:.6e} + {:.6e} < {:.6e}): no rigid body has them",
+            m[0], m[1], m[2], m[0], m[1], m[2]
+        )
+    })
 }

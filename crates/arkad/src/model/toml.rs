@@ -73,9 +73,9 @@ struct RobotFile {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     links: Vec<LinkEntry>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    joints: Vec<JointEntry>,
+    joints: Vec<toml::Spanned<JointEntry>>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    frames: Vec<FrameEntry>,
+    frames: Vec<toml::Spanned<FrameEntry>>,
 }
 
 /// Limit, inertia and drive fields shared by both forms.
@@ -293,7 +293,7 @@ pub fn from_toml_str(text: &str, source_name: &str) -> Result<Model> {
                 None => Ok(model),
             }
         }
-        (true, false) => tree_model(file, gravity, tool, source_name),
+        (true, false) => tree_model(file, gravity, tool, source_name, text),
         _ => Err(parse_error(
             source_name,
             None,
@@ -307,15 +307,32 @@ fn tree_model(
     gravity: Option<Vector3<f64>>,
     tool: Option<Transform>,
     source: &str,
+    text: &str,
 ) -> Result<Model> {
     let err = |m: String| parse_error(source, None, m);
+    // The 1-based line where an entry starts, so that its errors name file:line.
+    let line = |span: std::ops::Range<usize>| {
+        text.get(..span.start)
+            .map(|t| t.matches('\n').count() + 1)
+    };
+    let err_at = |span: std::ops::Range<usize>, m: String| parse_error(source, line(span), m);
     let root = file.root.clone().unwrap_or_else(|| "world".into());
     let mut frames = vec![Frame::new(root.clone(), None, Transform::identity())];
     let mut by_name: HashMap<String, usize> = HashMap::from([(root, 0)]);
     let mut joints: Vec<Joint> = Vec::new();
     let mut inertias = Vec::new();
     let mut link_frames = Vec::new();
+    // Configuration indices of the joints that are not mimics, in file order, so that a mimic
+    // may name a master listed after it (element order carries no meaning).
+    let mut masters: HashMap<&str, Option<usize>> = HashMap::with_capacity(file.joints.len());
     let mut dofs = 0;
+    for j in file.joints.iter().map(toml::Spanned::get_ref) {
+        let index = j.mimic.is_none().then(|| {
+            dofs += 1;
+            dofs - 1
+        });
+        masters.entry(j.name.as_str()).or_insert(index);
+    }
     let frame_of = |by_name: &HashMap<String, usize>, name: &str, what: &str| {
         by_name.get(name).copied().ok_or_else(|| {
             err(format!(
@@ -323,25 +340,36 @@ fn tree_model(
             ))
         })
     };
-    for j in &file.joints {
+    for spanned in &file.joints {
+        let (j, span) = (spanned.get_ref(), spanned.span());
+        let err = |m: String| err_at(span.clone(), m);
         let what = format!("joint '{}'", j.name);
-        let pf = frame_of(&by_name, &j.parent, &what)?;
+        let pf = frame_of(&by_name, &j.parent, &what).map_err(|e| err(message(e)))?;
         let parent = &frames[pf];
+        check_joint_numbers(j, &what).map_err(err)?;
+        if let Some(why) = super::negative_moment(&j.common.inertia().inertia_com) {
+            return Err(err(format!("{what}: I: {why}")));
+        }
         let axis = Unit::try_new(Vector3::from(j.axis), 1e-12)
-            .ok_or_else(|| err(format!("{what}: zero axis")))?;
+            .ok_or_else(|| err(format!("{what}: zero axis {:?}", j.axis)))?;
         let placement = parent.joint_from_frame * Transform::from_xyz_rpy(j.xyz, j.rpy);
         let index = match &j.mimic {
-            None => {
-                dofs += 1;
-                dofs - 1
-            }
-            Some(m) => {
-                let master = joints
-                    .iter()
-                    .find(|o| o.name == m.joint)
-                    .ok_or_else(|| err(format!("{what}: mimics unknown joint '{}'", m.joint)))?;
-                master.coupling.index
-            }
+            None => masters[j.name.as_str()].unwrap_or(0),
+            Some(m) => match masters.get(m.joint.as_str()) {
+                Some(Some(k)) => *k,
+                Some(None) => {
+                    return Err(err(format!(
+                        "{what}: mimics joint '{}', which is itself a mimic joint",
+                        m.joint
+                    )))
+                }
+                None => {
+                    return Err(err(format!(
+                        "{what}: mimics joint '{}', which does not exist",
+                        m.joint
+                    )))
+                }
+            },
         };
         let mut joint = Joint::new(
             j.name.clone(),
@@ -370,8 +398,13 @@ fn tree_model(
         joints.push(joint);
         inertias.push(j.common.inertia());
     }
-    for f in &file.frames {
-        let pf = frame_of(&by_name, &f.parent, &format!("frame '{}'", f.name))?;
+    for spanned in &file.frames {
+        let (f, span) = (spanned.get_ref(), spanned.span());
+        let err = |m: String| err_at(span.clone(), m);
+        let what = format!("frame '{}'", f.name);
+        finite(&what, "xyz", &f.xyz).map_err(err)?;
+        finite(&what, "rpy", &f.rpy).map_err(err)?;
+        let pf = frame_of(&by_name, &f.parent, &what).map_err(|e| err(message(e)))?;
         let parent = &frames[pf];
         let mut frame = Frame::new(
             f.name.clone(),
@@ -401,6 +434,38 @@ fn tree_model(
         dh: None,
     })
     .map_err(|e| err(e.to_string()))
+}
+
+/// The message of a parse error, to be restated at a line.
+fn message(e: Error) -> String {
+    match e {
+        Error::Parse { message, .. } => message,
+        other => other.to_string(),
+    }
+}
+
+/// `Err` naming the element and field unless every value is finite.
+fn finite(what: &str, field: &str, values: &[f64]) -> std::result::Result<(), String> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(format!(
+            "{what}: {field}[{i}] = {} is not finite",
+            values[i]
+        )),
+    }
+}
+
+/// The numbers of a tree-form joint that [`Model::new`] does not see as given: placement,
+/// axis and mimic coupling must be finite (the limits, drive and inertia are checked there).
+fn check_joint_numbers(j: &JointEntry, what: &str) -> std::result::Result<(), String> {
+    finite(what, "xyz", &j.xyz)?;
+    finite(what, "rpy", &j.rpy)?;
+    finite(what, "axis", &j.axis)?;
+    if let Some(m) = &j.mimic {
+        finite(what, "mimic multiplier", &[m.multiplier])?;
+        finite(what, "mimic offset", &[m.offset])?;
+    }
+    Ok(())
 }
 
 /// Reads a robot description from a TOML file.
@@ -491,17 +556,13 @@ fn tree_entries(model: &Model, file: &mut RobotFile) {
             .parent
             .map_or(root_name.clone(), |p| body_frame[p].clone());
         let (xyz, rpy) = xyz_rpy(&j.parent_from_joint);
-        let mimic = model
-            .joints()
-            .iter()
-            .position(|o| o.coupling.index == j.coupling.index)
-            .filter(|&m| m != i)
-            .map(|m| MimicEntry {
-                joint: model.joints()[m].name.clone(),
-                multiplier: j.coupling.multiplier,
-                offset: j.coupling.offset,
-            });
-        file.joints.push(JointEntry {
+        let master = model.dof_joint(j.coupling.index);
+        let mimic = (master.name != j.name).then(|| MimicEntry {
+            joint: master.name.clone(),
+            multiplier: j.coupling.multiplier,
+            offset: j.coupling.offset,
+        });
+        file.joints.push(toml::Spanned::new(0..0, JointEntry {
             name: j.name.clone(),
             kind: j.kind,
             parent,
@@ -511,21 +572,25 @@ fn tree_entries(model: &Model, file: &mut RobotFile) {
             axis: (*j.axis().as_ref()).into(),
             mimic,
             common: Common::from_parts(&j.limits, &model.link_inertias()[i], &j.drive),
-        });
+        }));
     }
+    let body_frames: std::collections::HashSet<&String> = body_frame.iter().collect();
     for f in frames.iter().skip(1) {
-        if body_frame.contains(&f.name) {
+        if body_frames.contains(&f.name) {
             continue;
         }
         let parent = f
             .parent
             .map_or(root_name.clone(), |p| body_frame[p].clone());
         let (xyz, rpy) = xyz_rpy(&f.joint_from_frame);
-        file.frames.push(FrameEntry {
-            name: f.name.clone(),
-            parent,
-            xyz,
-            rpy,
-        });
+        file.frames.push(toml::Spanned::new(
+            0..0,
+            FrameEntry {
+                name: f.name.clone(),
+                parent,
+                xyz,
+                rpy,
+            },
+        ));
     }
 }

@@ -65,7 +65,7 @@ pub use orientation::{OrientationInterp, OrientationPoint};
 pub use path::{Path, PathPoint};
 pub use piecewise::{Piecewise, MAX_PIECES};
 pub use polynomial::{PolyKind, Polynomial};
-pub use sample::{sample, Samples};
+pub use sample::{sample, Samples, MAX_SAMPLE_BYTES};
 pub use spline::{global_polynomial, CubicSpline, EndConditions};
 pub use spline_path::SplinePath;
 pub use sync::{synchronise, JointLaw, LawKind, SyncOptions};
@@ -165,6 +165,29 @@ pub(crate) fn check_positive(what: &str, v: f64) -> crate::Result<()> {
             what,
             format!("{v} (must be finite and > 0)"),
         ))
+    }
+}
+
+/// Checks that a law built from finite data can be evaluated: at its knots `times` and the
+/// middle of each interval every position, velocity, acceleration and jerk is finite. Values
+/// near the top of the double range (a spline through ±1e308) overflow in the coefficients
+/// even though every input is finite; the answer would be NaN.
+pub(crate) fn check_representable(
+    law: &impl TimingLaw,
+    times: &[f64],
+    what: &str,
+) -> crate::Result<()> {
+    let finite = |p: Point| [p.q, p.qd, p.qdd, p.qddd].iter().all(|v| v.is_finite());
+    let mids = times.windows(2).map(|w| 0.5 * (w[0] + w[1]));
+    match times.iter().copied().chain(mids).find(|&t| !finite(law.eval(t))) {
+        None => Ok(()),
+        Some(t) => Err(crate::Error::invalid(
+            what,
+            format!(
+                "the trajectory overflows the double range at t = {t} (its values or their \
+                 derivatives are not finite): scale the values down"
+            ),
+        )),
     }
 }
 

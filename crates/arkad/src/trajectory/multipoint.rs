@@ -74,7 +74,9 @@ impl CubicSegments {
         check_finite1("v0", v0)?;
         check_finite1("v1", v1)?;
         let v = computed_velocities(t, q, v0, v1)?;
-        Self::with_velocities(t, q, &v)
+        let segments = Self::with_velocities(t, q, &v)?;
+        super::check_representable(&segments, t, "positions")?;
+        Ok(segments)
     }
 
     /// The velocities at the points.

@@ -69,7 +69,24 @@ fn derivs(p: &Point) -> [f64; 4] {
 impl Polynomial {
     /// The law of `kind` from `start` to `end` in `duration` (s). Only the first `m`
     /// derivatives of each [`Point`] are used (see [`PolyKind::conditions`]).
+    ///
+    /// A zero-length move at rest (`start == end`, zero derivatives) is a valid move of
+    /// duration 0; any other duration must be positive and long enough that the coefficients
+    /// stay within the double range (1e-300 s is not).
     pub fn new(kind: PolyKind, start: Point, end: Point, duration: f64) -> Result<Self> {
+        let at_rest = |p: &Point| p.qd == 0.0 && p.qdd == 0.0 && p.qddd == 0.0;
+        if duration == 0.0 && start.q == end.q && at_rest(&start) && at_rest(&end) {
+            check_finite1("q0", start.q)?;
+            let mut c = [0.0; 8];
+            c[0] = start.q;
+            return Ok(Self { kind, duration, c });
+        }
+        let law = Self::solve(kind, start, end, duration)?;
+        super::check_representable(&law, &[0.0, duration], "duration")?;
+        Ok(law)
+    }
+
+    fn solve(kind: PolyKind, start: Point, end: Point, duration: f64) -> Result<Self> {
         check_positive("duration", duration)?;
         for (name, v) in derivs(&start).iter().zip(["q0", "v0", "a0", "j0"]) {
             check_finite1(v, *name)?;
@@ -243,6 +260,10 @@ impl Polynomial {
 
     /// The r-th time derivative at `t` (clamped to `[0, T]`).
     pub fn derivative(&self, t: f64, r: usize) -> f64 {
+        if self.duration == 0.0 {
+            // The zero-length move: a point at rest.
+            return if r == 0 { self.c[0] } else { 0.0 };
+        }
         let tau = (t / self.duration).clamp(0.0, 1.0);
         let deg = self.kind.degree();
         if r > deg {

@@ -53,7 +53,20 @@ impl Samples {
     }
 }
 
-/// Samples `traj` every `dt` seconds over `[0, T]`, the last sample at exactly `T`.
+/// The most memory [`sample`] fills: 256 MiB of samples. It also bounds the CSV that
+/// [`Samples::write_csv`] writes to well under 1 GiB (a row of `1 + 4n` numbers of at most
+/// 24 characters against the `8 + 32n` bytes of a sample and its row).
+pub const MAX_SAMPLE_BYTES: usize = 256 << 20;
+
+/// The memory [`sample`] takes per sample of `n` joints: the time, the row's vector header
+/// and its `n` points.
+fn bytes_per_sample(n: usize) -> usize {
+    std::mem::size_of::<f64>() + std::mem::size_of::<Vec<Point>>() + n * std::mem::size_of::<Point>()
+}
+
+/// Samples `traj` every `dt` seconds over `[0, T]`, the last sample at exactly `T`. Errors:
+/// `dt` not finite and positive, or more samples than fit in [`MAX_SAMPLE_BYTES`] (the
+/// message gives the count, the size and the cap).
 pub fn sample(traj: &impl Trajectory, dt: f64) -> Result<Samples> {
     if !(dt.is_finite() && dt > 0.0) {
         return Err(Error::invalid(
@@ -63,10 +76,18 @@ pub fn sample(traj: &impl Trajectory, dt: f64) -> Result<Samples> {
     }
     let t_end = traj.duration();
     let steps = (t_end / dt).floor();
-    if steps > 1e8 {
+    let per_sample = bytes_per_sample(traj.dofs());
+    let cap = (MAX_SAMPLE_BYTES / per_sample) as f64;
+    if !(steps + 2.0 <= cap) {
         return Err(Error::invalid(
             "dt",
-            format!("{dt} s gives more than 10⁸ samples over {t_end} s"),
+            format!(
+                "{dt} s over the {t_end} s of the trajectory gives {:.3e} samples of {} joints                  ({:.3e} bytes), above the cap of {} MiB ({cap:.0} samples): give a larger step",
+                steps + 1.0,
+                traj.dofs(),
+                (steps + 1.0) * per_sample as f64,
+                MAX_SAMPLE_BYTES >> 20
+            ),
         ));
     }
     let steps = steps as usize;

@@ -118,8 +118,15 @@ fn thomas(a: &[f64], b: &mut [f64], c: &[f64], d: &mut [f64]) -> Result<()> {
 }
 
 impl CubicSpline {
-    /// The spline through `(t_k, q_k)` with end conditions `bc`.
+    /// The spline through `(t_k, q_k)` with end conditions `bc`. Errors: times not finite
+    /// and strictly increasing, values not finite, or a spline that overflows the double range.
     pub fn new(t: &[f64], q: &[f64], bc: EndConditions) -> Result<Self> {
+        let spline = Self::build(t, q, bc)?;
+        super::check_representable(&spline, t, "positions")?;
+        Ok(spline)
+    }
+
+    fn build(t: &[f64], q: &[f64], bc: EndConditions) -> Result<Self> {
         check_times(t)?;
         crate::error::check_len("positions", q.len(), t.len())?;
         crate::error::check_finite("positions", q)?;

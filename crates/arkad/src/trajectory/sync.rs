@@ -363,11 +363,8 @@ fn sync_poly(
                     .map_err(|e| joint_err(k, e))?;
                 t = t.max(law.duration());
             }
-            if t == 0.0 {
-                f64::MIN_POSITIVE.sqrt()
-            } else {
-                t
-            }
+            // Every move has zero length: a valid move of duration 0.
+            t
         }
     };
     let mut laws = Vec::with_capacity(moves.len());

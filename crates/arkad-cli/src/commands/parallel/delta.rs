@@ -167,6 +167,13 @@ fn ik(common: &Common, position: &str) -> CliResult {
                 arm + 1
             )))
         }
+        DeltaIkStatus::MirrorAssembly { reached } => {
+            return Err(CliError::NoSolution(format!(
+                "position ({}, {}, {}) m is unreachable: the arms meet it only in the mirror \
+                 assembly above the base; those angles put the platform at ({:.6}, {:.6}, {:.6}) m",
+                p.x, p.y, p.z, reached.x, reached.y, reached.z
+            )))
+        }
         DeltaIkStatus::OutOfLimits { arm, angle } => {
             return Err(CliError::NoSolution(format!(
                 "position ({}, {}, {}) m needs arm {} at {:.4} {}, outside its actuator range {}",

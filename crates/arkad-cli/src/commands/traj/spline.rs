@@ -113,11 +113,33 @@ fn read_points(path: &Path) -> Result<Points, CliError> {
                 .into());
         }
     }
+    if table.len() < 2 {
+        let why = "a spline needs at least two points (rows after the header)";
+        return Err(match table.len() {
+            0 => table.header_error(format!("no points: {why}")),
+            _ => table.row_error(0, None, format!("one point only: {why}")),
+        }
+        .into());
+    }
     let all: Vec<usize> = (0..names.len()).collect();
-    let (mut times, mut rows) = (Vec::new(), Vec::new());
+    let (mut times, mut rows): (Vec<f64>, _) = (Vec::new(), Vec::new());
     for r in 0..table.len() {
         let cells = table.values(r, &all)?;
         if has_t {
+            if let Some(&prev) = times.last() {
+                if !(cells[0] > prev) {
+                    return Err(table
+                        .row_error(
+                            r,
+                            Some(1),
+                            format!(
+                                "t = {} is not after the previous point's t = {prev}: times must increase strictly",
+                                cells[0]
+                            ),
+                        )
+                        .into());
+                }
+            }
             times.push(cells[0]);
         }
         rows.push(cells[usize::from(has_t)..usize::from(has_t) + n].to_vec());
@@ -132,6 +154,10 @@ fn read_points(path: &Path) -> Result<Points, CliError> {
 /// Runs `arkad traj spline`.
 pub fn run(a: Args) -> CliResult {
     let (times, rows) = read_points(&a.points)?;
+    let in_file = |j: usize| {
+        let path = a.points.display().to_string();
+        move |e: arkad::Error| CliError::Input(format!("{path}: column q{}: {e}", j + 1))
+    };
     let t = match (times, a.times, a.duration) {
         (Some(_), Some(_), _) => {
             return Err(CliError::Input(
@@ -174,13 +200,16 @@ pub fn run(a: Args) -> CliResult {
                 a1: a1[j],
             },
             Bc::Heuristic => {
-                laws.push(Multi::Segments(CubicSegments::with_computed_velocities(
-                    &t, &q, v0[j], v1[j],
-                )?));
+                laws.push(Multi::Segments(
+                    CubicSegments::with_computed_velocities(&t, &q, v0[j], v1[j])
+                        .map_err(in_file(j))?,
+                ));
                 continue;
             }
         };
-        laws.push(Multi::Spline(CubicSpline::new(&t, &q, bc)?));
+        laws.push(Multi::Spline(
+            CubicSpline::new(&t, &q, bc).map_err(in_file(j))?,
+        ));
     }
     let traj = JointLaws { laws };
     if a.compare_polynomial {

@@ -46,6 +46,9 @@ impl<'a, 'input> Parser<'a, 'input> {
             )
         })?;
         let tensor = self.inertia_tensor(what, tensor_node)?;
+        if let Some(why) = crate::model::negative_moment(&tensor) {
+            return Err(self.err(tensor_node, format!("{what}<inertia>: {why}")));
+        }
         Ok(Inertia::new(mass, Vector3::zeros(), tensor).transformed(&link_from_inertial))
     }
 }

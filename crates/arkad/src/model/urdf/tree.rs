@@ -236,7 +236,11 @@ impl<'a, 'input> Parser<'a, 'input> {
             order.push(j);
             ready.extend(children[joints[j].child].iter().map(|&c| Reverse(c)));
         }
-        match (0..joints.len()).find(|j| !order.contains(j)) {
+        let mut ordered = vec![false; joints.len()];
+        for &j in &order {
+            ordered[j] = true;
+        }
+        match (0..joints.len()).find(|&j| !ordered[j]) {
             None => Ok(order),
             Some(j) => Err(self.err(
                 joints[j].node,

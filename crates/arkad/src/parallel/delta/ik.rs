@@ -40,6 +40,13 @@ pub enum DeltaIkStatus {
         /// The first such arm, 0–2.
         arm: usize,
     },
+    /// Every arm reaches it, but only in the mirror assembly (a point above the base): the
+    /// forward kinematics of the angles, the check every answer passes, puts the platform at
+    /// `reached` instead, where the robot is assembled.
+    MirrorAssembly {
+        /// Where the angles put the platform (m).
+        reached: Vector3<f64>,
+    },
 }
 
 /// The actuator angles for a platform position.
@@ -129,5 +136,22 @@ pub fn delta_ik(robot: &DeltaRobot, position: &Vector3<f64>) -> Result<DeltaIk> 
             }
         }
     }
+    if !matches!(status, DeltaIkStatus::Unreachable { .. }) {
+        // The opposite map: the answer must put the platform back at `position`.
+        let fk = super::fk::delta_fk(robot, &angles)?;
+        let scale = robot.upper_arm() + robot.lower_arm() + robot.base_radius();
+        if fk.position.iter().all(|v| v.is_finite())
+            && (fk.position - position).amax() > ROUND_TRIP_TOLERANCE * scale
+        {
+            status = DeltaIkStatus::MirrorAssembly {
+                reached: fk.position,
+            };
+        }
+    }
     Ok(DeltaIk { angles, status })
 }
+
+/// How far (relative to the robot's size) the forward kinematics of an IK answer may land from
+/// the target: rounding, with `acos` losing half the digits near the serial singularity,
+/// stays near 1e-8; the mirror assembly is off by twice the height above the base.
+const ROUND_TRIP_TOLERANCE: f64 = 1e-6;
