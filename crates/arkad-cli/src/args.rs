@@ -96,6 +96,12 @@ impl RobotArgs {
     /// Loads the robot and applies --tool, --payload and --gravity.
     pub fn load(&self, deg: bool) -> Result<Loaded, CliError> {
         let Loaded { mut model, full } = robots::load(&self.robot, self.ee.as_deref())?;
+        // A file's doubtful numbers are the user's to know of; the built-ins' are documented.
+        if std::path::Path::new(&self.robot).is_file() {
+            for w in full.warnings() {
+                eprintln!("warning: {w}");
+            }
+        }
         if let Some(t) = &self.tool {
             let [x, y, z, r, p, w] = parse_fixed::<6>("--tool", t, "x,y,z,roll,pitch,yaw")?;
             let k = if deg {

@@ -110,7 +110,12 @@ pub fn aba_derivatives<'a>(
     d.consts.gather(d.qdd.as_slice(), &mut d.joint.qdd);
     derivatives_pass(model, data, q, options);
     let d = &mut data.dynamics;
-    for m in [&mut d.cholesky, &mut d.minv, &mut d.dqdd_dq, &mut d.dqdd_dqd] {
+    for m in [
+        &mut d.cholesky,
+        &mut d.minv,
+        &mut d.dqdd_dq,
+        &mut d.dqdd_dqd,
+    ] {
         super::square(m, d.nq);
     }
     factor(&d.mass_matrix, &mut d.cholesky).map_err(|k| singular_inertia(model, k, false))?;

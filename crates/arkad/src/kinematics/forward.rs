@@ -58,5 +58,16 @@ pub fn update_frames(model: &Model, data: &mut Data) {
 pub fn ee_pose(model: &Model, data: &mut Data, q: &[f64]) -> Result<Transform> {
     forward_kinematics(model, data, q)?;
     update_frames(model, data);
-    Ok(data.world_from_ee)
+    let pose = data.world_from_ee;
+    if !pose.translation.vector.iter().all(|v| v.is_finite()) {
+        // Prismatic values near the top of the double range overflow when added up.
+        let largest = q.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        return Err(crate::Error::invalid(
+            "q",
+            format!(
+                "the pose overflows the double range (|q| up to {largest:e}): give smaller values"
+            ),
+        ));
+    }
+    Ok(pose)
 }

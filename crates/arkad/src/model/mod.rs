@@ -150,7 +150,7 @@ impl Model {
                 if let Some(v) = v {
                     if v.is_nan() {
                         return bad(format!(
-                            "joint '{}': {what} limit is NaN (must be a non-negative number)",
+                            "joint '{}': {what} limit is NaN (must be a number, at least 0)",
                             j.name
                         ));
                     }
@@ -185,9 +185,15 @@ impl Model {
                 nq - 1
             ));
         }
+        // The master of each index: the first joint with an identity coupling (a mimic may
+        // come before its master), else the first joint.
         let mut dof_joints = vec![usize::MAX; nq];
+        let identity = |j: &Joint| j.coupling.multiplier == 1.0 && j.coupling.offset == 0.0;
         for (i, j) in joints.iter().enumerate().rev() {
-            dof_joints[j.coupling.index] = i;
+            let k = j.coupling.index;
+            if dof_joints[k] == usize::MAX || identity(j) || !identity(&joints[dof_joints[k]]) {
+                dof_joints[k] = i;
+            }
         }
         if let Some(k) = dof_joints.iter().position(|&i| i == usize::MAX) {
             return bad(format!("configuration index {k} drives no joint"));
@@ -289,7 +295,9 @@ impl Model {
         &self.joints
     }
 
-    /// For each configuration index, the first joint it drives (the master of any mimics).
+    /// For each configuration index, the joint it drives directly, the master of any mimics:
+    /// the first joint with that index whose coupling is the identity (multiplier 1, offset
+    /// 0), else the first joint with that index.
     ///
     /// Panics if `index >= nq`.
     pub fn dof_joint(&self, index: usize) -> &Joint {

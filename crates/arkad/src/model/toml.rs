@@ -311,10 +311,8 @@ fn tree_model(
 ) -> Result<Model> {
     let err = |m: String| parse_error(source, None, m);
     // The 1-based line where an entry starts, so that its errors name file:line.
-    let line = |span: std::ops::Range<usize>| {
-        text.get(..span.start)
-            .map(|t| t.matches('\n').count() + 1)
-    };
+    let line =
+        |span: std::ops::Range<usize>| text.get(..span.start).map(|t| t.matches('\n').count() + 1);
     let err_at = |span: std::ops::Range<usize>, m: String| parse_error(source, line(span), m);
     let root = file.root.clone().unwrap_or_else(|| "world".into());
     let mut frames = vec![Frame::new(root.clone(), None, Transform::identity())];
@@ -562,17 +560,20 @@ fn tree_entries(model: &Model, file: &mut RobotFile) {
             multiplier: j.coupling.multiplier,
             offset: j.coupling.offset,
         });
-        file.joints.push(toml::Spanned::new(0..0, JointEntry {
-            name: j.name.clone(),
-            kind: j.kind,
-            parent,
-            child: body_frame[i].clone(),
-            xyz,
-            rpy,
-            axis: (*j.axis().as_ref()).into(),
-            mimic,
-            common: Common::from_parts(&j.limits, &model.link_inertias()[i], &j.drive),
-        }));
+        file.joints.push(toml::Spanned::new(
+            0..0,
+            JointEntry {
+                name: j.name.clone(),
+                kind: j.kind,
+                parent,
+                child: body_frame[i].clone(),
+                xyz,
+                rpy,
+                axis: (*j.axis().as_ref()).into(),
+                mimic,
+                common: Common::from_parts(&j.limits, &model.link_inertias()[i], &j.drive),
+            },
+        ));
     }
     let body_frames: std::collections::HashSet<&String> = body_frame.iter().collect();
     for f in frames.iter().skip(1) {

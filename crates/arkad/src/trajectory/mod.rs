@@ -179,7 +179,12 @@ pub(crate) fn check_representable(
 ) -> crate::Result<()> {
     let finite = |p: Point| [p.q, p.qd, p.qdd, p.qddd].iter().all(|v| v.is_finite());
     let mids = times.windows(2).map(|w| 0.5 * (w[0] + w[1]));
-    match times.iter().copied().chain(mids).find(|&t| !finite(law.eval(t))) {
+    match times
+        .iter()
+        .copied()
+        .chain(mids)
+        .find(|&t| !finite(law.eval(t)))
+    {
         None => Ok(()),
         Some(t) => Err(crate::Error::invalid(
             what,

@@ -61,7 +61,9 @@ pub const MAX_SAMPLE_BYTES: usize = 256 << 20;
 /// The memory [`sample`] takes per sample of `n` joints: the time, the row's vector header
 /// and its `n` points.
 fn bytes_per_sample(n: usize) -> usize {
-    std::mem::size_of::<f64>() + std::mem::size_of::<Vec<Point>>() + n * std::mem::size_of::<Point>()
+    std::mem::size_of::<f64>()
+        + std::mem::size_of::<Vec<Point>>()
+        + n * std::mem::size_of::<Point>()
 }
 
 /// Samples `traj` every `dt` seconds over `[0, T]`, the last sample at exactly `T`. Errors:

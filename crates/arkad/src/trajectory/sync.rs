@@ -257,6 +257,12 @@ pub fn synchronise(
     for (k, (m, l)) in moves.iter().zip(&limits).enumerate() {
         let lim = law_limits(kind, l);
         let law = match kind {
+            // Every move has zero length: valid moves of duration 0, the minimum-time laws.
+            LawKind::Trapezoidal if t == 0.0 => {
+                Trapezoidal::min_time(m.q0, m.q1, lim.velocity, lim.acceleration)
+                    .map(JointLaw::Trapezoidal)
+            }
+            _ if t == 0.0 => DoubleS::min_time(*m, lim).map(JointLaw::DoubleS),
             LawKind::Trapezoidal if is_rest(m) => {
                 Trapezoidal::with_duration_acceleration(m.q0, m.q1, t, lim.acceleration)
                     .map(JointLaw::Trapezoidal)

@@ -33,14 +33,13 @@ impl<'a, 'input> Parser<'a, 'input> {
         }))
     }
 
-    /// The coupling of model joint `i`, a mimic, on the configuration index of its master,
-    /// whose coupling in `tree` is already set. The master must exist, be movable, not be a
-    /// mimic itself and come before `i` in the joint order.
+    /// The coupling of a mimic joint on the configuration index of its master, whose coupling
+    /// in `tree` is already set. The master must exist, be movable and not be a mimic itself;
+    /// it may come before or after the mimic.
     pub(super) fn mimic_coupling(
         &self,
         what: &str,
         m: &MimicDesc<'a, 'input>,
-        i: usize,
         elements: &Elements<'a, 'input>,
         tree: &Tree,
     ) -> Result<Coupling> {
@@ -61,16 +60,6 @@ impl<'a, 'input> Parser<'a, 'input> {
                 m.node,
                 format!(
                     "{what}mimics joint '{}', which is itself a mimic joint",
-                    m.master
-                ),
-            ));
-        }
-        if mi > i {
-            return Err(self.err(
-                m.node,
-                format!(
-                    "{what}mimics joint '{}', which comes after it in the joint order \
-                     (parents first, then file order): list the master first",
                     m.master
                 ),
             ));

@@ -260,24 +260,31 @@ impl<'a, 'input> Parser<'a, 'input> {
         order: &[usize],
         tree: &mut Tree,
     ) -> Result<()> {
+        // The masters first, in joint order, so that a mimic may come before its master
+        // (element order carries no meaning).
         let mut next = 0;
         for &j in order {
             let (Some(i), desc) = (tree.model_index[j], &elements.joints[j]) else {
                 continue;
             };
-            let what = format!("joint '{}': ", desc.name);
-            tree.joints[i].coupling = match &desc.mimic {
-                None => {
-                    let (multiplier, offset) = desc.coupling.unwrap_or((1.0, 0.0));
-                    next += 1;
-                    Coupling {
-                        index: next - 1,
-                        multiplier,
-                        offset,
-                    }
-                }
-                Some(m) => self.mimic_coupling(&what, m, i, elements, tree)?,
+            if desc.mimic.is_none() {
+                let (multiplier, offset) = desc.coupling.unwrap_or((1.0, 0.0));
+                next += 1;
+                tree.joints[i].coupling = Coupling {
+                    index: next - 1,
+                    multiplier,
+                    offset,
+                };
+            }
+        }
+        for &j in order {
+            let (Some(i), desc) = (tree.model_index[j], &elements.joints[j]) else {
+                continue;
             };
+            if let Some(m) = &desc.mimic {
+                let what = format!("joint '{}': ", desc.name);
+                tree.joints[i].coupling = self.mimic_coupling(&what, m, elements, tree)?;
+            }
         }
         Ok(())
     }

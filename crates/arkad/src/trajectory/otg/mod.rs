@@ -56,6 +56,12 @@ impl KinematicState {
     }
 }
 
+/// The limits the generator accepts, `[1e-6, 1e6]` in SI units (m or rad per s, s², s³): the
+/// root finders' tolerances are set for robot scales, and far outside them the answers lose
+/// every digit (limits of 1e50 gave a duration of exactly 0 instead of ≈ 7e-17 s, 1e300 a
+/// numerical failure). Rescale the problem's units to stay inside (mm instead of m, …).
+pub const OTG_LIMIT_RANGE: [f64; 2] = [1e-6, 1e6];
+
 /// The input of one OTG calculation.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct OtgInput {
@@ -65,11 +71,11 @@ pub struct OtgInput {
     /// Where they must arrive; must be within the limits, including the velocity the target
     /// acceleration implies (`v_f ∓ a_f|a_f|/(2 j_max)` within `±v_max`).
     pub target: KinematicState,
-    /// Velocity limit per joint (> 0).
+    /// Velocity limit per joint, within [`OTG_LIMIT_RANGE`].
     pub max_velocity: Vec<f64>,
-    /// Acceleration limit per joint (> 0).
+    /// Acceleration limit per joint, within [`OTG_LIMIT_RANGE`].
     pub max_acceleration: Vec<f64>,
-    /// Jerk limit per joint (> 0).
+    /// Jerk limit per joint, within [`OTG_LIMIT_RANGE`].
     pub max_jerk: Vec<f64>,
     /// A lower bound on the duration (Ruckig's `minimum_duration`): the result is the smallest
     /// duration at least this long that every joint can take. `None` for the time optimum.
@@ -113,6 +119,16 @@ impl OtgInput {
                     return Err(Error::invalid(
                         joint(),
                         format!("{name} is {v} (must be finite and > 0)"),
+                    ));
+                }
+                let [lo, hi] = OTG_LIMIT_RANGE;
+                if !(lo..=hi).contains(&v) {
+                    return Err(Error::invalid(
+                        joint(),
+                        format!(
+                            "{name} is {v}, outside the range [{lo:e}, {hi:e}] the generator \
+                             accepts (rescale the units)"
+                        ),
                     ));
                 }
             }
