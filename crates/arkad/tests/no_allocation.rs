@@ -20,6 +20,9 @@ use arkad::parallel::{
 
 struct Counting;
 
+/// The tests of this binary run one at a time: the counters are shared by counted threads.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 /// Bytes allocated and not yet freed by counted threads, and the most there ever were.
 static LIVE: AtomicIsize = AtomicIsize::new(0);
@@ -68,6 +71,7 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn hot_paths_do_not_allocate() {
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     COUNTED.with(|c| c.set(true));
     parallel_hot_paths_do_not_allocate();
     for b in BUILTINS {
@@ -114,6 +118,7 @@ fn forward_kinematics_of_a_long_chain_is_small() {
         );
     }
     urdf += "</robot>\n";
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     COUNTED.with(|c| c.set(true));
     let start = LIVE.load(Ordering::SeqCst);
     PEAK.store(start, Ordering::SeqCst);
