@@ -393,8 +393,12 @@ impl Plant<'_> {
                     self.tau[i] = kp[i] * (target[i] - q[i]) - kd[i] * qd[i];
                 }
                 if *gravity_compensation {
-                    let g = gravity(self.model, self.data, q)?;
-                    self.tau.iter_mut().zip(g.iter()).for_each(|(t, g)| *t += g);
+                    match gravity(self.model, self.data, q) {
+                        Ok(g) => self.tau.iter_mut().zip(g.iter()).for_each(|(t, g)| *t += g),
+                        // Overflow (see `acceleration`): the run diverges.
+                        Err(Error::InvalidArgument { .. }) => self.tau.fill(f64::NAN),
+                        Err(e) => return Err(e),
+                    }
                 }
             }
             TorqueLaw::ComputedTorque { reference, kp, kd } => {
@@ -403,8 +407,12 @@ impl Plant<'_> {
                 for i in 0..q.len() {
                     cmd[i] = qddr[i] + kd[i] * (qdr[i] - qd[i]) + kp[i] * (qr[i] - q[i]);
                 }
-                let tau = rnea(self.model, self.data, q, qd, cmd, &self.options)?;
-                self.tau.copy_from_slice(tau.as_slice());
+                match rnea(self.model, self.data, q, qd, cmd, &self.options) {
+                    Ok(tau) => self.tau.copy_from_slice(tau.as_slice()),
+                    // A command that overflows (see `acceleration`): the run diverges.
+                    Err(Error::InvalidArgument { .. }) => self.tau.fill(f64::NAN),
+                    Err(e) => return Err(e),
+                }
             }
         }
         Ok(())
@@ -419,9 +427,17 @@ impl SecondOrderSystem for Plant<'_> {
             return Ok(());
         }
         self.torque(t, q, qd)?;
-        qdd.copy_from_slice(
-            aba(self.model, self.data, q, qd, &self.tau, &self.options)?.as_slice(),
-        );
+        if self.tau.iter().any(|v| !v.is_finite()) {
+            qdd.fill(f64::NAN);
+            return Ok(());
+        }
+        match aba(self.model, self.data, q, qd, &self.tau, &self.options) {
+            Ok(a) => qdd.copy_from_slice(a.as_slice()),
+            // Every argument was checked when the run began and q, q̇, τ are finite here: an
+            // invalid argument now is q̈ overflowing, a run that diverged.
+            Err(Error::InvalidArgument { .. }) => qdd.fill(f64::NAN),
+            Err(e) => return Err(e),
+        }
         Ok(())
     }
 }
