@@ -236,7 +236,11 @@ impl<'a, 'input> Parser<'a, 'input> {
             order.push(j);
             ready.extend(children[joints[j].child].iter().map(|&c| Reverse(c)));
         }
-        match (0..joints.len()).find(|j| !order.contains(j)) {
+        let mut ordered = vec![false; joints.len()];
+        for &j in &order {
+            ordered[j] = true;
+        }
+        match (0..joints.len()).find(|&j| !ordered[j]) {
             None => Ok(order),
             Some(j) => Err(self.err(
                 joints[j].node,
@@ -256,24 +260,31 @@ impl<'a, 'input> Parser<'a, 'input> {
         order: &[usize],
         tree: &mut Tree,
     ) -> Result<()> {
+        // The masters first, in joint order, so that a mimic may come before its master
+        // (element order carries no meaning).
         let mut next = 0;
         for &j in order {
             let (Some(i), desc) = (tree.model_index[j], &elements.joints[j]) else {
                 continue;
             };
-            let what = format!("joint '{}': ", desc.name);
-            tree.joints[i].coupling = match &desc.mimic {
-                None => {
-                    let (multiplier, offset) = desc.coupling.unwrap_or((1.0, 0.0));
-                    next += 1;
-                    Coupling {
-                        index: next - 1,
-                        multiplier,
-                        offset,
-                    }
-                }
-                Some(m) => self.mimic_coupling(&what, m, i, elements, tree)?,
+            if desc.mimic.is_none() {
+                let (multiplier, offset) = desc.coupling.unwrap_or((1.0, 0.0));
+                next += 1;
+                tree.joints[i].coupling = Coupling {
+                    index: next - 1,
+                    multiplier,
+                    offset,
+                };
+            }
+        }
+        for &j in order {
+            let (Some(i), desc) = (tree.model_index[j], &elements.joints[j]) else {
+                continue;
             };
+            if let Some(m) = &desc.mimic {
+                let what = format!("joint '{}': ", desc.name);
+                tree.joints[i].coupling = self.mimic_coupling(&what, m, elements, tree)?;
+            }
         }
         Ok(())
     }
