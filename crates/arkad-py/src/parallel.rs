@@ -145,7 +145,8 @@ impl Delta {
     }
 
     /// Actuator angles for a platform position (3,): "angles" (3,), "status" ("reachable",
-    /// "out_of_limits", "unreachable"), "reachable".
+    /// "out_of_limits", "unreachable", "mirror_assembly": the angles assemble the platform
+    /// elsewhere), "reachable".
     fn ik<'py>(&self, py: Python<'py>, p: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
         let p = fixed::<3>(p, "p")?;
         let ik = delta_ik(&self.robot, &Vector3::from(p)).or_py()?;
@@ -155,6 +156,7 @@ impl Delta {
             DeltaIkStatus::Reachable => "reachable",
             DeltaIkStatus::OutOfLimits { .. } => "out_of_limits",
             DeltaIkStatus::Unreachable { .. } => "unreachable",
+            DeltaIkStatus::MirrorAssembly { .. } => "mirror_assembly",
         };
         d.set_item("status", status)?;
         d.set_item("reachable", ik.reachable())?;
