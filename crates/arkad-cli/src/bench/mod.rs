@@ -12,6 +12,7 @@ pub mod dynamics;
 pub mod ik;
 pub mod parallel;
 pub mod serial;
+pub mod topp;
 pub mod trajectory;
 
 /// Median ns per call of `f` over `pool`: `warmup` calls, then `reps` timed loops of `iters`

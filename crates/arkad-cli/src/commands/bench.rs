@@ -6,7 +6,7 @@ use serde_json::{json, Map, Value};
 
 use crate::args::RobotArgs;
 use crate::bench::serial::{measure, pinocchio_ns, Timings};
-use crate::bench::{ik, parallel, trajectory};
+use crate::bench::{ik, parallel, topp, trajectory};
 use crate::output::print_json;
 use crate::{CliError, CliResult};
 
@@ -24,15 +24,22 @@ pub struct Args {
     /// IK targets for the solve-rate statistics (0 to skip them).
     #[arg(long, default_value_t = 10_000)]
     ik_targets: usize,
-    /// Machine-readable output: {"robot": …, "ns_per_call": {"fk": …, …}}.
+    /// Machine-readable output: {"robot": …, "ns_per_call": {"fk": …, …}, …, "topp": {…}}.
     #[arg(long)]
     json: bool,
+    /// Time only this entry: `topp` (the time-optimal parameterisation; JSON
+    /// {"topp": {"ns_per_call", "case"}}, `case` the paths and limits timed).
+    #[arg(long, value_parser = ["topp"])]
+    only: Option<String>,
 }
 
 /// Times each algorithm and prints the table or the JSON object.
 pub fn run(args: Args) -> CliResult {
     if args.iters == 0 {
         return Err(CliError::Input("--iters must be at least 1".into()));
+    }
+    if args.only.is_some() {
+        return run_topp(args.iters, args.reps, args.json, true);
     }
     if let Some(b) = arkad::parallel::robots::find(&args.robot.robot) {
         return run_parallel(b.name, args.iters, args.reps, args.json);
@@ -81,6 +88,8 @@ pub fn run(args: Args) -> CliResult {
         if let Some((_, p)) = ik_peers {
             v["ik_peers"] = p;
         }
+        let (ns, case) = topp::measure(args.iters, args.reps)?;
+        v["topp"] = json!({"ns_per_call": ns, "case": case});
         return print_json(&v);
     }
     outln!(
@@ -132,6 +141,26 @@ pub fn run(args: Args) -> CliResult {
         };
         outln!("{k:<16} {v:>10.1} {peer:>10} {ratio:>7}  {what}")?;
     }
+    run_topp(args.iters, args.reps, false, false)
+}
+
+/// The `topp` entry alone (`--only topp`, JSON or a line) or as the last line of the table.
+fn run_topp(iters: usize, reps: usize, json_out: bool, alone: bool) -> CliResult {
+    let (ns, case) = topp::measure(iters, reps)?;
+    if json_out {
+        return print_json(&json!({"topp": {"ns_per_call": ns, "case": case}}));
+    }
+    if alone {
+        outln!("median of {reps} loops of {} calls", iters.min(2_000))?;
+    }
+    outln!(
+        "{:<16} {ns:>10.1} {:>10} {:>7}  TOPP-RA, panda 7 joints, N = {}, velocity, acceleration and {} % torque limits",
+        "topp",
+        "-",
+        "-",
+        topp::GRID,
+        topp::TORQUE_SCALE * 100.0
+    )?;
     Ok(())
 }
 

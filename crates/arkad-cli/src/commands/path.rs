@@ -61,6 +61,9 @@ pub enum LawArg {
     Poly5,
     /// 7th-order polynomial.
     Poly7,
+    /// Time-optimal under the model's joint velocity, acceleration and torque limits
+    /// (TOPP-RA on the IK-mapped path; --vmax is then the end-effector speed limit).
+    Topp,
 }
 
 /// Options of `arkad path`.
@@ -211,6 +214,7 @@ fn finish(
     orientation: OrientationInterp,
 ) -> CliResult {
     let kind = match a.law {
+        LawArg::Topp => return topp_law(a, model, seed, &path, &orientation),
         LawArg::DoubleS => LawKind::DoubleS,
         LawArg::Trapezoid => LawKind::Trapezoidal,
         LawArg::Poly3 => LawKind::Cubic,
@@ -278,6 +282,28 @@ fn finish(
         )));
     }
     Ok(())
+}
+
+/// `--law topp`: `arkad traj topp` on the IK-mapped path (`commands/traj/topp.rs`).
+fn topp_law(
+    a: &Args,
+    model: &arkad::Model,
+    seed: &[f64],
+    path: &impl Path,
+    orientation: &OrientationInterp,
+) -> CliResult {
+    if a.amax.is_some() || a.jmax.is_some() || a.duration.is_some() || a.micro_interpolation {
+        return Err(CliError::Input(
+            "--law topp takes the model's joint limits and --vmax (end-effector speed) only, not --amax, --jmax, --duration or --micro-interpolation".into(),
+        ));
+    }
+    let out = crate::commands::traj::topp::ToppOutput {
+        dt: a.dt,
+        json: a.json,
+        csv: a.csv.clone(),
+        svg: a.svg.clone(),
+    };
+    crate::commands::traj::topp::run_cartesian(model, seed, path, orientation, a.vmax, 100, &out)
 }
 
 fn row_rpy(s: &CartesianSample) -> [f64; 3] {

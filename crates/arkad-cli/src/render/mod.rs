@@ -9,6 +9,7 @@ pub mod path;
 pub mod plot;
 pub mod simulate;
 pub mod spline;
+pub mod topp;
 pub mod traj;
 pub mod workspace;
 

@@ -12,6 +12,7 @@ mod html;
 mod model;
 mod parallel;
 mod timing;
+mod topp;
 mod trajectory;
 mod workspace;
 
@@ -118,6 +119,7 @@ fn serial_report(model: &arkad::Model, args: &Args) -> Result<(String, Summary),
     let home = arkad::analysis::home_configuration(model);
     let sampled = workspace::sample(model, args.samples, args.seed)?;
     let demo = trajectory::compute(model, has_dynamics)?;
+    let topp_demo = topp::compute(model, &demo.ptp, has_dynamics)?;
     let tracking = if has_dynamics {
         Some(closed_loop::compute(model, &demo.ptp)?)
     } else {
@@ -138,6 +140,7 @@ fn serial_report(model: &arkad::Model, args: &Args) -> Result<(String, Summary),
             ("model", "Model"),
             ("workspace", "Workspace"),
             ("trajectory", "Trajectory"),
+            ("topp", "Time-optimal"),
             ("closed-loop", "Closed loop"),
             ("timing", "Timing"),
         ],
@@ -145,6 +148,7 @@ fn serial_report(model: &arkad::Model, args: &Args) -> Result<(String, Summary),
     model::section(&mut page, model, &home, has_dynamics)?;
     workspace::section(&mut page, model, &sampled)?;
     trajectory::section(&mut page, model, &demo, has_dynamics)?;
+    topp::section(&mut page, model, &demo, topp_demo.as_ref())?;
     closed_loop::section(&mut page, model, tracking.as_ref())?;
     let note = timings
         .as_ref()
@@ -183,6 +187,13 @@ fn serial_report(model: &arkad::Model, args: &Args) -> Result<(String, Summary),
             demo.line.duration,
             ik_failures
         ),
+        match topp_demo.as_ref().and_then(|t| t.param.duration) {
+            Some(d) => format!(
+                "time-optimal (TOPP-RA) under the torque limits: {d:.3} s against the double-S {:.3} s",
+                demo.ptp.duration()
+            ),
+            None => "time-optimal (TOPP-RA): none".to_string(),
+        },
     ];
     lines.push(match &tracking {
         Some(t) => format!(

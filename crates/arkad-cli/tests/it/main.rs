@@ -12,6 +12,7 @@
 mod cli;
 mod cli_calibrate;
 mod cli_ik_algebraic;
+mod cli_topp;
 mod cli_traj;
 mod common;
 mod report;

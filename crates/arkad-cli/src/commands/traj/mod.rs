@@ -5,6 +5,7 @@
 use std::path::PathBuf;
 
 pub mod spline;
+pub mod topp;
 
 use arkad::trajectory::Trapezoidal;
 use arkad::trajectory::{sample, Samples};
@@ -39,6 +40,9 @@ enum Law {
     DoubleS(PtpArgs),
     /// Multi-point cubic spline through the points of a CSV file.
     Spline(spline::Args),
+    /// Time-optimal parameterisation (TOPP-RA) of the joint path through the points of a CSV
+    /// file under the velocity, acceleration and torque limits.
+    Topp(topp::Args),
 }
 
 /// Output options shared by the trajectory commands.
@@ -105,6 +109,7 @@ pub fn run(args: Args) -> CliResult {
         Law::Trapezoid(a) => ptp(LawKind::Trapezoidal, a),
         Law::DoubleS(a) => ptp(LawKind::DoubleS, a),
         Law::Spline(a) => spline::run(a),
+        Law::Topp(a) => topp::run(a),
     }
 }
 

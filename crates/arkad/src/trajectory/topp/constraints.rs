@@ -25,7 +25,8 @@
 //! torque limits hold whatever `ṡ ≤ ṡ̄_i` the solution takes.
 
 use super::lp2::HalfPlane;
-use crate::dynamics::{gravity, rnea, DynamicsOptions, FrictionModel};
+use super::path_dynamics::{path_torque_coefficients, PathDynamicsScratch};
+use crate::dynamics::{DynamicsOptions, FrictionModel};
 use crate::error::{check_len, Error, Result};
 use crate::kinematics::compute_ee_jacobian;
 use crate::model::{Data, Model};
@@ -147,7 +148,7 @@ impl ToppConstraints {
 /// Scratch for the torque rows (sized by the model, so filling allocates nothing).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct RowScratch {
-    zeros: Vec<f64>,
+    dynamics: PathDynamicsScratch,
     a: Vec<f64>,
     b: Vec<f64>,
     c: Vec<f64>,
@@ -155,14 +156,9 @@ pub(crate) struct RowScratch {
 }
 
 impl RowScratch {
-    pub fn resize(&mut self, nq: usize) {
-        for v in [
-            &mut self.zeros,
-            &mut self.a,
-            &mut self.b,
-            &mut self.c,
-            &mut self.viscous,
-        ] {
+    pub fn resize(&mut self, nq: usize, joints: usize) {
+        self.dynamics.resize(joints);
+        for v in [&mut self.a, &mut self.b, &mut self.c, &mut self.viscous] {
             v.clear();
             v.resize(nq, 0.0);
         }
@@ -258,20 +254,19 @@ fn torque_coefficients(
     ddq: &[f64],
     s: &mut RowScratch,
 ) -> Result<()> {
-    // Friction is added below, where its dependence on ṡ is known; the RNEA adds the motor
-    // inertia when asked.
-    let no_friction = DynamicsOptions {
-        motor_inertia: t.dynamics.motor_inertia,
-        friction: FrictionModel::Off,
-    };
-    s.c.copy_from_slice(gravity(model, data, q)?.as_slice());
-    s.a.copy_from_slice(rnea(model, data, q, &s.zeros, dq, &no_friction)?.as_slice());
-    s.b.copy_from_slice(rnea(model, data, q, dq, ddq, &no_friction)?.as_slice());
-    for k in 0..dq.len() {
-        s.a[k] -= s.c[k];
-        s.b[k] -= s.c[k];
-        s.viscous[k] = 0.0;
-    }
+    // Friction is added below, where its dependence on ṡ is known.
+    model.check_q("q", q)?;
+    path_torque_coefficients(
+        model,
+        data,
+        (q, dq, ddq),
+        t.dynamics.motor_inertia,
+        &mut s.dynamics,
+        &mut s.a,
+        &mut s.b,
+        &mut s.c,
+    );
+    s.viscous.fill(0.0);
     if t.dynamics.friction == FrictionModel::Off {
         return Ok(());
     }

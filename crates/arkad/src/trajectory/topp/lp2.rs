@@ -5,20 +5,32 @@
 //! Pham 2018, §IV): the range of `x` over the polygon (the one-step set, both ends), and the
 //! largest `u` for a given `x` (the greedy forward step).
 //!
-//! The range of `x` is the projection of the polygon onto the `x` axis, computed here by
-//! eliminating `u` (Fourier–Motzkin): a half-plane with `a = 0` bounds `x` directly; each pair
-//! of a lower bound on `u` (row `l`, `a_l < 0`) and an upper bound (row `r`, `a_r > 0`) gives,
-//! after adding `a_r`·(row `l`) and `−a_l`·(row `r`), both positive multiples,
+//! The range of `x` is the projection of the polygon onto the `x` axis. A half-plane with
+//! `a = 0` bounds `x` directly; the others bound `u` at a given `x`, from above (`a > 0`) or
+//! below (`a < 0`):
 //!
 //! ```text
-//! (a_r·b_l − a_l·b_r)·x ≤ a_r·g_l − a_l·g_r                                   (E1)
+//! U(x) = min_{a_r > 0} (g_r − b_r·x)/a_r,   L(x) = max_{a_l < 0} (g_l − b_l·x)/a_l       (E1)
+//! x is in the projection  ⇔  f(x) = U(x) − L(x) ≥ 0                                    (E2)
 //! ```
 //!
-//! and the polygon's projection is exactly the set of `x` satisfying every (E1) and every
-//! `a = 0` row. No division by a small `a` occurs, so a nearly vertical edge costs no accuracy.
-//! With `m` rows this is `O(m²)` multiply-adds — a few hundred for a 7-joint robot, cheaper
-//! than Seidel's randomised algorithm's bookkeeping at this size, and without its
-//! randomness: the answer is the exact vertex `x`, up to rounding.
+//! `U` is concave and `L` convex, both piecewise linear, so `f` is concave and the projection
+//! an interval. Its upper end is found by Newton's method on `f` from the upper bound of `x`
+//! (and the lower end likewise from below): at a point where `f < 0`, the rows `r`, `l`
+//! attaining `U` and `L` give the tangent of `f`, whose root is the intersection of the two
+//! lines,
+//!
+//! ```text
+//! x = (a_r·g_l − a_l·g_r) / (a_r·b_l − a_l·b_r)                                       (E3)
+//! ```
+//!
+//! (`a_r`·row `l` and `−a_l`·row `r` added, both positive multiples, so no division by a
+//! small `a`). A concave `f` lies below its tangents, so each step stays on the feasible side
+//! of the answer and never overshoots it; on a piecewise-linear `f` the iteration ends,
+//! exactly, at the vertex, once the tangent's pieces are the vertex's — after one to three
+//! steps in practice, each `O(m)` for `m` rows (Newton on a concave piecewise-linear function;
+//! the same vertex that Fourier–Motzkin elimination over all `O(m²)` pairs of rows finds,
+//! which the tests below check). No randomisation, unlike Seidel's algorithm.
 
 /// The half-plane `a·u + b·x ≤ g` in the plane of `(u, x) = (s̈, ṡ²)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -36,25 +48,11 @@ pub struct HalfPlane {
 const ROUNDING: f64 = 1e-12;
 
 /// The interval of `x` over the polygon `rows ∩ {x_lo ≤ x ≤ x_hi}`, or `None` when it is
-/// empty. Eq. (E1) of the module docs, over every pair of rows.
+/// empty: the `a = 0` rows first, then the two ends by Newton's method on (E2).
 pub fn x_range(rows: &[HalfPlane], x_lo: f64, x_hi: f64) -> Option<(f64, f64)> {
     let (mut lo, mut hi) = (x_lo, x_hi);
-    for (k, r) in rows.iter().enumerate() {
-        if r.a == 0.0 {
-            bound_x(r.b, r.g, r.g.abs(), &mut lo, &mut hi)?;
-            continue;
-        }
-        // Pair every row with each later row of the opposite sign of `a`.
-        for l in &rows[k + 1..] {
-            if l.a == 0.0 || (l.a > 0.0) == (r.a > 0.0) {
-                continue;
-            }
-            let (up, low) = if r.a > 0.0 { (r, l) } else { (l, r) };
-            let coef = up.a * low.b - low.a * up.b;
-            let p1 = up.a * low.g;
-            let p2 = low.a * up.g;
-            bound_x(coef, p1 - p2, p1.abs() + p2.abs(), &mut lo, &mut hi)?;
-        }
+    for r in rows.iter().filter(|r| r.a == 0.0) {
+        bound_x(r.b, r.g, r.g.abs(), &mut lo, &mut hi)?;
     }
     if lo > hi {
         if lo - hi <= ROUNDING * lo.abs().max(hi.abs()).max(1.0) {
@@ -63,7 +61,88 @@ pub fn x_range(rows: &[HalfPlane], x_lo: f64, x_hi: f64) -> Option<(f64, f64)> {
             return None;
         }
     }
-    Some((lo, hi))
+    let top = extreme(rows, hi, lo, Direction::Down)?;
+    let bottom = extreme(rows, lo, top, Direction::Up)?;
+    Some((bottom.min(top), top))
+}
+
+/// Which end of the projection [`extreme`] looks for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Direction {
+    /// The largest feasible `x`, searching down from the start.
+    Down,
+    /// The smallest, searching up.
+    Up,
+}
+
+/// The envelopes of (E1) at `x`: `(U, row of U, L, row of L, scale)`, `scale` the magnitude
+/// of the terms that made them (for the rounding test); `None` for a missing side.
+#[inline]
+fn envelopes(rows: &[HalfPlane], x: f64) -> (Option<(f64, usize)>, Option<(f64, usize)>, f64) {
+    let (mut up, mut low): (Option<(f64, usize)>, Option<(f64, usize)>) = (None, None);
+    let mut scale = 0.0f64;
+    for (k, r) in rows.iter().enumerate() {
+        if r.a == 0.0 {
+            continue;
+        }
+        let u = (r.g - r.b * x) / r.a;
+        if r.a > 0.0 {
+            if up.is_none_or(|(v, _)| u < v) {
+                up = Some((u, k));
+            }
+        } else if low.is_none_or(|(v, _)| u > v) {
+            low = Some((u, k));
+        }
+        scale = scale.max((r.g.abs() + (r.b * x).abs()) / r.a.abs());
+    }
+    (up, low, scale)
+}
+
+/// One end of the projection, by Newton's method on `f` of (E2) from `start` (module docs);
+/// `None` when no feasible `x` lies between `start` and `limit`.
+fn extreme(rows: &[HalfPlane], start: f64, limit: f64, dir: Direction) -> Option<f64> {
+    let mut x = start;
+    let mut pair = None;
+    // Each step moves to another piece of the concave f, so it takes at most one step per
+    // row; the bound only guards against a cycle made by rounding.
+    for _ in 0..rows.len() + 2 {
+        let (Some((u, r)), Some((l, k)), scale) = envelopes(rows, x) else {
+            // One side of u is unbounded: every x in the box is feasible.
+            return Some(x);
+        };
+        if u - l >= -ROUNDING * scale.max(1.0) || pair == Some((r, k)) {
+            // Feasible, or back on the vertex of the last step (rounding).
+            return Some(x);
+        }
+        pair = Some((r, k));
+        let (up, low) = (&rows[r], &rows[k]);
+        let coef = up.a * low.b - low.a * up.b;
+        let (p1, p2) = (up.a * low.g, low.a * up.g);
+        // f < 0 here, with slope coef/(a_r·a_l), of the sign of −coef (a_r > 0 > a_l): a
+        // tangent rising towards the side searched (or parallel lines) means, f being
+        // concave, f < 0 on that whole side.
+        let next = (p1 - p2) / coef;
+        let moves = match dir {
+            Direction::Down => coef > 0.0 && next < x,
+            Direction::Up => coef < 0.0 && next > x,
+        };
+        if !moves || !next.is_finite() {
+            return None;
+        }
+        let past = match dir {
+            Direction::Down => next < limit,
+            Direction::Up => next > limit,
+        };
+        if past {
+            let slack = ROUNDING * (p1.abs() + p2.abs()) / coef.abs();
+            if (next - limit).abs() > slack.max(ROUNDING * limit.abs()) {
+                return None;
+            }
+            return Some(limit);
+        }
+        x = next;
+    }
+    Some(x)
 }
 
 /// Narrows `[lo, hi]` by `coef·x ≤ rhs` (`scale`: magnitude of the terms of `rhs`); `None`

@@ -7,8 +7,20 @@
 //! constraint: on a uniform grid of N + 1 points, with `x = ṡ²` and `u = s̈` constant per
 //! interval, every constraint is linear in `(u, x)` ([`constraints`]); the controllable sets
 //! are computed backwards and the path velocity chosen greedily forwards
-//! ([`reachability`]), each step a two-variable LP solved exactly ([`lp2`]). The result is
-//! sampled in time by [`sample`] ([`sampling`]).
+//! ([`reachability`]), each step a two-variable LP solved exactly in `O(m)` for `m`
+//! constraint rows ([`lp2`]). The torque coefficients of every grid point come from one fused
+//! Newton-Euler pass (`path_dynamics.rs`: `M·q′`, `M·q″ + C(q, q′)·q′` and `g` share the joint
+//! transforms). The result is sampled in time by [`sample`] ([`sampling`]). Once a
+//! [`ToppWorkspace`] is sized, a solve allocates only the four vectors of its result.
+//!
+//! Drives ([`TorqueLimits::dynamics`] = [`DynamicsOptions::FULL`](crate::dynamics::DynamicsOptions::FULL);
+//! `arkad traj topp` without `--rigid`): the reflected motor inertia `G²·Jm` enters `m(s)` (the
+//! coefficient of `s̈`) and the `ṡ²` term, Coulomb friction the constant term `c(s)` on the side
+//! of the motion. Viscous friction is linear in `ṡ`, which no constraint of TOPP-RA's LP (linear
+//! in `s̈` and `ṡ²`) holds exactly: [`ViscousFriction::Omit`] leaves it out of the plan (the
+//! library's default), [`ViscousFriction::BoundByVelocityLimit`] bounds it conservatively by
+//! its value at the largest path velocity the velocity limits allow at each grid point (what
+//! the CLI and the report use whenever every joint has a velocity limit); see [`constraints`].
 //!
 //! | symbol | meaning |
 //! |---|---|
@@ -19,8 +31,9 @@
 //!
 //! The durations are `t_{i+1} − t_i = 2Δ_i/(ṡ_i + ṡ_{i+1})`. An exact solve puts the path
 //! velocity on the boundary of the constraints; toppra 0.6.10 instead lowers each forward
-//! step to `max(x − 1e-8, 0.9999·x)` against rounding, which [`StepMargin::Toppra`]
-//! reproduces for comparisons. The two differ by up to ~1e-3 in duration where ṡ nearly
+//! step by `min(1e-8, 1e-4·x)`, i.e. to `max(x − 1e-8, 0.9999·x)`, against rounding (the
+//! issue's "max(1e-8, 1e-4·ṡ²)" misreads toppra's code: it is the smaller of the two), which
+//! [`StepMargin::Toppra`] reproduces for comparisons. The two differ by up to ~1e-3 in duration where ṡ nearly
 //! vanishes under torque limits, either way: with collocated constraints the greedy step's
 //! reach `x + 2Δ·u_max(x)` need not grow with `x`, so a slightly lower `x_i` can even be
 //! faster later.
@@ -46,6 +59,7 @@
 pub mod constraints;
 pub mod grid;
 pub mod lp2;
+mod path_dynamics;
 pub mod reachability;
 pub mod sampling;
 
@@ -186,12 +200,12 @@ impl ToppWorkspace {
     /// Buffers for `model` on a grid of `intervals` intervals.
     pub fn new(model: &Model, intervals: usize) -> Self {
         let mut ws = Self::default();
-        ws.resize(model.nq(), intervals);
+        ws.resize(model.nq(), model.njoints(), intervals);
         ws
     }
 
     /// Resizes (allocating only when growing).
-    fn resize(&mut self, nq: usize, intervals: usize) {
+    fn resize(&mut self, nq: usize, joints: usize, intervals: usize) {
         let points = intervals + 1;
         self.grid.resize(nq, intervals);
         // Two rows per joint for accelerations and torques, and two for the window.
@@ -200,7 +214,7 @@ impl ToppWorkspace {
         for v in [&mut self.x_hi, &mut self.k_lo, &mut self.k_hi, &mut self.x] {
             v.resize(points, 0.0);
         }
-        self.scratch.resize(nq);
+        self.scratch.resize(nq, joints);
     }
 }
 
@@ -222,7 +236,7 @@ pub fn topp(
     check_len("path", path.dofs(), model.nq())?;
     constraints.validate(model.nq())?;
     let n = settings.intervals;
-    ws.resize(model.nq(), n);
+    ws.resize(model.nq(), model.njoints(), n);
     ws.grid.fill(path);
     for i in 0..=n {
         ws.x_hi[i] = constraints::fill_rows(

@@ -56,12 +56,14 @@ pub fn sample(
     };
     crate::error::check_len("path", path.dofs(), model.nq())?;
     let steps = (duration / dt).floor() as usize;
-    let mut times: Vec<f64> = (0..=steps).map(|k| k as f64 * dt).collect();
-    if duration - steps as f64 * dt > 1e-12 * duration.max(1.0) {
-        times.push(duration);
-    }
+    let tail = duration - steps as f64 * dt > 1e-12 * duration.max(1.0);
+    let times = (0..=steps)
+        .map(|k| k as f64 * dt)
+        .chain(tail.then_some(duration));
     let nq = model.nq();
-    let mut out = Vec::with_capacity(times.len());
+    let mut out = Vec::with_capacity(steps + 2);
+    // q′, q″ are scratch shared by every sample; each sample owns only its output vectors.
+    let (mut dq, mut ddq) = (vec![0.0; nq], vec![0.0; nq]);
     let mut i = 0;
     let last = param.s.len() - 2;
     for t in times {
@@ -72,7 +74,7 @@ pub fn sample(
         let u = param.sdd[i];
         let s = param.s[i] + param.sd[i] * tau + 0.5 * u * tau * tau;
         let sd = param.sd[i] + u * tau;
-        let (mut q, mut dq, mut ddq) = (vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]);
+        let mut q = vec![0.0; nq];
         path.eval_into(s, &mut q, &mut dq, &mut ddq);
         let qd: Vec<f64> = dq.iter().map(|d| d * sd).collect();
         let qdd: Vec<f64> = dq
