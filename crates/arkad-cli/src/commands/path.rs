@@ -2,6 +2,9 @@
 //! timing law on its arc length and an orientation interpolated from `--rpy-start` to
 //! `--rpy-end`; prints the Cartesian samples (position, orientation, Frenet frame) and the
 //! joint trajectory from IK, with the joint-limit, velocity and acceleration violations.
+//! `--law topp` instead maps the path to joints by IK at 101 points uniform in arc length and
+//! parameterises it time-optimally under the model's joint limits, with `--vmax` as the
+//! end-effector speed limit (`commands/traj/topp.rs`; the JSON and CSV of `arkad traj topp`).
 //!
 //! `--micro-interpolation --knot-spacing S` solves IK only every S seconds and interpolates the
 //! joints linearly at the control rate `--dt` (`arkad::trajectory::micro_interpolation`); it

@@ -213,9 +213,16 @@ fn every_builtin_robot_gets_a_complete_self_contained_report() {
                     "{name} torques"
                 );
                 assert!(by_id(&doc, "torque-sample").is_none());
+                assert!(section_text("topp").contains("no inertias"), "{name} topp");
             }
             "serial" => {
                 assert!(by_id(&doc, "torque-sample").is_some(), "{name}");
+                // The TOPP move with its torque table, or the status of an infeasible path.
+                let topp = section_text("topp");
+                assert!(
+                    by_id(&doc, "topp-torques").is_some() || topp.contains("infeasible at grid point"),
+                    "{name}: {topp}"
+                );
                 assert!(
                     section_text("closed-loop").contains("Status: completed"),
                     "{name}"
