@@ -220,7 +220,8 @@ fn every_builtin_robot_gets_a_complete_self_contained_report() {
                 // The TOPP move with its torque table, or the status of an infeasible path.
                 let topp = section_text("topp");
                 assert!(
-                    by_id(&doc, "topp-torques").is_some() || topp.contains("infeasible at grid point"),
+                    by_id(&doc, "topp-torques").is_some()
+                        || topp.contains("infeasible at grid point"),
                     "{name}: {topp}"
                 );
                 assert!(
