@@ -100,16 +100,22 @@ fn topp_csv_columns() {
 }
 
 #[test]
-#[ignore = "puma560 carries no effort limits, so the path stays feasible: needs a robot with efforts (e.g. panda points)"]
 fn topp_infeasible_is_exit_3_with_the_status() {
-    // 1 % of the rated torques cannot hold the arm up at the start.
-    let pts = points("i.csv", false);
+    // 1 % of panda's rated torques (87 N·m on the shoulder) cannot hold the arm up at the start.
+    let pts = tmp("i.csv");
+    std::fs::write(
+        &pts,
+        "q1,q2,q3,q4,q5,q6,q7\n0,0.5,0,-1.5,0,2,0.8\n0.3,0.6,0.1,-1.4,0.1,1.9,0.7\n",
+    )
+    .unwrap();
+    let pts = pts.to_str().unwrap().to_string();
     let mut args = vec![
         "traj",
         "topp",
-        "puma560",
+        "panda",
         "--points",
         &pts,
+        "--rigid",
         "--torque-scale",
         "0.01",
     ];

@@ -102,8 +102,12 @@ pub fn run(a: Args) -> CliResult {
     solve_and_emit(&model, &path, cons, a.grid, &a.out)
 }
 
+/// The waypoints of a points file: the path parameter of each (its `s` column, when there is
+/// one) and the joint values of each.
+type Waypoints = (Option<Vec<f64>>, Vec<Vec<f64>>);
+
 /// Reads the waypoints: the `s` column when there is one, and `q1 … qn` per row.
-fn read_points(path: &Path, nq: usize) -> Result<(Option<Vec<f64>>, Vec<Vec<f64>>), CliError> {
+fn read_points(path: &Path, nq: usize) -> Result<Waypoints, CliError> {
     let table = Table::read_file(path)?;
     let joints: Vec<String> = (1..=nq).map(|k| format!("q{k}")).collect();
     for name in table.header() {

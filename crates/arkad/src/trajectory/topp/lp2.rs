@@ -75,11 +75,14 @@ enum Direction {
     Up,
 }
 
+/// One side of the envelope at `x`: the bound on `u` and the row that sets it.
+type Bound = Option<(f64, usize)>;
+
 /// The envelopes of (E1) at `x`: `(U, row of U, L, row of L, scale)`, `scale` the magnitude
 /// of the terms that made them (for the rounding test); `None` for a missing side.
 #[inline]
-fn envelopes(rows: &[HalfPlane], x: f64) -> (Option<(f64, usize)>, Option<(f64, usize)>, f64) {
-    let (mut up, mut low): (Option<(f64, usize)>, Option<(f64, usize)>) = (None, None);
+fn envelopes(rows: &[HalfPlane], x: f64) -> (Bound, Bound, f64) {
+    let (mut up, mut low): (Bound, Bound) = (None, None);
     let mut scale = 0.0f64;
     for (k, r) in rows.iter().enumerate() {
         if r.a == 0.0 {
