@@ -191,7 +191,7 @@ fn traj_spline_from_csv() {
     std::fs::write(&pts, "t,q1\n0,0\n2,1\n1,2\n").unwrap();
     let out = arkad(&["traj", "spline", "--points", pts.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("increasing"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("times must increase strictly"));
 }
 
 #[test]

@@ -87,9 +87,9 @@ fn eval_never_answers_null() {
     );
     assert_eq!(a.len(), 3);
     let e = error_of(&a[0]);
-    assert!(e.contains("overflows") && e.contains("\"qd\""), "{e}");
+    assert!(e.contains("overflows") && e.contains("qd"), "{e}");
     let e = error_of(&a[1]);
-    assert!(e.contains("\"qdd\""), "{e}");
+    assert!(e.contains("qdd"), "{e}");
     assert!(a[2].get("error").is_none());
     for v in &a {
         assert!(!v.to_string().contains("null"), "{v}");

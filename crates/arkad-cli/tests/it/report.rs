@@ -160,6 +160,16 @@ fn every_builtin_robot_gets_a_complete_self_contained_report() {
                 "ptp-dynamics",
                 "line-profile",
             ],
+            // The TOPP move is drawn when its path is feasible (else the section says why).
+            "serial" if by_id(&doc, "topp-torques").is_some() => &[
+                "sketch",
+                "workspace-projections",
+                "ptp-kinematics",
+                "ptp-dynamics",
+                "line-profile",
+                "topp-move",
+                "tracking-error",
+            ],
             "serial" => &[
                 "sketch",
                 "workspace-projections",

@@ -131,7 +131,7 @@ fn read_points(path: &Path) -> Result<Points, CliError> {
                     return Err(table
                         .row_error(
                             r,
-                            Some(1),
+                            Some(0),
                             format!(
                                 "t = {} is not after the previous point's t = {prev}: times must increase strictly",
                                 cells[0]
