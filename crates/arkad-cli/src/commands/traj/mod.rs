@@ -15,6 +15,7 @@ use arkad::trajectory::{Move, Reversal};
 use serde_json::json;
 
 use crate::args::parse_list;
+use crate::output::check_output_files;
 use crate::render;
 use crate::{CliError, CliResult};
 
@@ -60,6 +61,17 @@ pub struct OutputArgs {
     /// Plot position, velocity, acceleration and jerk against time (SVG).
     #[arg(long)]
     pub svg: Option<PathBuf>,
+}
+
+impl OutputArgs {
+    /// Checks, before any work, that the `--csv` and `--svg` files can be written (exit 2
+    /// naming the flag and the path otherwise).
+    pub fn check(&self) -> CliResult {
+        check_output_files([
+            ("--csv", self.csv.as_deref()),
+            ("--svg", self.svg.as_deref()),
+        ])
+    }
 }
 
 /// Options of the point-to-point laws.
@@ -134,6 +146,7 @@ pub fn per_joint(
 }
 
 fn ptp(kind: LawKind, a: PtpArgs) -> CliResult {
+    a.out.check()?;
     let q0 = parse_list("--q0", &a.q0)?;
     let n = q0.len();
     let q1 = per_joint("--q1", Some(&a.q1), n, 0.0)?;

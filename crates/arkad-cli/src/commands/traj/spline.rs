@@ -153,6 +153,7 @@ fn read_points(path: &Path) -> Result<Points, CliError> {
 
 /// Runs `arkad traj spline`.
 pub fn run(a: Args) -> CliResult {
+    a.out.check()?;
     let (times, rows) = read_points(&a.points)?;
     let in_file = |j: usize| {
         let path = a.points.display().to_string();

@@ -33,6 +33,7 @@ use serde_json::{json, Value};
 
 use super::per_joint;
 use crate::args::RobotArgs;
+use crate::output::check_output_files;
 use crate::render::topp::{plot, ToppLimits};
 use crate::{CliError, CliResult};
 
@@ -80,8 +81,20 @@ pub struct ToppOutput {
     pub svg: Option<PathBuf>,
 }
 
+impl ToppOutput {
+    /// Checks, before any work, that the `--csv` and `--svg` files can be written (exit 2
+    /// naming the flag and the path otherwise).
+    pub fn check(&self) -> CliResult {
+        check_output_files([
+            ("--csv", self.csv.as_deref()),
+            ("--svg", self.svg.as_deref()),
+        ])
+    }
+}
+
 /// Runs `arkad traj topp`.
 pub fn run(a: Args) -> CliResult {
+    a.out.check()?;
     let model = a.robot.load(false)?.model;
     let (s, rows) = read_points(&a.points, model.nq())?;
     let path = JointPath::through_waypoints(&rows, s.as_deref())?;
