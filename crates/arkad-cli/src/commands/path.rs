@@ -36,7 +36,7 @@ use arkad::trajectory::{Limits, TimingLaw};
 use nalgebra::Vector3;
 use serde_json::json;
 
-use crate::args::{parse_list, RobotArgs};
+use crate::args::{check_cap, parse_list, RobotArgs, MAX_TIME_SAMPLES};
 use crate::output::check_output_files;
 use crate::{CliError, CliResult};
 
@@ -247,6 +247,17 @@ fn finish(
     if a.micro_interpolation {
         return micro(a, model, seed, &traj);
     }
+    let duration = traj.law.duration();
+    if a.dt > 0.0 && duration.is_finite() {
+        // The library refuses more than 10⁷ samples too, but without naming the flag.
+        check_cap(
+            "--dt",
+            format!("{} over {duration} s", a.dt),
+            duration / a.dt,
+            "samples",
+            MAX_TIME_SAMPLES,
+        )?;
+    }
     let samples = traj.sample(a.dt)?;
     let joints = to_joint_space(model, &samples, seed)?;
     if let Some(p) = &a.csv {
@@ -255,7 +266,6 @@ fn finish(
     if let Some(p) = &a.svg {
         crate::render::path::plot(p, &samples)?;
     }
-    let duration = traj.law.duration();
     if a.json {
         outln!("{}", to_json(len, duration, &samples, &joints))?;
     } else if a.csv.is_none() {

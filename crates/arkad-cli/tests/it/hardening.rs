@@ -422,3 +422,28 @@ fn size_arguments_beyond_their_caps_stop_up_front() {
         "{e}"
     );
 }
+
+#[test]
+fn path_dt_too_small_names_the_flag_the_sample_count_and_the_cap() {
+    // A 0.1 m line at the default law takes about a second: 1e-9 s steps are ~10⁹ samples.
+    let line = exits_with(
+        &arkad(&[
+            "path",
+            "line",
+            "planar2r",
+            "--points",
+            "0.5,0.3,0;0.6,0.3,0",
+            "--vmax",
+            "0.1",
+            "--amax",
+            "1",
+            "--dt",
+            "1e-9",
+        ]),
+        2,
+    );
+    assert!(
+        line.contains("--dt 0.000000001 over") && line.contains("samples, above the cap of 1e7"),
+        "{line}"
+    );
+}
