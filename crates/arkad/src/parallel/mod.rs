@@ -82,6 +82,7 @@ pub use stewart::{
     AllSolutionsSettings, Assembly, EliminationSettings, HomotopySettings, LegJoint,
     LimitViolation, NewtonFk, NewtonFkSettings, NewtonFkStatus, SemiRegular, SingularityMeasure,
     StewartAssemblies, StewartIk, StewartIkStatus, StewartJointLimits, StewartPlatform,
+    FK_CHECK_TOLERANCE,
 };
 pub use workspace::MAX_RESOLUTION;
 pub use workspace::{Workspace, WorkspaceSettings};

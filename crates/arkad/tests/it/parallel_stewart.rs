@@ -416,3 +416,43 @@ fn toml_description_round_trips_and_reports_errors() {
     assert!(robots::stewart("delta").is_err());
     assert!(robots::stewart("no-such-robot").is_err());
 }
+
+/// Issue 15: every direct-kinematics answer is checked by the inverse kinematics before it
+/// is returned. A Newton tolerance of 1 cm accepts a guess 5 mm off by the residual alone;
+/// the IK check (relative 1e-9 on each leg) must refuse it. Every assembly of the
+/// all-solutions methods passes the same check.
+#[test]
+fn every_stewart_fk_answer_is_confirmed_by_the_ik() {
+    use arkad::parallel::{
+        pose_from_xyz_rpy, robots, stewart_fk_all, stewart_fk_newton, stewart_ik,
+        AllSolutionsSettings, NewtonFkSettings, NewtonFkStatus, FK_CHECK_TOLERANCE,
+    };
+    let hexapod = robots::stewart("stewart-6-6").unwrap();
+    let pose = pose_from_xyz_rpy([0.02, -0.01, 0.39, 0.05, -0.03, 0.1]);
+    let lengths = stewart_ik(&hexapod, &pose).unwrap().lengths;
+    let guess = pose_from_xyz_rpy([0.025, -0.01, 0.39, 0.05, -0.03, 0.1]);
+    let loose = NewtonFkSettings {
+        tolerance: 1e-2,
+        ..NewtonFkSettings::default()
+    };
+    let fk = stewart_fk_newton(&hexapod, &lengths, &guess, &loose).unwrap();
+    assert!(fk.residual > 1e-6, "the guess is off: {}", fk.residual);
+    assert_eq!(fk.status, NewtonFkStatus::NotConverged);
+    let fk = stewart_fk_newton(&hexapod, &lengths, &guess, &NewtonFkSettings::default()).unwrap();
+    assert_eq!(fk.status, NewtonFkStatus::Converged);
+    for name in ["stewart-6-6", "stewart-6-3"] {
+        let hexapod = robots::stewart(name).unwrap();
+        let lengths = stewart_ik(&hexapod, &pose).unwrap().lengths;
+        let all = stewart_fk_all(&hexapod, &lengths, &AllSolutionsSettings::default()).unwrap();
+        assert!(!all.assemblies.is_empty(), "{name}");
+        for a in &all.assemblies {
+            let got = stewart_ik(&hexapod, &a.pose).unwrap().lengths;
+            for (g, w) in got.iter().zip(&lengths) {
+                assert!(
+                    (g - w).abs() <= FK_CHECK_TOLERANCE * w,
+                    "{name}: {g} vs {w}"
+                );
+            }
+        }
+    }
+}

@@ -126,7 +126,9 @@ pub(crate) fn polish(
     newton: &NewtonFkSettings,
 ) -> Option<Assembly> {
     let fk = stewart_fk_newton(platform, lengths, approx, newton).ok()?;
-    fk.converged().then_some(Assembly {
+    // `converged` includes the IK check (`confirmed_by_ik`); checked again here so that an
+    // assembly is never returned unconfirmed, whatever Newton settings were used.
+    (fk.converged() && super::confirmed_by_ik(platform, &fk.pose, lengths)).then_some(Assembly {
         pose: fk.pose,
         within_limits: fk.violation.is_none(),
         violation: fk.violation,

@@ -24,6 +24,29 @@ pub use homotopy::{stewart_fk_homotopy, HomotopySettings};
 pub use newton::{stewart_fk_newton, NewtonFk, NewtonFkSettings, NewtonFkStatus};
 
 use crate::error::{check_finite, Error, Result};
+use crate::parallel::stewart::{stewart_ik, StewartPlatform};
+use crate::spatial::Transform;
+
+/// Relative tolerance of the check every direct-kinematics answer passes before it is
+/// returned: the inverse kinematics of the pose gives each input leg length `Lᵢ` to within
+/// `FK_CHECK_TOLERANCE · Lᵢ`. A thousand times looser than the Newton tolerance, so that
+/// only a wrong answer (not rounding) fails it.
+pub const FK_CHECK_TOLERANCE: f64 = 1e-9;
+
+/// Whether the inverse kinematics (closed form, allocation-free) of `pose` gives `lengths`
+/// to [`FK_CHECK_TOLERANCE`]: the opposite map as the check of a direct-kinematics answer.
+pub(crate) fn confirmed_by_ik(
+    platform: &StewartPlatform,
+    pose: &Transform,
+    lengths: &[f64; 6],
+) -> bool {
+    stewart_ik(platform, pose).is_ok_and(|ik| {
+        ik.lengths
+            .iter()
+            .zip(lengths)
+            .all(|(got, want)| (got - want).abs() <= FK_CHECK_TOLERANCE * want)
+    })
+}
 
 /// The input check every direct-kinematics solver starts with: six finite, positive leg
 /// lengths (m). One function so that the three solvers report a bad length identically.

@@ -18,7 +18,7 @@
 
 use nalgebra::{Matrix6, Vector3, Vector6};
 
-use super::check_leg_lengths;
+use super::{check_leg_lengths, confirmed_by_ik};
 use crate::error::{Error, Result};
 use crate::parallel::stewart::ik::leg_vectors;
 use crate::parallel::stewart::jacobian::fill_row;
@@ -71,7 +71,8 @@ impl NewtonFkSettings {
 /// How Newton's method ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NewtonFkStatus {
-    /// The residual is below the tolerance.
+    /// The residual is below the tolerance and the inverse kinematics of the pose gives the
+    /// leg lengths to [`super::FK_CHECK_TOLERANCE`].
     Converged,
     /// `max_iterations` updates did not reach the tolerance (a far guess, or no assembly).
     NotConverged,
@@ -154,7 +155,10 @@ pub fn stewart_fk_newton(
             );
         }
         if residual <= tol {
-            status = NewtonFkStatus::Converged;
+            // The answer is returned as converged only when the IK of the pose confirms it.
+            if confirmed_by_ik(platform, &pose, lengths) {
+                status = NewtonFkStatus::Converged;
+            }
             break;
         }
         if iterations == settings.max_iterations {
