@@ -199,6 +199,59 @@ fn an_unwritable_output_path_is_bad_input_naming_flag_and_path() {
             missing,
         ),
         (
+            vec![
+                "traj",
+                "poly5",
+                "--q0",
+                "0",
+                "--q1",
+                "1",
+                "--duration",
+                "1",
+                "--csv",
+                dir,
+            ],
+            "--csv",
+            dir,
+        ),
+        (
+            vec![
+                "traj",
+                "trapezoid",
+                "--q0",
+                "0",
+                "--q1",
+                "1",
+                "--vmax",
+                "1",
+                "--amax",
+                "2",
+                "--svg",
+                missing,
+            ],
+            "--svg",
+            missing,
+        ),
+        (
+            vec!["traj", "spline", "--points", "x.csv", "--svg", missing],
+            "--svg",
+            missing,
+        ),
+        (
+            vec![
+                "traj", "topp", "planar2r", "--points", "x.csv", "--csv", dir,
+            ],
+            "--csv",
+            dir,
+        ),
+        (
+            vec![
+                "traj", "topp", "planar2r", "--points", "x.csv", "--svg", missing,
+            ],
+            "--svg",
+            missing,
+        ),
+        (
             vec!["report", "planar2r", "--out", report_file.to_str().unwrap()],
             "--out",
             report_file.to_str().unwrap(),
@@ -367,5 +420,30 @@ fn size_arguments_beyond_their_caps_stop_up_front() {
     assert!(
         e.contains("--dt") && e.contains("above the cap of 1e7"),
         "{e}"
+    );
+}
+
+#[test]
+fn path_dt_too_small_names_the_flag_the_sample_count_and_the_cap() {
+    // A 0.1 m line at the default law takes about a second: 1e-9 s steps are ~10⁹ samples.
+    let line = exits_with(
+        &arkad(&[
+            "path",
+            "line",
+            "planar2r",
+            "--points",
+            "0.5,0.3,0;0.6,0.3,0",
+            "--vmax",
+            "0.1",
+            "--amax",
+            "1",
+            "--dt",
+            "1e-9",
+        ]),
+        2,
+    );
+    assert!(
+        line.contains("--dt 0.000000001 over") && line.contains("samples, above the cap of 1e7"),
+        "{line}"
     );
 }
