@@ -421,8 +421,8 @@ fn limits_hold_at_grid_points() {
     limits_hold_on_random_paths(cases, 2018);
 }
 
-/// The long run, on demand: `ARKAD_TOPP_PATHS=10000 cargo test --release -p arkad --test
-/// trajectory_topp many_random_paths -- --nocapture`.
+/// The long run, on demand: `ARKAD_TOPP_PATHS=10000 cargo test -p arkad --test it
+/// many_random_paths -- --nocapture`.
 #[test]
 fn many_random_paths() {
     if let Some(paths) = env_count("ARKAD_TOPP_PATHS") {
