@@ -1,5 +1,5 @@
 //! Criterion benchmarks of the hot paths, per algorithm and robot, over a pool of random
-//! configurations within the joint limits (the method of `../shared/peers`).
+//! configurations within the joint limits (the method of `tests/data/peers/README.md`).
 
 use arkad::kinematics::forward_kinematics;
 use arkad::model::robots::builtin;
@@ -71,7 +71,7 @@ fn jacobian(c: &mut Criterion) {
 }
 
 /// A pool of dynamics states `(q, q̇, q̈, τ)`: q within the limits, the rest uniform in
-/// [−1, 1] (the method of `../shared/peers`).
+/// [−1, 1] (the method of `tests/data/peers/README.md`).
 fn states(model: &Model) -> Vec<[Vec<f64>; 4]> {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
     let n = model.nq();
@@ -232,7 +232,7 @@ fn ik(c: &mut Criterion) {
     });
 }
 
-/// 7-joint trajectory cases of `../shared/peers` (`v_max ∈ [0.5, 3]`, `a_max ∈ [1, 5]`,
+/// 7-joint trajectory cases of `tests/data/peers/README.md` (`v_max ∈ [0.5, 3]`, `a_max ∈ [1, 5]`,
 /// `j_max ∈ [2, 20]`, positions in `[−3, 3]`, `|v| ≤ 0.8 v_max`, `|a| ≤ 0.8 a_max`), kept when
 /// both arkad and Ruckig accept them.
 fn otg_cases(rest: bool) -> Vec<arkad::trajectory::otg::OtgInput> {

@@ -124,7 +124,7 @@ pub fn configurations(model: &Model, n: usize, seed: u64) -> Vec<Vec<f64>> {
     model.random_configurations(n, seed)
 }
 
-/// The published or measured IK figures of the peers (`../shared/peers/README.md`) for the
+/// The published or measured IK figures of the peers (`tests/data/peers/README.md`) for the
 /// robot, as text lines and a JSON object.
 pub fn peers(robot: &str) -> Option<(Vec<String>, Value)> {
     let (k, trac) = match robot {

@@ -1,7 +1,7 @@
 //! The benchmarks behind `arkad bench` and the timing section of `arkad report`: one timer and
 //! the timed cases of each robot kind. Nothing here prints; the command and the report do.
 //!
-//! Method (the one `../shared/peers` uses for its peer figures): a seeded pool of random inputs,
+//! Method (the one `tests/data/peers/README.md` uses for its peer figures): a seeded pool of random inputs,
 //! a warm-up, then `reps` timed loops of `iters` calls cycling through the pool; the figure is
 //! the median loop's time per call.
 

@@ -1,7 +1,7 @@
 //! The serial-robot entries of `arkad bench` and of the report's timing section: ns per call of
 //! the library's kinematics, dynamics and analytic-IK hot paths on this machine.
 //!
-//! Method (the one `../shared/peers` uses for its peer figures): a pool of 1,000 random
+//! Method (the one `tests/data/peers/README.md` uses for its peer figures): a pool of 1,000 random
 //! configurations uniform within the joint limits (seeded), a warm-up, then `reps` timed loops
 //! of `iters` calls cycling through the pool; the figure is the median loop's time per call.
 
@@ -166,7 +166,7 @@ pub fn measure(model: &Model, iters: usize, reps: usize) -> Result<Timings, CliE
 }
 
 /// Pinocchio 4.1.0's ns per call for the same work on this machine kind
-/// (`../shared/peers/README.md`: panda, ur5, iiwa; the Jacobian is `computeFrameJacobian`,
+/// (`tests/data/peers/README.md`: panda, ur5, iiwa; the Jacobian is `computeFrameJacobian`,
 /// LOCAL_WORLD_ALIGNED, from q with FK included; `crba` is Pinocchio's upper triangle against
 /// arkad's full matrix). Compare only figures from the same run.
 pub fn pinocchio_ns(robot: &str, key: &str) -> Option<f64> {

@@ -1,5 +1,5 @@
 //! Trajectory entries of `arkad bench` (robot-independent): the time-optimal generator on
-//! 7 joints, state to state and rest to rest, over the random cases of `../shared/peers`
+//! 7 joints, state to state and rest to rest, over the random cases of `tests/data/peers/README.md`
 //! (`v_max ∈ [0.5, 3]`, `a_max ∈ [1, 5]`, `j_max ∈ [2, 20]`, positions in `[−3, 3]`,
 //! `|v| ≤ 0.8 v_max`, `|a| ≤ 0.8 a_max`, kept when valid), and synchronised 7-joint double-S
 //! laws, with the Ruckig C++ figure of the same README where there is one.

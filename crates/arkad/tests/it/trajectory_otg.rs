@@ -2,7 +2,7 @@
 //! oracle only): same duration to 1e-8 relative, final state within 1e-8, no limit exceeded
 //! by more than 1e-9 beyond what the initial state forces.
 //!
-//! The random cases follow `../shared/peers/README.md`: 7 joints, `v_max ∈ [0.5, 3]`,
+//! The random cases follow `tests/data/peers/README.md`: 7 joints, `v_max ∈ [0.5, 3]`,
 //! `a_max ∈ [1, 5]`, `j_max ∈ [2, 20]`, positions in `[-3, 3]`, `|v| ≤ 0.8 v_max` and
 //! `|a| ≤ 0.8 a_max` for both states, kept when Ruckig's own input validation accepts them.
 //! `ARKAD_OTG_CASES` sets the count (default 3,000 state-to-state and 1,000 rest-to-rest;

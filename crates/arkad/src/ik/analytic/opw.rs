@@ -69,7 +69,7 @@ pub struct OpwParameters {
 
 impl OpwParameters {
     /// The KUKA KR6 R700 sixx as the `opw_kinematics` and `rs-opw-kinematics` test suites
-    /// describe it (the parameter set of the peer benchmark in `../shared/peers`).
+    /// describe it (the parameter set of the peer benchmark in `tests/data/peers/README.md`).
     pub fn kuka_kr6_r700_sixx() -> Self {
         Self {
             a1: 0.025,
