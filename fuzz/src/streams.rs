@@ -238,6 +238,7 @@ fn otg_input(req: &Map<String, Value>) -> Option<OtgInput> {
         max_acceleration: numbers(req, "max_acceleration").ok()??,
         max_jerk: numbers(req, "max_jerk").ok()??,
         minimum_duration,
+        ..OtgInput::default()
     })
 }
 

@@ -177,6 +177,7 @@ fn otg(
         max_acceleration: per_joint(Some(max_acceleration), "max_acceleration", n, 0.0)?,
         max_jerk: per_joint(Some(max_jerk), "max_jerk", n, 0.0)?,
         minimum_duration,
+        ..OtgInput::default()
     };
     let mut traj = OtgTrajectory::new(n);
     match Otg::new(n).calculate(&input, &mut traj).or_py()? {

@@ -18,6 +18,7 @@ fn main() -> Result<(), arkad::Error> {
         max_acceleration: vec![2.0, 3.0, 4.0],
         max_jerk: vec![10.0, 15.0, 20.0],
         minimum_duration: None,
+        ..OtgInput::default()
     };
     let n = input.dofs();
     let mut otg = Otg::new(n);

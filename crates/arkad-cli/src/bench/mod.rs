@@ -10,6 +10,7 @@ use std::time::Instant;
 
 pub mod dynamics;
 pub mod ik;
+pub mod otg;
 pub mod parallel;
 pub mod serial;
 pub mod topp;

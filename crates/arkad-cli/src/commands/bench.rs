@@ -1,12 +1,14 @@
 //! `arkad bench`: ns per call of the library's hot paths on this machine, with the peer
 //! figures beside them; the timing itself is in [`crate::bench`].
 
+use std::path::PathBuf;
+
 use arkad::ik::{AnalyticSolver, Method};
 use serde_json::{json, Map, Value};
 
 use crate::args::{check_cap, RobotArgs, MAX_TIMED_CALLS};
 use crate::bench::serial::{measure, pinocchio_ns, Timings};
-use crate::bench::{ik, parallel, topp, trajectory};
+use crate::bench::{ik, otg, parallel, topp, trajectory};
 use crate::output::print_json;
 use crate::{CliError, CliResult};
 
@@ -17,8 +19,22 @@ const MAX_IK_TARGETS: f64 = 1e6;
 /// Options of `arkad bench`.
 #[derive(clap::Args)]
 pub struct Args {
-    #[command(flatten)]
-    robot: RobotArgs,
+    /// A built-in robot name (see `arkad robots`), a .urdf file or a .toml file; not needed
+    /// with --otg-problems or --only.
+    #[arg(required_unless_present_any = ["otg_problems", "only"])]
+    robot: Option<String>,
+    /// End-effector frame (URDF models): the chain from the root to it is the model.
+    #[arg(long)]
+    ee: Option<String>,
+    /// Tool transform after the end-effector frame: x,y,z,roll,pitch,yaw (m, rad).
+    #[arg(long, allow_hyphen_values = true)]
+    tool: Option<String>,
+    /// Point-mass payload at the tool frame: m,cx,cy,cz (kg, m in the tool frame).
+    #[arg(long, allow_hyphen_values = true)]
+    payload: Option<String>,
+    /// Gravity in the world frame: gx,gy,gz (m/s²).
+    #[arg(long, allow_hyphen_values = true)]
+    gravity: Option<String>,
     /// Calls per timed loop (--iters × --reps at most 10⁸).
     #[arg(long, default_value_t = 100_000)]
     iters: usize,
@@ -35,6 +51,11 @@ pub struct Args {
     /// {"topp": {"ns_per_call", "case"}}, `case` the paths and limits timed).
     #[arg(long, value_parser = ["topp"])]
     only: Option<String>,
+    /// Time the OTG on the problems of FILE (repeatable), the files Ruckig's peer harness
+    /// writes (`tests/data/peers/README.md`): per file the median over --reps passes of the
+    /// mean ns per calculate. JSON {"otg_problems": [{"file", "problems", "ns_per_call"}]}.
+    #[arg(long, value_name = "FILE")]
+    otg_problems: Vec<PathBuf>,
 }
 
 /// Times each algorithm and prints the table or the JSON object.
@@ -59,10 +80,30 @@ pub fn run(args: Args) -> CliResult {
     if args.only.is_some() {
         return run_topp(args.iters, args.reps, args.json, true);
     }
-    if let Some(b) = arkad::parallel::robots::find(&args.robot.robot) {
+    let Some(name) = args.robot.clone() else {
+        if args.otg_problems.is_empty() {
+            return Err(CliError::Input(
+                "give ROBOT, or --otg-problems FILE to time the OTG alone".into(),
+            ));
+        }
+        return run_otg_problems(&args.otg_problems, args.reps, args.json);
+    };
+    let robot = RobotArgs {
+        robot: name,
+        ee: args.ee.clone(),
+        tool: args.tool.clone(),
+        payload: args.payload.clone(),
+        gravity: args.gravity.clone(),
+    };
+    if !args.otg_problems.is_empty() {
+        return Err(CliError::Input(
+            "--otg-problems is timed alone: give it without ROBOT".into(),
+        ));
+    }
+    if let Some(b) = arkad::parallel::robots::find(&robot.robot) {
         return run_parallel(b.name, args.iters, args.reps, args.json);
     }
-    let model = args.robot.load(false)?.model;
+    let model = robot.load(false)?.model;
     let Timings {
         results,
         has_dynamics,
@@ -179,6 +220,34 @@ fn run_topp(iters: usize, reps: usize, json_out: bool, alone: bool) -> CliResult
         topp::GRID,
         topp::TORQUE_SCALE * 100.0
     )?;
+    Ok(())
+}
+
+/// `--otg-problems`: each file timed in turn (see [`otg::time_file`]), a table or the JSON
+/// object `{"otg_problems": [{"file", "problems", "ns_per_call"}]}`.
+fn run_otg_problems(files: &[PathBuf], reps: usize, json_out: bool) -> CliResult {
+    let mut rows = Vec::with_capacity(files.len());
+    for f in files {
+        rows.push(otg::time_file(f, reps).map_err(CliError::Input)?);
+    }
+    if json_out {
+        let list: Vec<Value> = rows
+            .iter()
+            .map(|r| json!({"file": r.file, "problems": r.problems, "ns_per_call": r.ns_per_call}))
+            .collect();
+        return print_json(&json!({ "otg_problems": list }));
+    }
+    outln!("OTG calculate: median of {reps} passes over each file, mean ns per call")?;
+    outln!("{:>10} {:>9} {:>5}  file", "ns/call", "problems", "dofs")?;
+    for r in &rows {
+        outln!(
+            "{:>10.1} {:>9} {:>5}  {}",
+            r.ns_per_call,
+            r.problems,
+            r.dofs,
+            r.file
+        )?;
+    }
     Ok(())
 }
 

@@ -1,13 +1,18 @@
 //! `arkad otg`: time-optimal jerk-limited state-to-state motion (the Ruckig problem).
 //! `--batch` reads JSON lines `{"current": {"position", "velocity", "acceleration"}, "target":
-//! {…}, "max_velocity", "max_acceleration", "max_jerk"}` and an optional `"minimum_duration"` (a
-//! missing velocity or acceleration is zero) and writes one line per input: `{"duration": …}` (plus `"samples"` with `--dt`) or
+//! {…}, "max_velocity", "max_acceleration", "max_jerk"}` and optional `"minimum_duration"`,
+//! `"synchronization": "time" | "phase" | "none"` (default "time"), `"control_interface":
+//! "position" | "velocity"` (default "position"; with "velocity" the target position may be
+//! left out) and `"enabled": [bool, …]` (default all true); a missing velocity or acceleration
+//! is zero. It writes one line per input: `{"duration": …}` (plus `"samples"` with `--dt`) or
 //! `{"error": …}` (also a line that is not UTF-8, or empty: see [`crate::stream`]).
 //! `--input FILE` solves one case.
 
 use std::path::PathBuf;
 
-use arkad::trajectory::otg::{KinematicState, Otg, OtgInput, OtgStatus, OtgTrajectory};
+use arkad::trajectory::otg::{
+    ControlInterface, KinematicState, Otg, OtgInput, OtgStatus, OtgTrajectory, Synchronization,
+};
 use arkad::trajectory::sample;
 use arkad::trajectory::Limits;
 use serde::Deserialize;
@@ -40,7 +45,7 @@ pub struct Args {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct StateJson {
-    position: Vec<f64>,
+    position: Option<Vec<f64>>,
     velocity: Option<Vec<f64>>,
     acceleration: Option<Vec<f64>>,
 }
@@ -54,26 +59,70 @@ struct CaseJson {
     max_acceleration: Vec<f64>,
     max_jerk: Vec<f64>,
     minimum_duration: Option<f64>,
+    #[serde(default)]
+    synchronization: SyncJson,
+    #[serde(default)]
+    control_interface: InterfaceJson,
+    enabled: Option<Vec<bool>>,
 }
 
-fn state(s: StateJson) -> KinematicState {
-    let n = s.position.len();
-    KinematicState {
+/// `"synchronization"`.
+#[derive(Deserialize, Default, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum SyncJson {
+    #[default]
+    Time,
+    Phase,
+    None,
+}
+
+/// `"control_interface"`.
+#[derive(Deserialize, Default, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum InterfaceJson {
+    #[default]
+    Position,
+    Velocity,
+}
+
+/// The state; a missing position is `fill` (the current positions, for a velocity target).
+fn state(s: StateJson, name: &str, fill: Option<&[f64]>) -> Result<KinematicState, String> {
+    let position = match (s.position, fill) {
+        (Some(p), _) => p,
+        (None, Some(f)) => f.to_vec(),
+        (None, None) => return Err(format!("bad input: missing field `position` in `{name}`")),
+    };
+    let n = position.len();
+    Ok(KinematicState {
         velocity: s.velocity.unwrap_or_else(|| vec![0.0; n]),
         acceleration: s.acceleration.unwrap_or_else(|| vec![0.0; n]),
-        position: s.position,
-    }
+        position,
+    })
 }
 
 fn parse(text: &str) -> Result<OtgInput, String> {
     let c: CaseJson = serde_json::from_str(text).map_err(|e| format!("bad input: {e}"))?;
+    let control_interface = match c.control_interface {
+        InterfaceJson::Position => ControlInterface::Position,
+        InterfaceJson::Velocity => ControlInterface::Velocity,
+    };
+    let current = state(c.current, "current", None)?;
+    let fill = (control_interface == ControlInterface::Velocity).then_some(&current.position[..]);
+    let target = state(c.target, "target", fill)?;
     Ok(OtgInput {
-        current: state(c.current),
-        target: state(c.target),
+        current,
+        target,
         max_velocity: c.max_velocity,
         max_acceleration: c.max_acceleration,
         max_jerk: c.max_jerk,
         minimum_duration: c.minimum_duration,
+        synchronization: match c.synchronization {
+            SyncJson::Time => Synchronization::Time,
+            SyncJson::Phase => Synchronization::Phase,
+            SyncJson::None => Synchronization::None,
+        },
+        control_interface,
+        enabled: c.enabled.unwrap_or_default(),
     })
 }
 

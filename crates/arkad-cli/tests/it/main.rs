@@ -13,6 +13,7 @@ mod cli;
 mod cli_calibrate;
 mod cli_hardening;
 mod cli_ik_algebraic;
+mod cli_otg;
 mod cli_topp;
 mod cli_traj;
 mod common;

@@ -301,6 +301,7 @@ fn sync_otg(
         max_acceleration: limits.iter().map(|l| l.acceleration).collect(),
         max_jerk: limits.iter().map(|l| l.jerk).collect(),
         minimum_duration: duration,
+        ..OtgInput::default()
     };
     let mut traj = OtgTrajectory::new(n);
     if let OtgStatus::Failed { joint } = Otg::new(n).calculate(&input, &mut traj)? {

@@ -42,6 +42,7 @@ mod trajectory_laws;
 mod trajectory_micro_interpolation;
 mod trajectory_multipoint;
 mod trajectory_otg;
+mod trajectory_otg_modes;
 mod trajectory_paths;
 mod trajectory_topp;
 mod urdf;

@@ -210,6 +210,7 @@ fn one_joint_simple_move() {
         max_acceleration: vec![10.0],
         max_jerk: vec![20.0],
         minimum_duration: None,
+        ..OtgInput::default()
     };
     otg.calculate(&inp, &mut traj).unwrap();
     assert_eq!(Some(traj.duration), ruckig_duration_n1(&inp));

@@ -21,12 +21,26 @@
 //!    profile)` with `λ` chosen for the exact displacement. Both profiles meet the boundary
 //!    velocity and acceleration and every limit, so their convex combination does too.
 //!
+//! # Modes (Ruckig's, issue 19)
+//!
+//! * [`Synchronization::None`]: every joint takes its own minimum-time profile; the duration is
+//!   the longest one.
+//! * [`Synchronization::Phase`]: at the duration of step 3, when the boundary vectors are
+//!   collinear, the limiting joint's profile scaled per joint (straight-line motion, see
+//!   [`phase`]); otherwise as time synchronisation.
+//! * [`ControlInterface::Velocity`]: only the target velocity and acceleration count, the
+//!   velocity is unlimited; the same steps on a three-segment acceleration profile
+//!   ([`velocity`]).
+//! * [`OtgInput::enabled`]: a disabled joint keeps its current motion and blocks nothing.
+//!
 //! Calculation allocates nothing once the [`Otg`] and the [`OtgTrajectory`] are built for the
 //! joint count.
 
 pub mod brake;
 pub mod extremal;
+pub mod phase;
 pub mod profile;
+pub mod velocity;
 
 use crate::error::{check_len, Error, Result};
 use brake::Brake;
@@ -62,6 +76,30 @@ impl KinematicState {
 /// numerical failure). Rescale the problem's units to stay inside (mm instead of m, …).
 pub const OTG_LIMIT_RANGE: [f64; 2] = [1e-6, 1e6];
 
+/// How the joints' motions are tied together in time (Ruckig's `Synchronization`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Synchronization {
+    /// Every joint arrives at the same time, the smallest that every joint can take.
+    #[default]
+    Time,
+    /// As `Time`, and when the boundary vectors are collinear every joint follows the limiting
+    /// joint's profile scaled (a straight line in joint space, see [`phase`]); otherwise time.
+    Phase,
+    /// Every joint follows its own time-optimal profile; the duration is the longest.
+    None,
+}
+
+/// What the target prescribes (Ruckig's `ControlInterface`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ControlInterface {
+    /// Target position, velocity and acceleration, velocity limited.
+    #[default]
+    Position,
+    /// Target velocity and acceleration only: the target position is ignored and the velocity
+    /// is not limited (see [`velocity`]).
+    Velocity,
+}
+
 /// The input of one OTG calculation.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct OtgInput {
@@ -80,12 +118,25 @@ pub struct OtgInput {
     /// A lower bound on the duration (Ruckig's `minimum_duration`): the result is the smallest
     /// duration at least this long that every joint can take. `None` for the time optimum.
     pub minimum_duration: Option<f64>,
+    /// How the joints are synchronised (default [`Synchronization::Time`]).
+    pub synchronization: Synchronization,
+    /// Position or velocity targets (default [`ControlInterface::Position`]).
+    pub control_interface: ControlInterface,
+    /// Which joints are planned; empty (the default) means all. A disabled joint takes no part
+    /// in the synchronisation and continues from its current state with its current
+    /// acceleration and zero jerk, as in Ruckig; its target is not checked against the limits.
+    pub enabled: Vec<bool>,
 }
 
 impl OtgInput {
     /// Number of joints (the length of `current.position`).
     pub fn dofs(&self) -> usize {
         self.current.position.len()
+    }
+
+    /// Whether joint `k` is planned ([`Self::enabled`] empty means all).
+    pub fn is_enabled(&self, k: usize) -> bool {
+        self.enabled.get(k).copied().unwrap_or(true)
     }
 
     /// Checks sizes, finiteness, positive limits and a target within the limits. Errors name
@@ -100,6 +151,9 @@ impl OtgInput {
         check_len("max_velocity", self.max_velocity.len(), n)?;
         check_len("max_acceleration", self.max_acceleration.len(), n)?;
         check_len("max_jerk", self.max_jerk.len(), n)?;
+        if !self.enabled.is_empty() {
+            check_len("enabled", self.enabled.len(), n)?;
+        }
         if let Some(t) = self.minimum_duration {
             if !(t.is_finite() && t >= 0.0) {
                 return Err(Error::invalid(
@@ -153,16 +207,22 @@ impl OtgInput {
                 self.max_jerk[k],
             );
             let (vf, af) = (self.target.velocity[k], self.target.acceleration[k]);
-            if vf.abs() > vm {
-                return Err(Error::invalid(
-                    joint(),
-                    format!("target velocity {vf} exceeds max_velocity {vm}"),
-                ));
+            if !self.is_enabled(k) {
+                continue;
             }
             if af.abs() > am {
                 return Err(Error::invalid(
                     joint(),
                     format!("target acceleration {af} exceeds max_acceleration {am}"),
+                ));
+            }
+            if self.control_interface == ControlInterface::Velocity {
+                continue;
+            }
+            if vf.abs() > vm {
+                return Err(Error::invalid(
+                    joint(),
+                    format!("target velocity {vf} exceeds max_velocity {vm}"),
                 ));
             }
             // Arriving with acceleration a_f, the velocity was v_f − a_f|a_f|/(2j) when the
@@ -270,12 +330,23 @@ impl OtgTrajectory {
     }
 }
 
+/// What a joint does in a calculation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+enum Mode {
+    /// Disabled: it keeps its current state's motion.
+    #[default]
+    Off,
+    /// Position interface.
+    Position,
+    /// Velocity interface.
+    Velocity,
+}
+
 /// Per-joint scratch of the calculation.
 #[derive(Clone, Copy, Debug, Default)]
 struct Joint {
+    mode: Mode,
     brake: Brake,
-    /// State after the brake.
-    start: [f64; 3],
     /// Displacement after the brake.
     dp: f64,
     edge: Option<Edge>,
@@ -287,6 +358,8 @@ struct Joint {
 #[derive(Clone, Debug)]
 pub struct Otg {
     joints: Vec<Joint>,
+    ratio: Vec<f64>,
+    enabled: Vec<bool>,
 }
 
 impl Otg {
@@ -294,6 +367,8 @@ impl Otg {
     pub fn new(n: usize) -> Self {
         Self {
             joints: vec![Joint::default(); n],
+            ratio: vec![0.0; n],
+            enabled: vec![true; n],
         }
     }
 
@@ -310,101 +385,232 @@ impl Otg {
         check_len("trajectory joints", out.profiles.len(), n)?;
         input.validate()?;
         for k in 0..n {
-            let (vm, am, jm) = (
-                input.max_velocity[k],
-                input.max_acceleration[k],
-                input.max_jerk[k],
-            );
-            let (p0, v0, a0) = (
-                input.current.position[k],
-                input.current.velocity[k],
-                input.current.acceleration[k],
-            );
-            let b = brake::brake(v0, a0, vm, am, jm);
-            let (mut p, mut v, mut a) = (p0, v0, a0);
-            for &(tau, jerk) in &b.segments {
-                if tau > 0.0 {
-                    (p, v, a) = profile::integrate(tau, p, v, a, jerk);
-                }
+            self.enabled[k] = input.is_enabled(k);
+            if let Err(joint) = self.plan_joint(input, k) {
+                return Ok(OtgStatus::Failed { joint });
             }
-            let edge = Edge {
-                v0: v,
-                a0: a,
-                vf: input.target.velocity[k],
-                af: input.target.acceleration[k],
-                v: vm,
-                a: am,
-                j: jm,
-            };
-            let dp = input.target.position[k] - p;
-            let joint = &mut self.joints[k];
-            joint.brake = b;
-            joint.start = [p, v, a];
-            joint.dp = dp;
-            joint.edge = Some(edge);
-            match feasible_durations(&edge, dp) {
-                Some((fastest, mut blocked)) => {
-                    let tb = b.duration();
-                    blocked.t_min += tb;
-                    for g in blocked.gaps.iter_mut() {
-                        g.0 += tb;
-                        g.1 += tb;
-                    }
-                    joint.fastest = fastest;
-                    joint.blocked = blocked;
-                }
-                None => return Ok(OtgStatus::Failed { joint: k }),
-            }
-            out.independent_min_durations[k] = joint.blocked.t_min;
-            out.brake_durations[k] = b.duration();
+            out.independent_min_durations[k] = self.joints[k].blocked.t_min;
+            out.brake_durations[k] = self.joints[k].brake.duration();
         }
-        // Synchronisation: the smallest candidate duration (a joint's minimum, the end of a
-        // gap, or the requested minimum) not below the requested minimum that no joint blocks.
         let floor = input.minimum_duration.unwrap_or(0.0);
-        let free = |t: f64| self.joints.iter().all(|jt| !jt.blocked.blocks(t));
-        let mut best = if input.minimum_duration.is_some() && free(floor) {
-            floor
-        } else {
-            f64::INFINITY
+        if input.synchronization == Synchronization::None {
+            // Each joint on its own: its minimum-time profile; the trajectory lasts as long
+            // as the slowest joint (or the requested minimum).
+            let longest = self
+                .joints
+                .iter()
+                .map(|j| j.blocked.t_min)
+                .fold(0.0, f64::max);
+            out.duration = longest.max(floor);
+            for k in 0..n {
+                let t = self.joints[k].blocked.t_min;
+                if let Err(joint) = self.profile_into(input, k, t, &mut out.profiles[k]) {
+                    return Ok(OtgStatus::Failed { joint });
+                }
+            }
+            return Ok(OtgStatus::Solved);
+        }
+        let Some((best, limiting)) = self.synchronise(input.minimum_duration) else {
+            return Ok(OtgStatus::Failed { joint: 0 });
         };
-        for c in 0..n {
-            let bl = self.joints[c].blocked;
+        out.duration = best;
+        if input.synchronization == Synchronization::Phase {
+            if let Some(lim) = limiting {
+                if self.phase_into(input, lim, best, out) {
+                    return Ok(OtgStatus::Solved);
+                }
+            }
+        }
+        for k in 0..n {
+            if let Err(joint) = self.profile_into(input, k, best, &mut out.profiles[k]) {
+                return Ok(OtgStatus::Failed { joint });
+            }
+        }
+        Ok(OtgStatus::Solved)
+    }
+
+    /// Brake, edge and blocked durations of joint `k`; `Err(k)` on a numerical failure.
+    fn plan_joint(&mut self, input: &OtgInput, k: usize) -> std::result::Result<(), usize> {
+        let joint = &mut self.joints[k];
+        if !input.is_enabled(k) {
+            *joint = Joint::default();
+            return Ok(());
+        }
+        let (vm, am, jm) = (
+            input.max_velocity[k],
+            input.max_acceleration[k],
+            input.max_jerk[k],
+        );
+        let (p0, v0, a0) = (
+            input.current.position[k],
+            input.current.velocity[k],
+            input.current.acceleration[k],
+        );
+        let velocity = input.control_interface == ControlInterface::Velocity;
+        let b = if velocity {
+            velocity::brake(a0, am, jm)
+        } else {
+            brake::brake(v0, a0, vm, am, jm)
+        };
+        let (mut p, mut v, mut a) = (p0, v0, a0);
+        for &(tau, jerk) in &b.segments {
+            if tau > 0.0 {
+                (p, v, a) = profile::integrate(tau, p, v, a, jerk);
+            }
+        }
+        let edge = Edge {
+            v0: v,
+            a0: a,
+            vf: input.target.velocity[k],
+            af: input.target.acceleration[k],
+            v: vm,
+            a: am,
+            j: jm,
+        };
+        joint.brake = b;
+        joint.edge = Some(edge);
+        let mut blocked = if velocity {
+            joint.mode = Mode::Velocity;
+            joint.dp = 0.0;
+            velocity::blocked(&edge)
+        } else {
+            joint.mode = Mode::Position;
+            joint.dp = input.target.position[k] - p;
+            let (fastest, blocked) = feasible_durations(&edge, joint.dp).ok_or(k)?;
+            joint.fastest = fastest;
+            blocked
+        };
+        let tb = b.duration();
+        blocked.t_min += tb;
+        for g in blocked.gaps.iter_mut() {
+            g.0 += tb;
+            g.1 += tb;
+        }
+        joint.blocked = blocked;
+        Ok(())
+    }
+
+    /// The smallest candidate duration (an enabled joint's minimum, the end of a gap, or the
+    /// requested minimum) not below the requested minimum that no joint blocks, and the joint
+    /// whose candidate it is (`None` for the requested minimum).
+    fn synchronise(&self, minimum: Option<f64>) -> Option<(f64, Option<usize>)> {
+        let floor = minimum.unwrap_or(0.0);
+        let free = |t: f64| self.joints.iter().all(|jt| !jt.blocked.blocks(t));
+        let mut best = (f64::INFINITY, None);
+        if minimum.is_some() && free(floor) {
+            best = (floor, None);
+        }
+        for (c, jt) in self.joints.iter().enumerate() {
+            if jt.mode == Mode::Off {
+                continue;
+            }
+            let bl = jt.blocked;
             for i in 0..=bl.n_gaps {
                 let t = if i == 0 { bl.t_min } else { bl.gaps[i - 1].1 };
-                if t < floor || t >= best {
+                if t < floor || t >= best.0 {
                     continue;
                 }
                 if free(t) {
-                    best = t;
+                    best = (t, Some(c));
                 }
             }
         }
-        if !best.is_finite() {
-            return Ok(OtgStatus::Failed { joint: 0 });
+        if best.0.is_finite() {
+            Some(best)
+        } else if self.joints.iter().all(|j| j.mode == Mode::Off) {
+            Some((floor, None))
+        } else {
+            None
         }
-        out.duration = best;
-        for k in 0..n {
-            let joint = &self.joints[k];
-            let edge = joint.edge.expect("set above");
-            let [p, v, a] = joint.start;
-            let mut prof = JerkProfile::new(
+    }
+
+    /// Joint `k`'s profile of total duration `t` (brake included) into `prof`.
+    fn profile_into(
+        &self,
+        input: &OtgInput,
+        k: usize,
+        t: f64,
+        prof: &mut JerkProfile,
+    ) -> std::result::Result<(), usize> {
+        let joint = &self.joints[k];
+        *prof = JerkProfile::new(
+            input.current.position[k],
+            input.current.velocity[k],
+            input.current.acceleration[k],
+        );
+        let Some(edge) = joint.edge else {
+            return Ok(());
+        };
+        for &(tau, jerk) in &joint.brake.segments {
+            prof.push(tau, jerk);
+        }
+        let t_main = t - joint.brake.duration();
+        match joint.mode {
+            Mode::Off => {}
+            Mode::Position => {
+                let (up, lo, lambda) =
+                    profile_for_duration(&edge, joint.dp, t_main, &joint.fastest).ok_or(k)?;
+                blend(prof, &edge, &up, &lo, lambda);
+            }
+            Mode::Velocity => {
+                for (tau, jerk) in velocity::profile(&edge, t_main).ok_or(k)? {
+                    prof.push(tau, jerk);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Phase synchronisation at duration `t` with limiting joint `lim` (see [`phase`]); `false`
+    /// (and `out`'s profiles unspecified) when it does not apply.
+    fn phase_into(
+        &mut self,
+        input: &OtgInput,
+        lim: usize,
+        t: f64,
+        out: &mut OtgTrajectory,
+    ) -> bool {
+        if !phase::ratios(input, &self.enabled, lim, &mut self.ratio) {
+            return false;
+        }
+        let mut lim_prof = JerkProfile::default();
+        if self.profile_into(input, lim, t, &mut lim_prof).is_err() {
+            return false;
+        }
+        let peaks = phase::peaks(&lim_prof);
+        let check_v = input.control_interface == ControlInterface::Position;
+        for k in 0..self.joints.len() {
+            if k == lim {
+                out.profiles[k] = lim_prof;
+                continue;
+            }
+            let start = [
                 input.current.position[k],
                 input.current.velocity[k],
                 input.current.acceleration[k],
-            );
-            for &(tau, jerk) in &joint.brake.segments {
-                prof.push(tau, jerk);
+            ];
+            if !self.enabled[k] {
+                out.profiles[k] = JerkProfile::new(start[0], start[1], start[2]);
+                continue;
             }
-            debug_assert!((prof.end_state()[0] - p).abs() <= 1e-12 * (1.0 + p.abs()));
-            let _ = (v, a);
-            let t_main = best - joint.brake.duration();
-            match profile_for_duration(&edge, joint.dp, t_main, &joint.fastest) {
-                Some((up, lo, lambda)) => blend(&mut prof, &edge, &up, &lo, lambda),
-                None => return Ok(OtgStatus::Failed { joint: k }),
+            let limits = [
+                input.max_velocity[k],
+                input.max_acceleration[k],
+                input.max_jerk[k],
+            ];
+            if !phase::scaled(
+                &lim_prof,
+                peaks,
+                self.ratio[k],
+                start,
+                limits,
+                check_v,
+                &mut out.profiles[k],
+            ) {
+                return false;
             }
-            out.profiles[k] = prof;
         }
-        Ok(OtgStatus::Solved)
+        true
     }
 }
 
