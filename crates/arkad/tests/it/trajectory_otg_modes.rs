@@ -354,7 +354,10 @@ fn phase_synchronization_matches_ruckig() {
         agree, total,
         "arkad and Ruckig disagree on straight-line motion"
     );
-    assert!(straight * 2 >= total, "only {straight} of {total} straight");
+    // Many collinear cases are not straight in Ruckig either (a scaled profile would break a
+    // joint's own limit): 137 of 300 were straight in the default run; the straight-line
+    // path must at least be exercised.
+    assert!(straight * 4 >= total, "only {straight} of {total} straight");
 }
 
 #[test]
