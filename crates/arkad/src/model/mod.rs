@@ -11,7 +11,9 @@
 pub(crate) mod data;
 pub(crate) mod dh;
 pub(crate) mod frame;
+pub(crate) mod geometry;
 pub(crate) mod joint;
+pub(crate) mod package;
 pub(crate) mod reduce;
 #[cfg(all(feature = "urdf", feature = "toml"))]
 pub mod robots;
@@ -25,7 +27,9 @@ pub use data::Data;
 pub use dh::inertia_tensor;
 pub use dh::{DhConvention, DhLink, DhTable};
 pub use frame::Frame;
+pub use geometry::{Aabb, Geometry, LinkGeometry, Material, Mesh, MeshData, MeshPart, Shape};
 pub use joint::{Coupling, Drive, Joint, JointKind, JointLimits};
+pub use package::{PackageResolver, Unresolved, ARKAD_PACKAGE_PATH};
 
 use std::collections::HashSet;
 
@@ -58,6 +62,8 @@ pub struct Model {
     tool: Transform,
     payload: Option<Inertia>,
     dh: Option<DhTable>,
+    /// Visual and collision elements, one entry per link that has any, by frame index.
+    geometry: Vec<LinkGeometry>,
 }
 
 /// The parts a builder assembles into a [`Model`]; [`Model::new`] validates them.
@@ -244,6 +250,7 @@ impl Model {
             tool,
             payload: None,
             dh,
+            geometry: Vec::new(),
         };
         model.refresh_bodies();
         Ok(model)
@@ -455,6 +462,61 @@ impl Model {
         check_finite("gravity", gravity.as_slice())?;
         self.gravity = gravity;
         Ok(self)
+    }
+
+    /// The visual and collision elements of the links that have any, in frame order (see
+    /// [`geometry`](crate::model::geometry) for the frames their poses are in).
+    pub fn geometry(&self) -> &[LinkGeometry] {
+        &self.geometry
+    }
+
+    /// The visual and collision elements of the link (frame) called `link`; `None` when it
+    /// has none.
+    pub fn link_geometry(&self, link: &str) -> Option<&LinkGeometry> {
+        self.geometry.iter().find(|g| g.link == link)
+    }
+
+    /// The same model with these visual and collision elements (replacing any it had). Each
+    /// entry's `frame` must be a frame of the model called `link`, at most one entry per
+    /// frame; sizes, radii, lengths and scales must be finite and not negative, origins
+    /// finite.
+    pub fn with_geometry(mut self, mut geometry: Vec<LinkGeometry>) -> Result<Self> {
+        geometry.sort_by_key(|g| g.frame);
+        for (k, g) in geometry.iter().enumerate() {
+            let bad = |m: String| {
+                Err(Error::Model(format!(
+                    "{}: geometry of link '{}': {m}",
+                    self.name, g.link
+                )))
+            };
+            match self.frames.get(g.frame) {
+                Some(f) if f.name == g.link => {}
+                Some(f) => return bad(format!("frame {} is '{}', not the link", g.frame, f.name)),
+                None => return bad(format!("frame {} does not exist", g.frame)),
+            }
+            if k > 0 && geometry[k - 1].frame == g.frame {
+                return bad("listed twice".into());
+            }
+            for e in g.all() {
+                if let Err(m) = geometry::validate(e) {
+                    return bad(m);
+                }
+            }
+        }
+        self.geometry = geometry;
+        Ok(self)
+    }
+
+    /// The same model with its geometry changed by `f` (the frames stay those of the model).
+    pub(crate) fn map_geometry(mut self, f: impl FnMut(&mut Geometry, &str)) -> Self {
+        let mut f = f;
+        for g in &mut self.geometry {
+            let link = g.link.clone();
+            for e in g.all_mut() {
+                f(e, &link);
+            }
+        }
+        self
     }
 
     /// The same model with its name changed.

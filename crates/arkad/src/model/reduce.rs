@@ -2,7 +2,8 @@
 //!
 //! A locked joint's body rides rigidly on the nearest kept ancestor (or on the world, where
 //! its mass then no longer matters): its inertia is merged into that body, its frames and
-//! child joints are re-attached with the fixed transform the locked values give.
+//! child joints are re-attached with the fixed transform the locked values give. Link
+//! geometry stays on its link's frame, so it moves with the frame onto that body.
 
 use super::{Coupling, Frame, Model, ModelParts};
 use crate::error::{Error, Result};
@@ -104,7 +105,9 @@ impl Model {
         if let Some(p) = self.payload() {
             model = model.with_payload(*p)?;
         }
-        Ok(model)
+        // Frames keep their indices and are re-attached above, so each link's geometry,
+        // expressed in its own frame, rides on the body that frame is now fixed to.
+        model.with_geometry(self.geometry().to_vec())
     }
 
     /// The model of the chain from the root to frame `ee` (which becomes the end effector),

@@ -2,8 +2,10 @@
 
 use nalgebra::Vector3;
 
+use super::geometry::Materials;
 use super::read::{Parser, XmlNode};
 use crate::error::Result;
+use crate::model::Geometry;
 use crate::spatial::Inertia;
 
 /// One `<link>`.
@@ -12,21 +14,32 @@ pub(super) struct LinkDesc<'a, 'input> {
     pub(super) node: XmlNode<'a, 'input>,
     /// The inertia in the link frame.
     pub(super) inertia: Option<Inertia>,
+    /// The `<visual>` elements, poses in the link frame.
+    pub(super) visuals: Vec<Geometry>,
+    /// The `<collision>` elements, poses in the link frame.
+    pub(super) collisions: Vec<Geometry>,
 }
 
 impl<'a, 'input> Parser<'a, 'input> {
-    /// Reads one `<link>`.
-    pub(super) fn link(&self, node: XmlNode<'a, 'input>) -> Result<LinkDesc<'a, 'input>> {
+    /// Reads one `<link>`; its visuals may name the robot-level `materials`.
+    pub(super) fn link(
+        &self,
+        node: XmlNode<'a, 'input>,
+        materials: &Materials,
+    ) -> Result<LinkDesc<'a, 'input>> {
         let name = self.required("", node, "name")?;
         let what = format!("link '{name}': ");
         let inertia = match self.child(node, "inertial") {
             None => None,
             Some(inertial) => Some(self.inertial(&what, inertial)?),
         };
+        let (visuals, collisions) = self.link_geometry(&what, node, materials)?;
         Ok(LinkDesc {
             name,
             node,
             inertia,
+            visuals,
+            collisions,
         })
     }
 

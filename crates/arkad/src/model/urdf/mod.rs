@@ -105,6 +105,7 @@
 //! [`Inertia::combined`]: crate::spatial::Inertia::combined
 
 mod extensions;
+mod geometry;
 mod joints;
 mod links;
 mod mimic;

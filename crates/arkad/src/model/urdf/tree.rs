@@ -10,7 +10,7 @@ use super::links::LinkDesc;
 use super::read::{Parser, XmlNode};
 use super::transmissions::urdf_drive;
 use crate::error::{Error, Result};
-use crate::model::{Coupling, Frame, Joint, Model, ModelParts};
+use crate::model::{Coupling, Frame, Joint, LinkGeometry, Model, ModelParts};
 use crate::spatial::{Inertia, Transform};
 
 /// The links and joints of a `<robot>` in document order, with their indices by name.
@@ -57,6 +57,20 @@ impl<'a, 'input> Parser<'a, 'input> {
         let tool = self.tool(robot)?;
         let gravity = self.gravity(robot)?;
         let payload = self.payload(robot)?;
+        let geometry: Vec<LinkGeometry> = elements
+            .links
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| !l.visuals.is_empty() || !l.collisions.is_empty())
+            .map(|(k, l)| {
+                LinkGeometry::new(
+                    tree.frame_of_link[k],
+                    l.name,
+                    l.visuals.clone(),
+                    l.collisions.clone(),
+                )
+            })
+            .collect();
         let model = Model::new(ModelParts {
             name: robot_name.to_string(),
             description: format!("{robot_name} (URDF {})", self.source),
@@ -74,7 +88,9 @@ impl<'a, 'input> Parser<'a, 'input> {
             dh: None,
         })
         .map_err(|e| self.without_line(e))?
-        .with_tool(tool);
+        .with_tool(tool)
+        .with_geometry(geometry)
+        .map_err(|e| self.without_line(e))?;
         match payload {
             Some(p) => model.with_payload(p),
             None => Ok(model),
@@ -113,8 +129,9 @@ impl<'a, 'input> Parser<'a, 'input> {
     fn links(&self, robot: XmlNode<'a, 'input>, robot_name: &str) -> Result<Elements<'a, 'input>> {
         let mut links: Vec<LinkDesc> = Vec::new();
         let mut link_index: HashMap<&str, usize> = HashMap::new();
+        let materials = self.robot_materials(robot)?;
         for node in self.children(robot, "link") {
-            let link = self.link(node)?;
+            let link = self.link(node, &materials)?;
             if let Some(&first) = link_index.get(link.name) {
                 return Err(self.err(
                     node,
