@@ -29,6 +29,48 @@ async function api(method, path, body, contentType = 'application/json') {
   return value;
 }
 
+// A mesh, fetched once by its id and kept: every element naming it reuses the same parts.
+const meshCache = new Map(); // id → Promise<[{ geometry, color }]>
+let meshFetches = 0;
+
+function fetchMesh(id) {
+  if (!meshCache.has(id)) {
+    meshFetches += 1;
+    document.body.dataset.meshFetches = String(meshFetches);
+    meshCache.set(id, fetch(`/api/mesh/${id}`).then(async (response) => {
+      if (!response.ok) throw new Error(`/api/mesh/${id}: HTTP ${response.status}`);
+      return decodeMesh(await response.arrayBuffer());
+    }));
+  }
+  return meshCache.get(id);
+}
+
+// The server's mesh encoding (crates/arkad-cli/src/commands/view/scene.rs): little-endian
+// 4-byte fields, read in place by typed arrays (little-endian on every platform browsers run on).
+function decodeMesh(buffer) {
+  const view = new DataView(buffer);
+  const magic = String.fromCharCode(...new Uint8Array(buffer, 0, 4));
+  if (magic !== 'ARKM' || view.getUint32(4, true) !== 1) throw new Error('not an arkad mesh');
+  const parts = [];
+  let at = 12;
+  for (let p = view.getUint32(8, true); p > 0; p -= 1) {
+    const vertices = view.getUint32(at, true);
+    const triangles = view.getUint32(at + 4, true);
+    const color = view.getUint32(at + 8, true)
+      ? [0, 1, 2, 3].map((k) => view.getFloat32(at + 12 + 4 * k, true))
+      : null;
+    at += 28;
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(buffer, at, 3 * vertices), 3));
+    at += 12 * vertices;
+    geometry.setIndex(new THREE.BufferAttribute(new Uint32Array(buffer, at, 3 * triangles), 1));
+    at += 12 * triangles;
+    geometry.computeVertexNormals();
+    parts.push({ geometry, color });
+  }
+  return parts;
+}
+
 function showStatus(message) {
   $('status').textContent = message || '';
 }
@@ -93,6 +135,19 @@ class Scene {
     this.axes = new THREE.Group();
     this.frames = new THREE.Group();
     this.scene.add(this.links, this.axes, this.frames);
+    this.grid = grid;
+
+    // The links' shapes: per link one group placed at world_from_link, its elements inside.
+    this.visuals = new THREE.Group();
+    this.collisions = new THREE.Group();
+    this.fallback = new THREE.Group();
+    this.scene.add(this.visuals, this.collisions, this.fallback);
+    this.collisionMaterial = new THREE.MeshStandardMaterial({
+      color: 0xd8513b, transparent: true, opacity: 0.35, depthWrite: false, side: THREE.DoubleSide,
+    });
+    this.drawnVisuals = 0;
+    this.userMoved = false;
+    this.controls.addEventListener('start', () => { this.userMoved = true; });
 
     this.ee = this.triad(0.12 * length, 0.006 * length);
     this.ee.matrixAutoUpdate = false;
@@ -162,6 +217,70 @@ class Scene {
     return mesh;
   }
 
+  // A material of an RGBA colour in 0..1 (sRGB, as URDF and COLLADA give it).
+  static paint(rgba) {
+    const color = new THREE.Color().setRGB(rgba[0], rgba[1], rgba[2], THREE.SRGBColorSpace);
+    const opaque = rgba[3] >= 1;
+    return new THREE.MeshStandardMaterial({
+      color, metalness: 0.1, roughness: 0.6, side: THREE.DoubleSide,
+      transparent: !opaque, opacity: rgba[3], depthWrite: opaque,
+    });
+  }
+
+  // One element's object: the primitive, or the mesh's parts once fetched (`then` is called
+  // with the object when it is in the scene). Colour: the URDF material, else the mesh's own,
+  // else grey.
+  element(e, material, then) {
+    const holder = new THREE.Group();
+    holder.matrixAutoUpdate = false;
+    holder.matrix.copy(matrix(e.origin));
+    const own = material || (e.rgba ? Scene.paint(e.rgba) : null);
+    const primitive = {
+      box: () => new THREE.BoxGeometry(...e.size),
+      // three.js cylinders run along y, URDF's along z.
+      cylinder: () => new THREE.CylinderGeometry(e.radius, e.radius, e.length, 32).rotateX(Math.PI / 2),
+      sphere: () => new THREE.SphereGeometry(e.radius, 32, 16),
+    }[e.type];
+    if (primitive) {
+      holder.add(new THREE.Mesh(primitive(), own || this.linkMaterial));
+      then(holder);
+    } else if (e.type === 'mesh' && e.mesh !== null) {
+      holder.matrix.multiply(new THREE.Matrix4().makeScale(...e.scale));
+      return fetchMesh(e.mesh).then((parts) => {
+        for (const part of parts) {
+          const m = own || (part.color ? Scene.paint(part.color) : this.greyMaterial());
+          holder.add(new THREE.Mesh(part.geometry, m));
+        }
+        then(holder);
+      });
+    }
+    return Promise.resolve();
+  }
+
+  greyMaterial() {
+    if (!this.grey) this.grey = Scene.paint([0.69, 0.71, 0.74, 1]);
+    return this.grey;
+  }
+
+  // Builds every link's visual and collision objects; resolves when every mesh is drawn.
+  buildGeometry(geometry) {
+    const pending = [];
+    for (const link of geometry.links) {
+      const v = new THREE.Group();
+      const c = new THREE.Group();
+      for (const g of [v, c]) g.matrixAutoUpdate = false;
+      this.visuals.add(v);
+      this.collisions.add(c);
+      for (const e of link.visuals) {
+        pending.push(this.element(e, null, (o) => { v.add(o); this.drawnVisuals += 1; this.requestRender(); }));
+      }
+      for (const e of link.collisions) {
+        pending.push(this.element(e, this.collisionMaterial, (o) => { c.add(o); this.requestRender(); }));
+      }
+    }
+    return Promise.allSettled(pending);
+  }
+
   clear(group) {
     for (const child of [...group.children]) {
       group.remove(child);
@@ -193,6 +312,20 @@ class Scene {
       frame.matrix.copy(matrix(j.pose));
       this.frames.add(frame);
     });
+    state.link_poses.forEach((pose, k) => {
+      for (const group of [this.visuals.children[k], this.collisions.children[k]]) {
+        if (group) group.matrix.copy(matrix(pose));
+      }
+    });
+    this.clear(this.fallback);
+    for (const [a, b] of state.fallback_links) {
+      this.fallback.add(this.bar(vec(a), vec(b), r, this.linkMaterial));
+    }
+    this.links.visible = show.skeleton;
+    this.visuals.visible = show.visual;
+    this.fallback.visible = show.visual && !show.skeleton;
+    this.collisions.visible = show.collision;
+    this.grid.visible = show.grid;
     this.axes.visible = show.axes;
     this.frames.visible = show.frames;
     this.ee.matrix.copy(matrix(state.ee.pose));
@@ -205,14 +338,31 @@ class Scene {
     this.requestRender();
   }
 
-  // Points the camera at the figure from the front-right, above.
+  // Points the camera at the robot from the front-right, above, at a distance that shows all
+  // of it: its drawn shapes when there are any, else the stick figure.
   frameView() {
+    this.scene.updateMatrixWorld(true);
     const box = new THREE.Box3().setFromObject(this.links);
+    if (this.drawnVisuals > 0) box.union(new THREE.Box3().setFromObject(this.visuals));
     const center = box.getCenter(new THREE.Vector3());
-    const size = Math.max(box.getSize(new THREE.Vector3()).length(), 0.2 * this.length);
+    const radius = Math.max(box.getBoundingSphere(new THREE.Sphere()).radius, 0.1 * this.length);
+    // The bounding sphere fits the narrower of the two fields of view, with a 15 % margin.
+    const vertical = THREE.MathUtils.degToRad(this.camera.fov) / 2;
+    const half = Math.min(vertical, Math.atan(Math.tan(vertical) * this.camera.aspect));
+    const distance = (1.15 * radius) / Math.sin(half);
     this.controls.target.copy(center);
-    this.camera.position.copy(center).add(new THREE.Vector3(1.1, -1.5, 0.8).multiplyScalar(size));
+    this.camera.position.copy(center).add(new THREE.Vector3(1.1, -1.5, 0.8).normalize().multiplyScalar(distance));
     this.controls.update();
+    this.requestRender();
+  }
+
+  // The camera's view-projection (column-major) and the canvas, for tests that check where
+  // the robot is drawn.
+  cameraInfo() {
+    this.camera.updateMatrixWorld(true);
+    const m = new THREE.Matrix4().multiplyMatrices(this.camera.projectionMatrix, this.camera.matrixWorldInverse);
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    return { viewProjection: m.elements, left: rect.left, top: rect.top, width: rect.width, height: rect.height };
   }
 }
 
@@ -230,7 +380,7 @@ const page = {
   playing: false,
   time: 0,
   renders: 0,
-  show: { axes: true, frames: false, ellipsoid: true },
+  show: { visual: true, collision: false, skeleton: true, axes: true, frames: false, ellipsoid: true, grid: true },
   lastState: null,
 };
 
@@ -423,7 +573,26 @@ async function main() {
     document.body.dataset.webgl = 'no';
     $('scene-message').textContent = `3-D view unavailable (WebGL: ${e.message}); the readouts stay live.`;
   }
-  for (const [id, key] of [['show-axes', 'axes'], ['show-frames', 'frames'], ['show-ellipsoid', 'ellipsoid']]) {
+  const geometry = m.geometry;
+  const collisions = geometry.links.reduce((n, l) => n + l.collisions.length, 0);
+  // With shapes to draw, the stick figure is off at first (the unresolved links get sticks
+  // anyway); without, it is the drawing.
+  page.show.skeleton = geometry.visuals === 0;
+  $('show-skeleton').checked = page.show.skeleton;
+  $('show-visual').disabled = geometry.visuals === 0;
+  $('show-collision').disabled = collisions === 0;
+  document.body.dataset.visuals = String(geometry.visuals);
+  if (geometry.unresolved.length > 0) {
+    $('unresolved').textContent = `Drawn as sticks, their meshes were not found or not read: ${geometry.unresolved.join(', ')}`;
+  }
+  document.body.dataset.unresolved = JSON.stringify(geometry.unresolved);
+  let meshesDrawn = Promise.resolve();
+  if (page.scene) {
+    meshesDrawn = page.scene.buildGeometry(geometry);
+  }
+  window.arkadCamera = () => (page.scene ? page.scene.cameraInfo() : null);
+  for (const [id, key] of [['show-visual', 'visual'], ['show-collision', 'collision'], ['show-skeleton', 'skeleton'],
+    ['show-axes', 'axes'], ['show-frames', 'frames'], ['show-ellipsoid', 'ellipsoid'], ['show-grid', 'grid']]) {
     $(id).addEventListener('change', () => {
       page.show[key] = $(id).checked;
       if (page.lastState) render(page.lastState, { moveSliders: false });
@@ -450,6 +619,13 @@ async function main() {
   } catch (e) {
     showStatus(e.message);
   }
+  // Once every mesh is in (and placed by the first state), the camera is fitted to all of it.
+  await meshesDrawn;
+  if (page.scene) {
+    document.body.dataset.drawnVisuals = String(page.scene.drawnVisuals);
+    if (!page.scene.userMoved) page.scene.frameView();
+  }
+  document.body.dataset.meshesReady = 'yes';
   document.body.dataset.ready = 'yes';
 }
 

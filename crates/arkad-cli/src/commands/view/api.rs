@@ -16,6 +16,7 @@ use arkad::{Data, Model};
 use nalgebra::{Matrix4, Vector3};
 use serde_json::{json, Map, Value};
 
+use super::scene::Scene;
 use crate::output::PoseSummary;
 
 /// A joint value may pass its slider range by this much (rad or m): what a number loses on its
@@ -72,6 +73,8 @@ pub struct Viewer {
     /// Seconds of motion the drawn velocity ellipsoid shows (radius = σ · this).
     ellipsoid_seconds: f64,
     trajectory: Option<Value>,
+    /// The links' shapes and the meshes the page may fetch.
+    scene: Scene,
 }
 
 /// The slider range of each configuration variable: its position limits, ±π for a
@@ -125,6 +128,7 @@ impl Viewer {
             length: 1.0,
             ellipsoid_seconds: 1.0,
             trajectory: None,
+            scene: Scene::new(&model),
             model,
         };
         forward_kinematics(&viewer.model, &mut viewer.data, &viewer.q)?;
@@ -168,7 +172,13 @@ impl Viewer {
             "task": self.task.to_string(),
             "length": self.length,
             "ellipsoid_seconds": self.ellipsoid_seconds,
+            "geometry": self.scene.json(),
         })
+    }
+
+    /// The links' shapes and meshes.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
     }
 
     /// `GET /api/state`: everything drawn and read out at the current configuration.
@@ -237,6 +247,8 @@ impl Viewer {
                 "radii": v.radii.as_slice(),
                 "world_from_ellipsoid": matrix_rows(&placement),
             },
+            "link_poses": self.scene.link_poses(data),
+            "fallback_links": self.scene.fallback_sticks(data),
             "warnings": model.limit_violations(q),
         }))
     }

@@ -61,6 +61,7 @@ mod api;
 mod assets;
 mod http;
 mod routes;
+mod scene;
 mod server;
 
 pub use api::Viewer;

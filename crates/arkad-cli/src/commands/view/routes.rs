@@ -8,6 +8,7 @@ use serde_json::Value;
 
 use super::api::{ApiError, Viewer};
 use super::assets;
+use super::scene::{mesh_bytes, MESH_ROUTE};
 use super::http::{Request, Response};
 
 /// The host names of this server: loopback only.
@@ -105,6 +106,22 @@ pub fn handle(viewer: &Mutex<Viewer>, port: u16, request: &Request) -> Response 
     route(viewer, method, path, query, &request.body)
 }
 
+/// `GET /api/mesh/ID`: the mesh the server named `ID`, encoded (see `scene.rs`); 404 for any
+/// other name. The path is not decoded: `%2e%2e`, `..` or a file name is simply no id.
+fn mesh(viewer: &Mutex<Viewer>, id: &str) -> Response {
+    // Only the shared handle is taken under the lock; encoding runs without it.
+    let found = lock(viewer).scene().mesh(id);
+    match found {
+        Some(data) => Response {
+            status: 200,
+            content_type: "application/octet-stream",
+            body: mesh_bytes(&data),
+            allow: None,
+        },
+        None => Response::error(404, format!("no such mesh: {id}")),
+    }
+}
+
 /// The routing table: one arm per (method, path), then the 405s of known paths.
 fn route(viewer: &Mutex<Viewer>, method: &str, path: &str, query: &str, body: &[u8]) -> Response {
     let allow = |methods: &'static str| Response {
@@ -129,9 +146,11 @@ fn route(viewer: &Mutex<Viewer>, method: &str, path: &str, query: &str, body: &[
             let name = query_name(query).unwrap_or("uploaded trajectory");
             lock(viewer).load_trajectory(name, text)
         }),
+        ("GET", _) if path.starts_with(MESH_ROUTE) => mesh(viewer, &path[MESH_ROUTE.len()..]),
         (_, "/" | "/index.html" | "/viewer.js" | "/favicon.ico" | "/api/model") => allow("GET"),
         (_, "/api/state" | "/api/trajectory") => allow("GET, POST"),
         (_, "/api/joint") => allow("POST"),
+        (_, _) if path.starts_with(MESH_ROUTE) => allow("GET"),
         _ => Response::error(404, format!("no such path: {path}")),
     }
 }
