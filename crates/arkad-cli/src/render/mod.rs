@@ -7,6 +7,7 @@ pub mod manipulability;
 pub mod parallel;
 pub mod path;
 pub mod plot;
+pub mod shaded;
 pub mod simulate;
 pub mod spline;
 pub mod topp;

@@ -3,6 +3,7 @@
 
 use std::fmt::Write as _;
 
+use super::shaded::{decimate, Triangle};
 use arkad::parallel::{DeltaRobot, StewartPlatform, Workspace};
 use arkad::spatial::Transform;
 use nalgebra::Vector3;
@@ -31,10 +32,11 @@ pub struct Shape {
 }
 
 /// The common half-size and centre of the views, so that all three share one scale.
-fn frame(shapes: &[Shape]) -> (Vector3<f64>, f64) {
+fn frame(shapes: &[Shape], triangles: &[Triangle]) -> (Vector3<f64>, f64) {
     let mut lo = Vector3::repeat(f64::INFINITY);
     let mut hi = Vector3::repeat(f64::NEG_INFINITY);
-    for p in shapes.iter().flat_map(|s| s.points.iter()) {
+    let corners = triangles.iter().flat_map(|t| t.points.iter());
+    for p in shapes.iter().flat_map(|s| s.points.iter()).chain(corners) {
         lo = lo.inf(p);
         hi = hi.sup(p);
     }
@@ -76,7 +78,54 @@ fn project(p: &Vector3<f64>, k: usize, centre: &Vector3<f64>, half: f64) -> (f64
 
 /// The shapes in the three views (top, front, side), at one scale.
 pub fn draw(shapes: &[Shape], title: &str) -> String {
-    let (centre, half) = frame(shapes);
+    draw_shaded(Vec::new(), shapes, title)
+}
+
+/// Where the viewer of panel `k` is: the unit vector out of the page, `e_a × e_b` for the
+/// panel's right and up axes (top: +z, front: −y, side: +x).
+fn toward_viewer(k: usize) -> Vector3<f64> {
+    let (_, a, b) = VIEWS[k];
+    Vector3::ith(a, 1.0).cross(&Vector3::ith(b, 1.0))
+}
+
+/// Panel `k`'s filled triangles, farthest first (painter's order), one `<polygon>` each.
+fn triangles_svg(
+    out: &mut String,
+    triangles: &[Triangle],
+    k: usize,
+    centre: &Vector3<f64>,
+    half: f64,
+) {
+    let toward = toward_viewer(k);
+    let mut order: Vec<(f64, &Triangle)> = triangles
+        .iter()
+        .map(|t| ((t.points[0] + t.points[1] + t.points[2]).dot(&toward), t))
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let _ = writeln!(out, r#"<g class="visual-geometry" stroke="none">"#);
+    for (_, t) in order {
+        let [p, q, r] = t.points.map(|p| project(&p, k, centre, half));
+        let _ = writeln!(
+            out,
+            r#"<polygon points="{:.1},{:.1} {:.1},{:.1} {:.1},{:.1}" fill="{}"/>"#,
+            p.0,
+            p.1,
+            q.0,
+            q.1,
+            r.0,
+            r.1,
+            t.shade(&toward)
+        );
+    }
+    out.push_str("</g>\n");
+}
+
+/// `triangles` (flat shaded, painter's order, decimated to at most
+/// [`MAX_TRIANGLES`](super::shaded::MAX_TRIANGLES)) with the shapes on top, in the three
+/// views (top, front, side) at one scale.
+pub fn draw_shaded(triangles: Vec<Triangle>, shapes: &[Shape], title: &str) -> String {
+    let (centre, half) = frame(shapes, &triangles);
+    let triangles = decimate(triangles, 2.0 * half / PANEL);
     let width = 3.0 * PANEL + 4.0 * MARGIN;
     let height = PANEL + TITLE + 16.0 + MARGIN + 14.0;
     let mut out = String::new();
@@ -89,6 +138,9 @@ pub fn draw(shapes: &[Shape], title: &str) -> String {
             r##"<rect x="{x0}" y="{y0}" width="{PANEL}" height="{PANEL}" fill="none" stroke="#bbb"/><text x="{x0}" y="{}">{name}</text>"##,
             y0 - 4.0
         );
+        if !triangles.is_empty() {
+            triangles_svg(&mut out, &triangles, k, &centre, half);
+        }
         for s in shapes {
             let pts: Vec<String> = s
                 .points

@@ -8,8 +8,12 @@ use arkad::Model;
 use nalgebra::Vector3;
 
 use super::html::{num, opt, Page, Table};
-use crate::render::parallel::{draw, Shape};
+use crate::render::parallel::{draw_shaded, Shape};
+use crate::render::shaded::{visual_triangles, Triangle, MAX_TRIANGLES};
 use crate::CliError;
+
+/// What the kinematic sketch shows.
+const SKETCH_CAPTION: &str = "Kinematic sketch at the home configuration: links (black) through the joint origins, joint axes (revolute orange, prismatic purple), end-effector frame x red, y green, z blue.";
 
 /// Writes the section.
 pub fn section(
@@ -175,16 +179,24 @@ pub fn section(
         header: vec!["quantity".into(), "value".into()],
         rows,
     });
-    page.figure(
-        "sketch",
-        &sketch(model, &data),
-        "Kinematic sketch at the home configuration: links (black) through the joint origins, joint axes (revolute orange, prismatic purple), end-effector frame x red, y green, z blue.",
-    );
+    let triangles = visual_triangles(model, &data);
+    let caption = if triangles.is_empty() {
+        SKETCH_CAPTION.to_string()
+    } else {
+        format!(
+            "The robot at the home configuration: its visual geometry (the URDF's meshes and shapes in their colours, flat shaded, decimated to at most {MAX_TRIANGLES} triangles a view), and over it the {}{}",
+            SKETCH_CAPTION[..1].to_lowercase(),
+            &SKETCH_CAPTION[1..]
+        )
+    };
+    page.figure("sketch", &sketch(model, &data, triangles), &caption);
     page.end_section();
     Ok(())
 }
 
-fn sketch(model: &Model, data: &arkad::Data) -> String {
+/// The three views: the visual geometry's `triangles` (none: the sketch alone), the skeleton
+/// on top.
+fn sketch(model: &Model, data: &arkad::Data, triangles: Vec<Triangle>) -> String {
     let chain = model.chain_to_frame(model.ee_frame());
     let ee = data.world_from_ee;
     let mut links = vec![Vector3::zeros()];
@@ -227,5 +239,5 @@ fn sketch(model: &Model, data: &arkad::Data) -> String {
             closed: false,
         });
     }
-    draw(&shapes, &format!("{} at home", model.name()))
+    draw_shaded(triangles, &shapes, &format!("{} at home", model.name()))
 }

@@ -410,3 +410,83 @@ fn bad_input_is_one_line_and_exit_2() {
     assert!(line.contains("--out"), "{line}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The `<polygon>`s of the visual geometry in each of the three views of the sketch, as
+/// their fill colours.
+fn sketch_polygons(doc: &roxmltree::Document) -> Vec<Vec<String>> {
+    let sketch = by_id(doc, "sketch").expect("the sketch figure");
+    sketch
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("visual-geometry"))
+        .map(|g| {
+            g.children()
+                .filter(|n| n.has_tag_name("polygon"))
+                .map(|p| p.attribute("fill").unwrap().to_string())
+                .collect()
+        })
+        .collect()
+}
+
+/// `#rrggbb` → [r, g, b].
+fn rgb(fill: &str) -> [u8; 3] {
+    let byte = |k: usize| u8::from_str_radix(&fill[1 + 2 * k..3 + 2 * k], 16).unwrap();
+    [byte(0), byte(1), byte(2)]
+}
+
+#[test]
+fn the_sketch_draws_the_visual_shapes_in_their_colours_under_the_skeleton() {
+    let urdf = scratch("shapes.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="shapes">
+  <material name="blue"><color rgba="0 0 1 1"/></material>
+  <link name="base">
+    <visual><origin xyz="0 0 0.05"/><geometry><box size="0.2 0.2 0.1"/></geometry><material name="blue"/></visual>
+    <visual><origin xyz="0 0 0.2"/><geometry><cylinder radius="0.05" length="0.2"/></geometry>
+      <material name="red"><color rgba="1 0 0 1"/></material></visual>
+    <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+  <link name="arm">
+    <visual><origin xyz="0.2 0 0"/><geometry><sphere radius="0.05"/></geometry></visual>
+    <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="10" velocity="1"/></joint>
+</robot>"#,
+    )
+    .unwrap();
+    let dir = scratch("shapes");
+    let text = report(urdf.to_str().unwrap(), &dir, &[]);
+    let doc = parse(&text);
+    let views = sketch_polygons(&doc);
+    assert_eq!(views.len(), 3, "one layer of triangles per view");
+    // Box 12, cylinder 16·4 − 4, sphere 16·8·2 less its 32 degenerate pole triangles.
+    for fills in &views {
+        assert_eq!(fills.len(), 12 + 60 + 224);
+        let colours: Vec<[u8; 3]> = fills.iter().map(|f| rgb(f)).collect();
+        assert!(
+            colours.iter().any(|c| c[0] == 0 && c[1] == 0 && c[2] > 80),
+            "blue box"
+        );
+        assert!(
+            colours.iter().any(|c| c[0] > 80 && c[1] == 0 && c[2] == 0),
+            "red cylinder"
+        );
+        assert!(
+            colours
+                .iter()
+                .any(|c| c[0] > 50 && c[0] < c[2] && c[1] > 50),
+            "grey sphere"
+        );
+    }
+    // The skeleton is drawn after (over) the triangles of each view.
+    let sketch = by_id(&doc, "sketch").unwrap();
+    let order: Vec<&str> = sketch
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline") || n.attribute("class") == Some("visual-geometry"))
+        .map(|n| n.tag_name().name())
+        .collect();
+    assert_eq!(order[0], "g");
+    assert_eq!(order[1], "polyline");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -324,29 +324,91 @@ fn trajectories_from_arkad_traj_and_arkad_path_play() {
     assert_eq!(now["source"], "path.csv");
 }
 
-#[test]
-fn absent_urdf_meshes_are_ignored() {
-    let urdf = tmp("meshes.urdf");
-    std::fs::write(
-        &urdf,
-        r#"<robot name="two">
-  <link name="base"><visual><geometry><mesh filename="package://nowhere/base.stl"/></geometry></visual></link>
-  <link name="arm"><visual><geometry><mesh filename="file:///absent/arm.dae" scale="1 1 1"/></geometry></visual></link>
+/// A two-joint arm whose base is drawn with three primitives in colours and whose arm names
+/// two mesh files that do not exist.
+const SHAPES_URDF: &str = r#"<robot name="two">
+  <material name="blue"><color rgba="0 0 1 1"/></material>
+  <link name="base">
+    <visual><origin xyz="0 0 0.05"/><geometry><box size="0.2 0.2 0.1"/></geometry><material name="blue"/></visual>
+    <visual><origin xyz="0 0 0.2"/><geometry><cylinder radius="0.05" length="0.2"/></geometry>
+      <material name="red"><color rgba="1 0 0 1"/></material></visual>
+    <visual><geometry><sphere radius="0.04"/></geometry></visual>
+    <collision><geometry><box size="0.2 0.2 0.1"/></geometry></collision>
+    <collision><geometry><mesh filename="package://nowhere/base.stl"/></geometry></collision>
+  </link>
+  <link name="arm"><visual><geometry><mesh filename="package://nowhere/arm.stl"/></geometry></visual>
+    <visual><geometry><mesh filename="file:///absent/arm.dae" scale="1 1 1"/></geometry></visual></link>
   <link name="tip"/>
   <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/>
     <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
   <joint name="j2" type="continuous"><parent link="arm"/><child link="tip"/>
     <origin xyz="0.4 0 0"/><axis xyz="0 1 0"/></joint>
-</robot>"#,
-    )
-    .unwrap();
+</robot>"#;
+
+#[test]
+fn shapes_are_listed_and_links_with_absent_meshes_fall_back_to_sticks() {
+    let urdf = tmp("meshes.urdf");
+    std::fs::write(&urdf, SHAPES_URDF).unwrap();
     let v = start(&[urdf.to_str().unwrap()]);
     let (_, model) = http(v.port, "GET", "/api/model", "");
     assert_eq!(model["joints"][1]["min"], -std::f64::consts::PI);
     assert_eq!(model["joints"][1]["upper"], Value::Null);
+    let geometry = &model["geometry"];
+    assert_eq!(geometry["visuals"], 5);
+    assert_eq!(geometry["meshes"], 0);
+    assert_eq!(geometry["unresolved"], json!(["arm"]));
+    let links = geometry["links"].as_array().unwrap();
+    assert_eq!(links.len(), 2);
+    let base = &links[0]["visuals"];
+    assert_eq!(base[0]["type"], "box");
+    assert_eq!(floats(&base[0]["size"]), [0.2, 0.2, 0.1]);
+    assert_eq!(floats(&base[0]["rgba"]), [0.0, 0.0, 1.0, 1.0]);
+    assert_eq!(base[1]["type"], "cylinder");
+    assert_eq!(floats(&base[1]["rgba"]), [1.0, 0.0, 0.0, 1.0]);
+    assert_eq!(base[1]["origin"][2][3], 0.2);
+    assert_eq!(base[2]["rgba"], Value::Null);
+    assert_eq!(links[1]["visuals"][0]["mesh"], Value::Null);
+    assert_eq!(links[1]["visuals"][0]["uri"], "package://nowhere/arm.stl");
     let (status, state) = http(v.port, "GET", "/api/state", "");
     assert_eq!(status, 200);
     assert_eq!(floats(&state["ee"]["position"]), [0.4, 0.0, 0.3]);
+    // The arm's pose, and its stick from its origin to the tip's.
+    assert_eq!(floats(&state["link_poses"][1][2]), [0.0, 0.0, 1.0, 0.3]);
+    assert_eq!(
+        state["fallback_links"],
+        json!([[[0.0, 0.0, 0.3], [0.4, 0.0, 0.3]]])
+    );
+}
+
+#[test]
+fn mesh_paths_other_than_the_ids_assigned_are_404() {
+    let urdf = tmp("traversal.urdf");
+    std::fs::write(&urdf, SHAPES_URDF).unwrap();
+    let v = start(&[urdf.to_str().unwrap()]);
+    let absolute = urdf.to_str().unwrap().to_string();
+    for target in [
+        "/api/mesh/0",
+        "/api/mesh/../../etc/passwd",
+        "/api/mesh/..%2f..%2fetc%2fpasswd",
+        "/api/mesh/%2e%2e/%2e%2e/etc/passwd",
+        "/api/mesh/%2E%2E%2F%2E%2E%2Fetc%2Fpasswd",
+        "/api/mesh//etc/passwd",
+        &format!("/api/mesh/{absolute}"),
+        &format!("/api/mesh/file://{absolute}"),
+        "/api/mesh/package://nowhere/arm.stl",
+        "/api/mesh/-1",
+        "/api/mesh/4294967296",
+        "/../../etc/passwd",
+        &absolute,
+    ] {
+        let request = format!(
+            "GET {target} HTTP/1.1\r\nHost: 127.0.0.1:{}\r\nConnection: close\r\n\r\n",
+            v.port
+        );
+        let (status, body) = raw(v.port, request.as_bytes());
+        assert!(status == 404 || status == 400, "{target}: {status}");
+        assert!(!body.contains("<robot"), "{target}: a file was served");
+    }
 }
 
 #[test]

@@ -8,8 +8,8 @@ use serde_json::Value;
 
 use super::api::{ApiError, Viewer};
 use super::assets;
-use super::scene::{mesh_bytes, MESH_ROUTE};
 use super::http::{Request, Response};
+use super::scene::{mesh_bytes, MESH_ROUTE};
 
 /// The host names of this server: loopback only.
 const LOOPBACK_NAMES: [&str; 3] = ["127.0.0.1", "localhost", "[::1]"];
@@ -177,6 +177,45 @@ mod tests {
                 .collect(),
             body: Vec::new(),
         }
+    }
+
+    #[test]
+    fn meshes_are_served_by_their_id_only() {
+        let viewer =
+            Mutex::new(Viewer::new(super::super::scene::fixtures::model_with_meshes()).unwrap());
+        let get = |target: &str, method: &str| {
+            let mut r = request(method, &[("Host", "127.0.0.1:8080")]);
+            r.target = target.into();
+            handle(&viewer, 8080, &r)
+        };
+        let ok = get("/api/mesh/0", "GET");
+        assert_eq!(ok.status, 200);
+        assert_eq!(ok.content_type, "application/octet-stream");
+        assert_eq!(&ok.body[..4], b"ARKM");
+        assert_eq!(ok.body, mesh_bytes(&super::super::scene::fixtures::part()));
+        for target in [
+            "/api/mesh/1",
+            "/api/mesh/",
+            "/api/mesh/00",
+            "/api/mesh/../../etc/passwd",
+            "/api/mesh/%2e%2e/%2e%2e/etc/passwd",
+            "/api/mesh/..%2f..%2fetc%2fpasswd",
+            "/api/mesh//etc/passwd",
+            "/api/mesh/0/../0",
+            "/api/mesh/p/base.stl",
+            "/api/mesh/package://p/base.stl",
+            "/api/mesh/0?x=1/../..",
+            "/etc/passwd",
+            "/../../etc/passwd",
+            "/api/meshes/0",
+        ] {
+            let r = get(target, "GET");
+            assert_eq!(r.status, 404, "{target}");
+            assert!(!r.body.starts_with(b"ARKM"), "{target}");
+        }
+        // The query is not part of the id; the path alone names the mesh.
+        assert_eq!(get("/api/mesh/0?v=1", "GET").status, 200);
+        assert_eq!(get("/api/mesh/0", "POST").status, 405);
     }
 
     #[test]

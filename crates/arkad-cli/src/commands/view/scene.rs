@@ -101,7 +101,8 @@ impl Scene {
         let mut unresolved_links = Vec::new();
         let mut visuals = 0;
         for g in model.geometry() {
-            let list = |elements: &[Geometry], id_of: &mut dyn FnMut(&Geometry) -> Option<usize>| {
+            let list = |elements: &[Geometry],
+                        id_of: &mut dyn FnMut(&Geometry) -> Option<usize>| {
                 elements
                     .iter()
                     .map(|e| element_json(e, id_of(e)))
@@ -210,13 +211,14 @@ pub fn mesh_bytes(mesh: &MeshData) -> Vec<u8> {
     out
 }
 
+/// Models for the tests of this module and of the routes.
 #[cfg(test)]
-mod tests {
+pub(crate) mod fixtures {
     use super::*;
     use arkad::model::{LinkGeometry, Material, Mesh, MeshPart};
     use arkad::spatial::Transform;
 
-    fn part() -> Arc<MeshData> {
+    pub(crate) fn part() -> Arc<MeshData> {
         let mut data = MeshData::default();
         data.parts.push(
             MeshPart::new(
@@ -238,8 +240,16 @@ mod tests {
         read.path = Some("/p/base.stl".into());
         read.data = Some(part());
         let mut painted = Geometry::new(Transform::identity(), Shape::Mesh(read.clone()));
-        painted.material = Some(Material::new(Some("red".into()), Some([1.0, 0.0, 0.0, 1.0])));
-        let boxed = Geometry::new(Transform::identity(), Shape::Box { size: [1.0, 2.0, 3.0] });
+        painted.material = Some(Material::new(
+            Some("red".into()),
+            Some([1.0, 0.0, 0.0, 1.0]),
+        ));
+        let boxed = Geometry::new(
+            Transform::identity(),
+            Shape::Box {
+                size: [1.0, 2.0, 3.0],
+            },
+        );
         let missing = Geometry::new(
             Transform::identity(),
             Shape::Mesh(Mesh::new("package://p/arm.dae", [1.0; 3])),
@@ -257,6 +267,12 @@ mod tests {
         ];
         model.with_geometry(geometry).unwrap()
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fixtures::{model_with_meshes, part};
+    use super::*;
 
     #[test]
     fn one_id_per_file_and_unread_meshes_are_listed() {
@@ -280,7 +296,19 @@ mod tests {
         let scene = Scene::new(&model_with_meshes());
         assert!(scene.mesh("0").is_some());
         for bad in [
-            "", "1", "00", "01", "+0", "-0", " 0", "0 ", "0/", "../0", "%30", "0x0", "99999999999",
+            "",
+            "1",
+            "00",
+            "01",
+            "+0",
+            "-0",
+            " 0",
+            "0 ",
+            "0/",
+            "../0",
+            "%30",
+            "0x0",
+            "99999999999",
         ] {
             assert!(scene.mesh(bad).is_none(), "{bad:?}");
         }
@@ -292,8 +320,14 @@ mod tests {
         let word = |k: usize| u32::from_le_bytes(bytes[4 * k..4 * k + 4].try_into().unwrap());
         let float = |k: usize| f32::from_le_bytes(bytes[4 * k..4 * k + 4].try_into().unwrap());
         assert_eq!(&bytes[..4], MESH_MAGIC);
-        assert_eq!([word(1), word(2), word(3), word(4), word(5)], [1, 1, 3, 1, 1]);
-        assert_eq!([float(6), float(7), float(8), float(9)], [0.5, 0.25, 1.0, 1.0]);
+        assert_eq!(
+            [word(1), word(2), word(3), word(4), word(5)],
+            [1, 1, 3, 1, 1]
+        );
+        assert_eq!(
+            [float(6), float(7), float(8), float(9)],
+            [0.5, 0.25, 1.0, 1.0]
+        );
         assert_eq!(float(13), 1.0); // x of the second vertex
         assert_eq!([word(19), word(20), word(21)], [0, 1, 2]);
         assert_eq!(bytes.len(), 4 * 22);
