@@ -640,6 +640,19 @@ fn another_sites_page_cannot_change_the_state() {
 
 const CHROMIUM: &str = "/usr/bin/chromium";
 
+/// The panda description of example-robot-data, with its COLLADA and STL meshes; the
+/// `package://example-robot-data/…` URIs resolve through the folder of that name above it.
+const PANDA_URDF: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../tests/data/robots/example-robot-data/robots/panda_description/urdf/panda.urdf"
+);
+
+/// The arm and hand up to the tool centre point (the fingers are locked, their shapes kept).
+const PANDA_ARGS: [&str; 3] = [PANDA_URDF, "--ee", "panda_hand_tcp"];
+
+/// The background of the 3-D view (`scene.background` in `viewer/src/main.js`).
+const BACKGROUND: [i64; 3] = [0xfb, 0xfc, 0xfd];
+
 /// Polls `expression` (JavaScript, a boolean) until true.
 fn wait_for(tab: &headless_chrome::Tab, expression: &str, what: &str) {
     let deadline = Instant::now() + Duration::from_secs(60);
@@ -692,7 +705,9 @@ fn browser_slider_moves_the_robot_and_the_pose_is_arkad_fk() {
         traj.to_str().unwrap(),
     ]);
     assert!(out.status.success());
-    let v = start(&["panda", "--traj", traj.to_str().unwrap()]);
+    let mut args = PANDA_ARGS.to_vec();
+    args.extend(["--traj", traj.to_str().unwrap()]);
+    let v = start(&args);
     let url = format!("http://127.0.0.1:{}/", v.port);
     let args: Vec<&std::ffi::OsStr> = [
         "--no-first-run",
@@ -731,6 +746,7 @@ fn browser_slider_moves_the_robot_and_the_pose_is_arkad_fk() {
         Some(json!("yes")),
         "the 3-D view needs WebGL"
     );
+    check_drawing(&tab, v.port);
     // As a user would: drag two sliders (the value changes, then input and change fire).
     for (joint, value) in [("panda_joint2", "0.5"), ("panda_joint4", "-2.1")] {
         tab.evaluate(
@@ -812,15 +828,16 @@ fn check_readouts(tab: &headless_chrome::Tab) -> Vec<f64> {
             .unwrap_or_else(|_| panic!("{id}: {}", shown["text"][id]))
     };
     // The page prints 6 decimals: it agrees with arkad fk to half a unit in the last one.
-    let expected = fk("panda", &q);
     let qs: Vec<String> = q.iter().map(f64::to_string).collect();
-    let m = json(&arkad(&[
-        "manipulability",
-        "panda",
-        "--q",
-        &qs.join(","),
-        "--json",
-    ]));
+    let q_arg = qs.join(",");
+    let with_panda = |command: &str| {
+        let mut args = vec![command];
+        args.extend(PANDA_ARGS);
+        args.extend(["--q", &q_arg, "--json"]);
+        json(&arkad(&args))
+    };
+    let expected = with_panda("fk");
+    let m = with_panda("manipulability");
     let groups = [
         (
             "position",
@@ -856,4 +873,127 @@ fn check_readouts(tab: &headless_chrome::Tab) -> Vec<f64> {
     let w = m["manipulability"].as_f64().unwrap();
     assert!(((text("manipulability") - w) / w).abs() < 1e-6);
     q
+}
+
+/// Evaluates `expression` and parses the JSON string it returns.
+fn evaluate_json(tab: &headless_chrome::Tab, expression: &str) -> Value {
+    let text = tab.evaluate(expression, false).unwrap().value.unwrap();
+    serde_json::from_str(text.as_str().unwrap()).unwrap()
+}
+
+/// Checks what the page draws of the panda's meshes: one object per URDF `<visual>`, each
+/// mesh fetched once, and, with everything but the visual shapes hidden, pixels other than
+/// the background inside the arm's projected bounding box and few outside it.
+fn check_drawing(tab: &headless_chrome::Tab, port: u16) {
+    let urdf = std::fs::read_to_string(PANDA_URDF).unwrap();
+    let doc = roxmltree::Document::parse(&urdf).unwrap();
+    let visuals = doc.descendants().filter(|n| n.has_tag_name("visual")).count();
+    assert_eq!(visuals, 11, "link0–7, the hand and two fingers");
+    let (_, model) = http(port, "GET", "/api/model", "");
+    assert_eq!(model["geometry"]["unresolved"], json!([]), "every mesh resolves");
+    let page = evaluate_json(
+        tab,
+        "JSON.stringify({ drawn: document.body.dataset.drawnVisuals, unresolved: document.getElementById('unresolved').textContent,
+          fetches: performance.getEntriesByType('resource').map((e) => new URL(e.name).pathname).filter((p) => p.startsWith('/api/mesh/')) })",
+    );
+    assert_eq!(page["drawn"], json!(visuals.to_string()));
+    assert_eq!(page["unresolved"], "");
+    // Each mesh the server named is fetched, once (the fingers share one file).
+    let mut fetched: Vec<String> = serde_json::from_value(page["fetches"].clone()).unwrap();
+    let count = fetched.len();
+    fetched.sort();
+    fetched.dedup();
+    assert_eq!(fetched.len(), count, "a mesh was fetched twice: {:?}", page["fetches"]);
+    assert_eq!(json!(count), model["geometry"]["meshes"]);
+
+    // Only the visual shapes: hide the rest and wait for a new frame.
+    let frames: u64 = evaluate_json(tab, "JSON.stringify(document.body.dataset.frames)")
+        .as_str()
+        .unwrap()
+        .parse()
+        .unwrap();
+    tab.evaluate(
+        "for (const id of ['show-skeleton', 'show-axes', 'show-frames', 'show-ellipsoid', 'show-grid']) {
+           const box = document.getElementById(id);
+           if (box.checked) { box.checked = false; box.dispatchEvent(new Event('change')); }
+         }",
+        false,
+    )
+    .unwrap();
+    wait_for(
+        tab,
+        &format!("Number(document.body.dataset.frames) > {frames}"),
+        "a frame with the visual shapes alone",
+    );
+    // The arm's bounding box: each visual's box in its link frame (the server's, from the
+    // library), placed by the link's pose, its corners projected by the page's camera.
+    let (_, state) = http(port, "GET", "/api/state", "");
+    let mut corners = Vec::new();
+    for (k, link) in model["geometry"]["links"].as_array().unwrap().iter().enumerate() {
+        let pose: Vec<Vec<f64>> = serde_json::from_value(state["link_poses"][k].clone()).unwrap();
+        for e in link["visuals"].as_array().unwrap() {
+            let aabb: [[f64; 3]; 2] = serde_json::from_value(e["aabb"].clone()).unwrap();
+            for c in 0..8 {
+                let p: Vec<f64> = (0..3).map(|i| aabb[(c >> i) & 1][i]).collect();
+                corners.push(
+                    (0..3)
+                        .map(|r| (0..3).map(|i| pose[r][i] * p[i]).sum::<f64>() + pose[r][3])
+                        .collect::<Vec<f64>>(),
+                );
+            }
+        }
+    }
+    let pixels = evaluate_json(
+        tab,
+        &format!(
+            "(() => {{
+              const cam = window.arkadCamera();
+              const m = cam.viewProjection; // column-major
+              const canvas = document.querySelector('#scene canvas');
+              const sx = canvas.width / cam.width, sy = canvas.height / cam.height;
+              let [x0, y0, x1, y1] = [Infinity, Infinity, -Infinity, -Infinity];
+              for (const [x, y, z] of {corners}) {{
+                const w = m[3] * x + m[7] * y + m[11] * z + m[15];
+                const px = ((m[0] * x + m[4] * y + m[8] * z + m[12]) / w + 1) / 2 * canvas.width;
+                const py = (1 - (m[1] * x + m[5] * y + m[9] * z + m[13]) / w) / 2 * canvas.height;
+                x0 = Math.min(x0, px); x1 = Math.max(x1, px); y0 = Math.min(y0, py); y1 = Math.max(y1, py);
+              }}
+              // Two pixels of antialiasing around the box.
+              [x0, y0, x1, y1] = [x0 - 2, y0 - 2, x1 + 2, y1 + 2];
+              const c2 = document.createElement('canvas');
+              c2.width = canvas.width; c2.height = canvas.height;
+              const ctx = c2.getContext('2d');
+              ctx.drawImage(canvas, 0, 0);
+              const img = ctx.getImageData(0, 0, c2.width, c2.height).data;
+              const bg = {bg:?};
+              let inside = 0, insideArea = 0, outside = 0, outsideArea = 0;
+              for (let y = 0; y < c2.height; y++) for (let x = 0; x < c2.width; x++) {{
+                const i = 4 * (y * c2.width + x);
+                const differs = Math.abs(img[i] - bg[0]) + Math.abs(img[i + 1] - bg[1]) + Math.abs(img[i + 2] - bg[2]) > 24;
+                if (x >= x0 && x <= x1 && y >= y0 && y <= y1) {{ insideArea++; if (differs) inside++; }}
+                else {{ outsideArea++; if (differs) outside++; }}
+              }}
+              return JSON.stringify({{ inside, insideArea, outside, outsideArea, box: [x0, y0, x1, y1], size: [c2.width, c2.height], sx, sy }});
+            }})()",
+            corners = json!(corners),
+            bg = BACKGROUND
+        ),
+    );
+    println!("pixels: {pixels}");
+    let f = |k: &str| pixels[k].as_f64().unwrap();
+    // The box is on the canvas and the camera shows the whole arm, not a corner of it.
+    assert!(f("insideArea") > 0.05 * (f("insideArea") + f("outsideArea")), "{pixels}");
+    // An arm fills much of its box (a quarter at least, seen from the side); outside it only
+    // the end-effector triad (drawn at the tool point, partly beyond the hand) may differ.
+    assert!(f("inside") > 0.25 * f("insideArea"), "{pixels}");
+    assert!(f("outside") < 0.01 * f("outsideArea"), "{pixels}");
+    // Back to the default toggles for the rest of the test.
+    tab.evaluate(
+        "for (const id of ['show-axes', 'show-ellipsoid', 'show-grid']) {
+           const box = document.getElementById(id);
+           box.checked = true; box.dispatchEvent(new Event('change'));
+         }",
+        false,
+    )
+    .unwrap();
 }

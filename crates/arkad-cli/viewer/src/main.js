@@ -121,8 +121,10 @@ class Scene {
 
     const grid = new THREE.GridHelper(2 * length, 20, 0xb8c0ca, 0xdde2e8);
     grid.rotation.x = Math.PI / 2; // the world's x-y plane (z up)
-    this.scene.add(grid);
-    this.scene.add(this.triad(0.08 * length, 0.004 * length));
+    // The world's floor grid and axes: the reference the grid toggle shows or hides.
+    this.grid = new THREE.Group();
+    this.grid.add(grid, this.triad(0.08 * length, 0.004 * length));
+    this.scene.add(this.grid);
 
     this.linkRadius = 0.012 * length;
     this.cylinder = new THREE.CylinderGeometry(1, 1, 1, 20);
@@ -135,7 +137,6 @@ class Scene {
     this.axes = new THREE.Group();
     this.frames = new THREE.Group();
     this.scene.add(this.links, this.axes, this.frames);
-    this.grid = grid;
 
     // The links' shapes: per link one group placed at world_from_link, its elements inside.
     this.visuals = new THREE.Group();
@@ -181,6 +182,8 @@ class Scene {
     requestAnimationFrame(() => {
       this.pending = false;
       this.renderer.render(this.scene, this.camera);
+      this.drawn = (this.drawn || 0) + 1;
+      document.body.dataset.frames = String(this.drawn);
     });
   }
 

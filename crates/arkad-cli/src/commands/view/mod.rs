@@ -11,7 +11,8 @@
 //! | request | answer |
 //! |---|---|
 //! | `GET /` | the page; `GET /viewer.js` its bundle |
-//! | `GET /api/model` | `{"name", "description", "nq", "joints": [{"name", "kind", "unit", "lower", "upper", "min", "max"}], "ee_frame", "task", "length", "ellipsoid_seconds"}` |
+//! | `GET /api/model` | `{"name", "description", "nq", "joints": [{"name", "kind", "unit", "lower", "upper", "min", "max"}], "ee_frame", "task", "length", "ellipsoid_seconds", "geometry"}` |
+//! | `GET /api/mesh/ID` | the triangles of mesh `ID`, binary (`scene.rs`); 404 for any other path |
 //! | `GET /api/state` | the state at the current configuration (below) |
 //! | `POST /api/state` `{"q": [...]}` | sets every joint; the new state |
 //! | `POST /api/joint` `{"joint": NAME, "value": V}` | moves one joint; the new state |
@@ -25,6 +26,16 @@
 //! times `ellipsoid_seconds` (s), chosen so that its largest radius is 15 % of `length` at
 //! the start.
 //!
+//! `geometry` is `{"links": [{"link", "visuals": [E], "collisions": [E]}], "unresolved",
+//! "visuals", "meshes"}`: every link with shapes (the library's `Model::geometry`), the links
+//! with a visual mesh that was not found or not read (drawn as sticks, listed on the page), the
+//! number of visual elements and of meshes served. An element E is `{"name", "type" ("box",
+//! "cylinder", "sphere", "mesh"), "size", "radius", "length", "uri", "scale", "mesh" (its id,
+//! `null` when not read), "origin" (4×4, link_from_geometry), "rgba" (the URDF material's,
+//! or `null`: the mesh's own colours, else grey), "aabb" (link frame)}`. Mesh ids are the
+//! server's own small integers, one per file read; nothing else under `/api/mesh/` names a
+//! mesh, so no request reaches the file system.
+//!
 //! A state is `{"q", "joints": [{"origin", "axis", "pose"}], "links": [[start, end]], "ee",
 //! "ee_rpy_deg", "manipulability": {"task", "measure", "condition_number", "singular_values"}, "ellipsoid":
 //! {"axes", "radii", "world_from_ellipsoid"}, "warnings"}`, world coordinates in m: `joints`
@@ -34,7 +45,9 @@
 //! `quaternion_wxyz`, `axis_angle`) and `ee_rpy_deg` its roll, pitch, yaw in degrees; `manipulability` Yoshikawa's measure over the task rows
 //! `arkad manipulability` uses by default; `ellipsoid` the translational velocity ellipsoid
 //! (unit axes as lists, radii in m/s per rad/s of ‖q̇‖, descending) and the 4×4 placement of
-//! the unit sphere that draws it at the end effector.
+//! the unit sphere that draws it at the end effector; `link_poses` the `world_from_link` of
+//! each entry of `geometry.links`, `fallback_links` the sticks drawn for the unresolved links
+//! (from each to the links hanging from it).
 //!
 //! A trajectory is a CSV written by `arkad traj --csv` or `arkad path --csv`: the columns `t`,
 //! `q1…qn`, `qd1…`, `qdd1…` are found by name and must name the robot's n joints. Its answer is
@@ -54,8 +67,10 @@
 //! Every connection is served on its own thread and answered with `Connection: close`; the
 //! state is shared behind a lock, so a client that stalls holds up only itself.
 //!
-//! URDF `<visual>` meshes are never read: the robot is drawn as its kinematic skeleton, so
-//! mesh files that are absent change nothing.
+//! The page draws each link's visual shapes in their colours (URDF material, else the mesh
+//! file's own, else grey), with toggles for visual, collision, skeleton, joint axes, frames,
+//! ellipsoid and grid, and fits the camera to the robot once its meshes are in. A mesh absent
+//! or unreadable only leaves its link drawn as a stick.
 
 mod api;
 mod assets;
