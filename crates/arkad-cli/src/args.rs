@@ -5,8 +5,8 @@
 //! flag says something of its own (what its JSON holds, which angles `--deg` converts) keeps
 //! its own field.
 
-use arkad::model::robots::{self, Loaded};
-use arkad::model::JointKind;
+use arkad::model::robots::{self, LoadOptions, Loaded};
+use arkad::model::{JointKind, PackageResolver};
 use arkad::spatial::{Inertia, Transform, TransformExt};
 use arkad::Model;
 use nalgebra::{Matrix3, Vector3};
@@ -31,6 +31,17 @@ pub struct RobotArgs {
     /// Gravity in the world frame: gx,gy,gz (m/s²).
     #[arg(long, allow_hyphen_values = true)]
     pub gravity: Option<String>,
+    /// Where package NAME is: resolves package://NAME/… URIs (repeatable; searched before
+    /// ARKAD_PACKAGE_PATH, ROS_PACKAGE_PATH, AMENT_PREFIX_PATH and the folders above the file).
+    #[arg(long = "package-path", value_name = "NAME=DIR")]
+    pub package_path: Vec<String>,
+    /// The SRDF (planning groups, group states, end effectors, disabled collision pairs);
+    /// by default srdf/NAME.srdf beside the description's urdf/ folder, when it exists.
+    #[arg(long)]
+    pub srdf: Option<std::path::PathBuf>,
+    /// A planning group of the SRDF whose tip is the end effector (instead of --ee).
+    #[arg(long, conflicts_with = "ee")]
+    pub group: Option<String>,
 }
 
 /// `--json`, where it means the command's result as one JSON value instead of text.
@@ -49,12 +60,41 @@ pub struct AngleUnits {
     pub deg: bool,
 }
 
-/// The configuration `--q` of the commands that analyse one configuration.
+/// The configuration `--q` (or `--state`) of the commands that analyse one configuration.
 #[derive(clap::Args, Debug, Clone)]
 pub struct Configuration {
     /// Joint values, comma separated, root to tip (rad or m; degrees for revolute joints with --deg).
-    #[arg(long, allow_hyphen_values = true)]
-    pub q: String,
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        required_unless_present = "state",
+        conflicts_with = "state"
+    )]
+    pub q: Option<String>,
+    /// A group state of the SRDF instead of --q (joints it does not name: mid-range).
+    #[arg(long)]
+    pub state: Option<String>,
+}
+
+impl Configuration {
+    /// The configuration for `model`: --q (see [`parse_q`]) or the SRDF group state --state.
+    pub fn resolve(&self, model: &Model, deg: bool) -> Result<Vec<f64>, CliError> {
+        configuration(model, self.q.as_deref(), self.state.as_deref(), deg)
+    }
+}
+
+/// `--q TEXT` or `--state NAME` for `model` (one of them given; clap enforces it).
+pub fn configuration(
+    model: &Model,
+    q: Option<&str>,
+    state: Option<&str>,
+    deg: bool,
+) -> Result<Vec<f64>, CliError> {
+    match (q, state) {
+        (Some(t), _) => parse_q(model, "--q", t, deg),
+        (None, Some(s)) => Ok(model.group_state_q(s)?),
+        (None, None) => Err(CliError::Input("give --q or --state".into())),
+    }
 }
 
 /// The joint positions and velocities of the dynamics commands; each command adds the third
@@ -62,11 +102,26 @@ pub struct Configuration {
 #[derive(clap::Args, Debug, Clone)]
 pub struct StateArgs {
     /// Joint positions, comma separated (rad or m).
-    #[arg(long, allow_hyphen_values = true)]
-    pub q: String,
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        required_unless_present = "state",
+        conflicts_with = "state"
+    )]
+    pub q: Option<String>,
+    /// A group state of the SRDF instead of --q.
+    #[arg(long)]
+    pub state: Option<String>,
     /// Joint velocities (rad/s or m/s); zero when omitted.
     #[arg(long, allow_hyphen_values = true)]
     pub qd: Option<String>,
+}
+
+impl StateArgs {
+    /// The joint positions for `model`: --q or the SRDF group state --state.
+    pub fn positions(&self, model: &Model) -> Result<Vec<f64>, CliError> {
+        configuration(model, self.q.as_deref(), self.state.as_deref(), false)
+    }
 }
 
 /// Samples of a time series a command computes or writes (`--dt` over a duration): at most
@@ -138,15 +193,44 @@ fn parse_fixed<const N: usize>(what: &str, text: &str, names: &str) -> Result<[f
 }
 
 impl RobotArgs {
-    /// Loads the robot and applies --tool, --payload and --gravity.
+    /// How package URIs resolve: the --package-path pairs, then the environment
+    /// (`ARKAD_PACKAGE_PATH`, `ROS_PACKAGE_PATH`, `AMENT_PREFIX_PATH`).
+    pub fn package_resolver(&self) -> Result<PackageResolver, CliError> {
+        let mut r = PackageResolver::from_env()?;
+        for pair in &self.package_path {
+            r = r.with_package_pair("--package-path", pair)?;
+        }
+        Ok(r)
+    }
+
+    /// Loads the robot and applies --tool, --payload and --gravity; mesh files are not read.
     pub fn load(&self, deg: bool) -> Result<Loaded, CliError> {
-        let Loaded { mut model, full } = robots::load(&self.robot, self.ee.as_deref())?;
+        self.load_robot(deg, false)
+    }
+
+    /// [`load`](Self::load), reading the mesh files too; what could not be read is in
+    /// [`Loaded::warnings`] (for `--json` outputs), not printed. Without --ee or --group
+    /// the model is the full tree, not reduced to a chain.
+    pub fn load_with_meshes(&self, deg: bool) -> Result<Loaded, CliError> {
+        self.load_robot(deg, true)
+    }
+
+    fn load_robot(&self, deg: bool, read_meshes: bool) -> Result<Loaded, CliError> {
+        let mut options = LoadOptions::default();
+        options.ee.clone_from(&self.ee);
+        options.group.clone_from(&self.group);
+        options.srdf.clone_from(&self.srdf);
+        options.packages = self.package_resolver()?;
+        options.read_meshes = read_meshes;
+        options.keep_full = read_meshes;
+        let mut loaded = robots::load_with(&self.robot, &options)?;
         // A file's doubtful numbers are the user's to know of; the built-ins' are documented.
         if std::path::Path::new(&self.robot).is_file() {
-            for w in full.warnings() {
+            for w in loaded.full.warnings() {
                 eprintln!("warning: {w}");
             }
         }
+        let mut model = loaded.model.clone();
         if let Some(t) = &self.tool {
             let [x, y, z, r, p, w] = parse_fixed::<6>("--tool", t, "x,y,z,roll,pitch,yaw")?;
             let k = if deg {
@@ -168,7 +252,8 @@ impl RobotArgs {
             model =
                 model.with_gravity(Vector3::from(parse_fixed::<3>("--gravity", g, "gx,gy,gz")?))?;
         }
-        Ok(Loaded { model, full })
+        loaded.model = model;
+        Ok(loaded)
     }
 }
 

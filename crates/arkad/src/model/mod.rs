@@ -13,11 +13,15 @@ pub(crate) mod dh;
 pub(crate) mod frame;
 pub(crate) mod geometry;
 pub(crate) mod joint;
+#[cfg(feature = "meshes")]
+pub mod mesh;
 pub(crate) mod package;
 pub(crate) mod reduce;
 #[cfg(all(feature = "urdf", feature = "toml"))]
 pub mod robots;
 pub(crate) mod sampling;
+#[cfg(feature = "urdf")]
+pub mod srdf;
 #[cfg(feature = "toml")]
 pub mod toml;
 #[cfg(feature = "urdf")]
@@ -64,6 +68,9 @@ pub struct Model {
     dh: Option<DhTable>,
     /// Visual and collision elements, one entry per link that has any, by frame index.
     geometry: Vec<LinkGeometry>,
+    /// What an SRDF says about the robot (shared: it never changes with the model's variants).
+    #[cfg(feature = "urdf")]
+    semantics: Option<std::sync::Arc<srdf::Semantics>>,
 }
 
 /// The parts a builder assembles into a [`Model`]; [`Model::new`] validates them.
@@ -251,6 +258,8 @@ impl Model {
             payload: None,
             dh,
             geometry: Vec::new(),
+            #[cfg(feature = "urdf")]
+            semantics: None,
         };
         model.refresh_bodies();
         Ok(model)

@@ -107,7 +107,10 @@ impl Model {
         }
         // Frames keep their indices and are re-attached above, so each link's geometry,
         // expressed in its own frame, rides on the body that frame is now fixed to.
-        model.with_geometry(self.geometry().to_vec())
+        let mut model = model.with_geometry(self.geometry().to_vec())?;
+        #[cfg(feature = "urdf")]
+        model.semantics.clone_from(&self.semantics);
+        Ok(model)
     }
 
     /// The model of the chain from the root to frame `ee` (which becomes the end effector),

@@ -38,6 +38,23 @@
 //! limit and drive fields as above, an optional `mimic = { joint, multiplier, offset }`, and
 //! the body's inertia (`m`, `r`, `I`) in the child frame; each further frame is placed by
 //! `xyz`/`rpy` in its parent frame. `ee` names the end-effector frame, `tool` its tool.
+//!
+//! **Geometry** (either form): one `[[geometry]]` table per visual or collision element of a
+//! link (see [`Geometry`](super::Geometry)), its pose `xyz`/`rpy` in the frame called `link`:
+//!
+//! ```toml
+//! [[geometry]]
+//! link = "panda_link1"
+//! role = "visual"             # or "collision"
+//! type = "mesh"               # "box" (size), "cylinder" (radius, length), "sphere" (radius)
+//! uri = "package://example-robot-data/robots/panda_description/meshes/visual/link1.dae"
+//! scale = [1.0, 1.0, 1.0]     # optional
+//! xyz = [0.0, 0.0, 0.0]       # optional
+//! rpy = [0.0, 0.0, 0.0]       # optional
+//! name = "shell"              # optional element name
+//! material = "white"          # optional (visuals), with its colour:
+//! rgba = [1.0, 1.0, 1.0, 1.0]
+//! ```
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -46,8 +63,8 @@ use nalgebra::{Matrix3, Matrix4, Unit, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::{
-    Coupling, DhConvention, DhLink, DhTable, Drive, Frame, Joint, JointKind, JointLimits, Model,
-    ModelParts, DEFAULT_GRAVITY,
+    geometry, Coupling, DhConvention, DhLink, DhTable, Drive, Frame, Geometry, Joint, JointKind,
+    JointLimits, LinkGeometry, Material, Mesh, Model, ModelParts, Shape, DEFAULT_GRAVITY,
 };
 use crate::error::{Error, Result};
 use crate::spatial::{euler::rotation_to_rpy, Inertia, Transform, TransformExt};
@@ -76,6 +93,164 @@ struct RobotFile {
     joints: Vec<toml::Spanned<JointEntry>>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     frames: Vec<toml::Spanned<FrameEntry>>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    geometry: Vec<toml::Spanned<GeometryEntry>>,
+}
+
+/// Whether a `[[geometry]]` entry is a visual or a collision element.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum Role {
+    Visual,
+    Collision,
+}
+
+/// One `[[geometry]]` table: a visual or collision element of the link `link`.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GeometryEntry {
+    link: String,
+    role: Role,
+    #[serde(rename = "type")]
+    kind: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    name: Option<String>,
+    #[serde(default)]
+    xyz: [f64; 3],
+    #[serde(default)]
+    rpy: [f64; 3],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    size: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    radius: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    length: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    uri: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    scale: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    material: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    rgba: Option<[f64; 4]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    texture: Option<String>,
+}
+
+impl GeometryEntry {
+    /// The element, or why the entry does not describe one.
+    fn element(&self) -> std::result::Result<(Role, Geometry), String> {
+        let what = format!("geometry of link '{}'", self.link);
+        finite(&what, "xyz", &self.xyz)?;
+        finite(&what, "rpy", &self.rpy)?;
+        let need = |v: Option<f64>, field: &str| {
+            v.ok_or_else(|| format!("{what}: a {} needs `{field}`", self.kind))
+        };
+        let shape = match self.kind.as_str() {
+            "box" => Shape::Box {
+                size: self
+                    .size
+                    .ok_or_else(|| format!("{what}: a box needs `size`"))?,
+            },
+            "cylinder" => Shape::Cylinder {
+                radius: need(self.radius, "radius")?,
+                length: need(self.length, "length")?,
+            },
+            "sphere" => Shape::Sphere {
+                radius: need(self.radius, "radius")?,
+            },
+            "mesh" => Shape::Mesh(Mesh::new(
+                self.uri
+                    .clone()
+                    .ok_or_else(|| format!("{what}: a mesh needs `uri`"))?,
+                self.scale.unwrap_or([1.0; 3]),
+            )),
+            other => {
+                return Err(format!(
+                    "{what}: type '{other}' is not box, cylinder, sphere or mesh"
+                ))
+            }
+        };
+        let mut g = Geometry::new(Transform::from_xyz_rpy(self.xyz, self.rpy), shape);
+        g.name.clone_from(&self.name);
+        if self.material.is_some() || self.rgba.is_some() || self.texture.is_some() {
+            let mut m = Material::new(self.material.clone(), self.rgba);
+            m.texture.clone_from(&self.texture);
+            g.material = Some(m);
+        }
+        geometry::validate(&g).map_err(|m| format!("{what}: {m}"))?;
+        Ok((self.role, g))
+    }
+
+    /// The entry of an element of `link`.
+    fn from_element(link: &str, role: Role, g: &Geometry) -> Self {
+        let (xyz, rpy) = xyz_rpy(&g.origin);
+        let mut e = GeometryEntry {
+            link: link.to_string(),
+            role,
+            kind: g.shape.kind().to_string(),
+            name: g.name.clone(),
+            xyz,
+            rpy,
+            size: None,
+            radius: None,
+            length: None,
+            uri: None,
+            scale: None,
+            material: g.material.as_ref().and_then(|m| m.name.clone()),
+            rgba: g.material.as_ref().and_then(|m| m.rgba),
+            texture: g.material.as_ref().and_then(|m| m.texture.clone()),
+        };
+        match &g.shape {
+            Shape::Box { size } => e.size = Some(*size),
+            Shape::Cylinder { radius, length } => {
+                e.radius = Some(*radius);
+                e.length = Some(*length);
+            }
+            Shape::Sphere { radius } => e.radius = Some(*radius),
+            Shape::Mesh(m) => {
+                e.uri = Some(m.uri.clone());
+                e.scale = (m.scale != [1.0; 3]).then_some(m.scale);
+            }
+        }
+        e
+    }
+}
+
+/// The model with the `[[geometry]]` entries of `file` on the frames they name (errors at
+/// the entry's line).
+fn with_geometry(
+    model: Model,
+    entries: &[toml::Spanned<GeometryEntry>],
+    source: &str,
+    text: &str,
+) -> Result<Model> {
+    if entries.is_empty() {
+        return Ok(model);
+    }
+    let mut by_frame: std::collections::BTreeMap<usize, LinkGeometry> = Default::default();
+    for spanned in entries {
+        let (e, span) = (spanned.get_ref(), spanned.span());
+        let line = text.get(..span.start).map(|t| t.matches('\n').count() + 1);
+        let err = |m: String| parse_error(source, line, m);
+        let frame = model.frame_index(&e.link).map_err(|_| {
+            err(format!(
+                "geometry: link '{}' is not a frame of the model",
+                e.link
+            ))
+        })?;
+        let (role, g) = e.element().map_err(err)?;
+        let entry = by_frame
+            .entry(frame)
+            .or_insert_with(|| LinkGeometry::new(frame, e.link.clone(), Vec::new(), Vec::new()));
+        match role {
+            Role::Visual => entry.visuals.push(g),
+            Role::Collision => entry.collisions.push(g),
+        }
+    }
+    model
+        .with_geometry(by_frame.into_values().collect())
+        .map_err(|e| parse_error(source, None, e.to_string()))
 }
 
 /// Limit, inertia and drive fields shared by both forms.
@@ -244,7 +419,7 @@ fn parse_error(source: &str, line: Option<usize>, message: String) -> Error {
 
 /// Reads a robot description in either TOML form. `source_name` names the input in errors.
 pub fn from_toml_str(text: &str, source_name: &str) -> Result<Model> {
-    let file: RobotFile = toml::from_str(text).map_err(|e| {
+    let mut file: RobotFile = toml::from_str(text).map_err(|e| {
         let line = e.span().map(|s| text[..s.start].matches('\n').count() + 1);
         parse_error(source_name, line, e.message().to_string())
     })?;
@@ -288,12 +463,17 @@ pub fn from_toml_str(text: &str, source_name: &str) -> Result<Model> {
             table.tool = tool.unwrap_or_else(Transform::identity);
             let model = Model::from_dh(file.name, file.description, table, gravity)
                 .map_err(|e| parse_error(source_name, None, e.to_string()))?;
-            match &file.ee {
-                Some(ee) => model.with_ee_frame(ee),
-                None => Ok(model),
-            }
+            let model = match &file.ee {
+                Some(ee) => model.with_ee_frame(ee)?,
+                None => model,
+            };
+            with_geometry(model, &file.geometry, source_name, text)
         }
-        (true, false) => tree_model(file, gravity, tool, source_name, text),
+        (true, false) => {
+            let geometry = std::mem::take(&mut file.geometry);
+            let model = tree_model(file, gravity, tool, source_name, text)?;
+            with_geometry(model, &geometry, source_name, text)
+        }
         _ => Err(parse_error(
             source_name,
             None,
@@ -501,7 +681,19 @@ pub fn to_toml_string(model: &Model) -> String {
         links: Vec::new(),
         joints: Vec::new(),
         frames: Vec::new(),
+        geometry: Vec::new(),
     };
+    for g in model.geometry() {
+        let link = &model.frames()[g.frame].name;
+        for (role, list) in [(Role::Visual, &g.visuals), (Role::Collision, &g.collisions)] {
+            for e in list {
+                file.geometry.push(toml::Spanned::new(
+                    0..0,
+                    GeometryEntry::from_element(link, role, e),
+                ));
+            }
+        }
+    }
     if let Some(dh) = model.dh() {
         file.convention = Some(dh.convention);
         file.base = (!identity(&dh.base)).then(|| rows4(&dh.base));

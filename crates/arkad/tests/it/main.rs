@@ -20,6 +20,7 @@ mod dynamics_identities;
 mod dynamics_reference;
 mod dynamics_simulation;
 mod forward_kinematics;
+mod geometry;
 mod hardening;
 mod identification_loop;
 mod identification_regressor;

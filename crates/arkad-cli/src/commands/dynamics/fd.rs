@@ -4,7 +4,7 @@
 use arkad::dynamics::{aba, aba_derivatives};
 use serde_json::json;
 
-use crate::args::{parse_q, OutputFormat, RobotArgs, StateArgs};
+use crate::args::{OutputFormat, RobotArgs, StateArgs};
 use crate::commands::dynamics::{matrix_rows, options, parse_vector, print_matrix};
 use crate::output::{clean, print_json};
 use crate::CliResult;
@@ -32,7 +32,7 @@ pub struct Args {
 /// Prints q̈ = M⁻¹(τ − h − τ_f).
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(false)?.model;
-    let q = parse_q(&model, "--q", &args.state.q, false)?;
+    let q = args.state.positions(&model)?;
     let qd = parse_vector(&model, "--qd", args.state.qd.as_deref())?;
     let tau = parse_vector(&model, "--tau", args.tau.as_deref())?;
     let o = options(args.rigid);

@@ -11,7 +11,7 @@ use arkad::{Data, Model};
 use nalgebra::{DMatrix, DVector};
 use serde_json::{json, Map, Value};
 
-use crate::args::{parse_list, parse_q, OutputFormat, RobotArgs, StateArgs};
+use crate::args::{parse_list, OutputFormat, RobotArgs, StateArgs};
 use crate::output::{clean, print_json};
 use crate::{CliError, CliResult};
 
@@ -119,7 +119,7 @@ fn parts(
 /// Prints τ and its parts, M, C and g.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(false)?.model;
-    let q = parse_q(&model, "--q", &args.state.q, false)?;
+    let q = args.state.positions(&model)?;
     let qd = parse_vector(&model, "--qd", args.state.qd.as_deref())?;
     let qdd = parse_vector(&model, "--qdd", args.qdd.as_deref())?;
     let mut data = model.data();

@@ -3,7 +3,7 @@
 use arkad::kinematics::ee_pose;
 use serde_json::json;
 
-use crate::args::{parse_q, Configuration, OutputFormat, RobotArgs};
+use crate::args::{Configuration, OutputFormat, RobotArgs};
 use crate::output::{print_json, PoseSummary};
 use crate::CliResult;
 
@@ -24,7 +24,7 @@ pub struct Args {
 /// Prints the end-effector pose.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(args.deg)?.model;
-    let q = parse_q(&model, "--q", &args.config.q, args.deg)?;
+    let q = args.config.resolve(&model, args.deg)?;
     let warnings = model.limit_violations(&q);
     let mut data = model.data();
     let pose = ee_pose(&model, &mut data, &q)?;

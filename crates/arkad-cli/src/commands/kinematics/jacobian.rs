@@ -11,7 +11,7 @@ use arkad::{Data, Model};
 use nalgebra::{DVectorView, Matrix6xX, Vector6};
 use serde_json::{json, Map, Value};
 
-use crate::args::{parse_q, Configuration, OutputFormat, RobotArgs};
+use crate::args::{Configuration, OutputFormat, RobotArgs};
 use crate::output::{clean, print_json};
 use crate::{CliError, CliResult};
 
@@ -82,7 +82,7 @@ fn column_units(model: &Model) -> String {
 /// Prints the Jacobian.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(args.deg)?.model;
-    let q = parse_q(&model, "--q", &args.config.q, args.deg)?;
+    let q = args.config.resolve(&model, args.deg)?;
     let warnings = model.limit_violations(&q);
     let reference: ReferenceFrame = args.frame.parse()?;
     let analytic: Option<Orientation> = args.analytic.as_deref().map(str::parse).transpose()?;

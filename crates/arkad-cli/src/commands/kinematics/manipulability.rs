@@ -7,7 +7,7 @@ use std::path::Path;
 use arkad::kinematics::{analyze_manipulability, EllipsoidPair, ManipulabilityReport, TaskSpace};
 use serde_json::{json, Value};
 
-use crate::args::{parse_q, AngleUnits, Configuration, OutputFormat, RobotArgs};
+use crate::args::{AngleUnits, Configuration, OutputFormat, RobotArgs};
 use crate::output::{check_output_files, clean, print_json};
 use crate::render;
 use crate::CliResult;
@@ -100,7 +100,7 @@ fn print_pair(what: &str, p: &EllipsoidPair, v_unit: &str, f_unit: &str) -> CliR
 pub fn run(args: Args) -> CliResult {
     check_output_files([("--svg", args.svg.as_deref().map(Path::new))])?;
     let model = args.robot.load(args.units.deg)?.model;
-    let q = parse_q(&model, "--q", &args.config.q, args.units.deg)?;
+    let q = args.config.resolve(&model, args.units.deg)?;
     let task = match &args.task {
         Some(t) => t.parse::<TaskSpace>()?,
         None => TaskSpace::from_structure(&model),

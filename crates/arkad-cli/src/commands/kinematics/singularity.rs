@@ -8,7 +8,7 @@ use arkad::kinematics::{
 use arkad::Model;
 use serde_json::{json, Value};
 
-use crate::args::{parse_q, AngleUnits, Configuration, OutputFormat, RobotArgs};
+use crate::args::{AngleUnits, Configuration, OutputFormat, RobotArgs};
 use crate::output::{clean, print_json};
 use crate::{CliError, CliResult};
 
@@ -49,7 +49,7 @@ fn to_json(model: &Model, r: &SingularityReport) -> Result<Value, CliError> {
 /// Prints the verdict and the lost directions.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(args.units.deg)?.model;
-    let q = parse_q(&model, "--q", &args.config.q, args.units.deg)?;
+    let q = args.config.resolve(&model, args.units.deg)?;
     let settings = SingularitySettings {
         task: args
             .task

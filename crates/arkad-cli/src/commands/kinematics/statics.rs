@@ -10,7 +10,7 @@ use arkad::model::JointKind;
 use nalgebra::{DVector, Vector6};
 use serde_json::json;
 
-use crate::args::{parse_list, parse_q, AngleUnits, Configuration, OutputFormat, RobotArgs};
+use crate::args::{parse_list, AngleUnits, Configuration, OutputFormat, RobotArgs};
 use crate::output::{clean, print_json};
 use crate::{CliError, CliResult};
 
@@ -38,7 +38,7 @@ pub struct Args {
 /// Prints τ for a wrench, or the wrench for τ.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load(args.units.deg)?.model;
-    let q = parse_q(&model, "--q", &args.config.q, args.units.deg)?;
+    let q = args.config.resolve(&model, args.units.deg)?;
     let mut data = model.data();
     let n = model.nq();
     let names = model.dof_names();

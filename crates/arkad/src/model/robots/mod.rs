@@ -167,11 +167,109 @@ fn unknown_robot(name: &str) -> Error {
 
 /// How a robot argument was resolved.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct Loaded {
     /// The model, reduced to the chosen chain.
     pub model: Model,
     /// The complete model before reduction (for listing frames).
     pub full: Model,
+    /// What went wrong with the files the description names but the model does not need:
+    /// unresolved or unreadable meshes (see [`Model::with_meshes`]), one line each.
+    pub warnings: Vec<String>,
+    /// The SRDF file read, if any (given, or found beside the package's `urdf/` folder).
+    pub srdf: Option<std::path::PathBuf>,
+}
+
+impl Loaded {
+    /// A model and the full model it was reduced from, with nothing else to report.
+    pub fn new(model: Model, full: Model) -> Self {
+        Self {
+            model,
+            full,
+            warnings: Vec::new(),
+            srdf: None,
+        }
+    }
+}
+
+/// How [`load_with`] reads a robot beyond its description: the end effector, the SRDF, the
+/// meshes.
+#[derive(Debug, Clone, Default)]
+#[non_exhaustive]
+pub struct LoadOptions {
+    /// The end-effector frame (`--ee`).
+    pub ee: Option<String>,
+    /// A planning group of the SRDF whose tip is the end effector (`--group`, instead of `ee`).
+    pub group: Option<String>,
+    /// The SRDF file (`--srdf`); without it, `srdf/NAME.srdf` beside the description's
+    /// `urdf/` folder is read when it exists ([`find_srdf`](super::srdf::find_srdf)).
+    pub srdf: Option<std::path::PathBuf>,
+    /// How package URIs resolve (the description file is set by [`load_with`]).
+    pub packages: super::PackageResolver,
+    /// Whether to read the mesh files (resolving them is cheap; reading them is not).
+    pub read_meshes: bool,
+    /// Whether to skip the reduction to a chain when neither `ee` nor `group` is given:
+    /// [`Loaded::model`] is then the full model, branches and all (for listing geometry).
+    pub keep_full: bool,
+}
+
+/// [`load`] with an SRDF, a planning group as end effector, and mesh files (see
+/// [`LoadOptions`]). The SRDF's names are checked against the full model; the reduced model
+/// carries it too.
+pub fn load_with(robot: &str, options: &LoadOptions) -> Result<Loaded> {
+    let path = Path::new(robot);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let (mut full, default_ee, file) = match ext.as_deref() {
+        Some("urdf") | Some("xml") => (super::urdf::from_urdf_file(path)?, None, Some(path)),
+        Some("toml") => (super::toml::from_toml_file(path)?, None, Some(path)),
+        _ => {
+            let b = find(robot).ok_or_else(|| unknown_robot(robot))?;
+            (b.full_model()?, b.default_ee(), None)
+        }
+    };
+    let srdf = match (&options.srdf, file) {
+        (Some(p), _) => Some(p.clone()),
+        (None, Some(f)) => super::srdf::find_srdf(f, full.name()),
+        (None, None) => None,
+    };
+    if let Some(p) = &srdf {
+        let semantics = super::srdf::from_srdf_file(p, &full)?;
+        full = full.with_semantics(semantics);
+    }
+    let mut warnings = Vec::new();
+    if options.read_meshes {
+        let mut resolver = options.packages.clone();
+        if let Some(f) = file {
+            resolver = resolver.with_description_file(f);
+        }
+        let (with_meshes, report) = full.with_meshes(&resolver);
+        full = with_meshes;
+        warnings = report.warnings;
+    }
+    let group_tip = match &options.group {
+        Some(g) => {
+            if options.ee.is_some() {
+                return Err(Error::invalid(
+                    "--group",
+                    "give either --group or --ee, not both",
+                ));
+            }
+            Some(full.group_tip(g)?)
+        }
+        None => None,
+    };
+    let ee = options.ee.as_deref().or(group_tip.as_deref());
+    let mut loaded = if options.keep_full && ee.is_none() {
+        Loaded::new(full.clone(), full)
+    } else {
+        chain(full, ee, default_ee)?
+    };
+    loaded.warnings = warnings;
+    loaded.srdf = srdf;
+    Ok(loaded)
 }
 
 /// Resolves what a user typed as a robot: a built-in name, a path to a `.urdf`, or a path to a
@@ -209,10 +307,7 @@ pub fn chain(full: Model, ee: Option<&str>, default_ee: Option<&str>) -> Result<
                 format!("'{}' is a DH model: its end effector is the tool frame, so --ee {ee} does not apply", full.name()),
             ));
         }
-        return Ok(Loaded {
-            model: full.clone(),
-            full,
-        });
+        return Ok(Loaded::new(full.clone(), full));
     }
     let ee_name = match ee.or(default_ee) {
         Some(e) => e.to_string(),
@@ -239,5 +334,5 @@ pub fn chain(full: Model, ee: Option<&str>, default_ee: Option<&str>) -> Result<
         }
     };
     let model = full.reduced_to_chain(&ee_name, None)?;
-    Ok(Loaded { model, full })
+    Ok(Loaded::new(model, full))
 }

@@ -45,8 +45,14 @@
 //!   file's values. The motor inertia is 0.
 //! - **Mimic.** `<mimic joint multiplier offset>` (defaults 1 and 0): the joint shares its
 //!   master's configuration index with that multiplier and offset, so it is not part of q.
-//!   The master must exist, be movable, not be a mimic itself, and come before the mimic in
-//!   the joint order.
+//!   The master must exist, be movable and not be a mimic itself; it may come before or
+//!   after the mimic (element order carries no meaning, as in urdfdom and Pinocchio).
+//! - **Geometry.** `<visual>` and `<collision>` (box, cylinder, sphere, mesh with `scale`),
+//!   their `<origin>` in the link frame and a visual's `<material>` (its `<color rgba>`, or
+//!   those of the robot-level `<material>` of that name) are kept on the model per link
+//!   ([`Model::geometry`]); mesh URIs are resolved and read only when asked
+//!   ([`Model::with_meshes`](crate::model::Model::with_meshes), with a
+//!   [`PackageResolver`](crate::model::PackageResolver)).
 //! - **End effector.** The leaf link at the end of the longest chain of links (the last link
 //!   of a serial chain; ties go to the first in joint order), unless an `<arkad:end_effector>`
 //!   element names one. Gravity is [`DEFAULT_GRAVITY`].

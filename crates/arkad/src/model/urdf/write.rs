@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 use super::ARKAD_NAMESPACE;
-use crate::model::{Drive, Joint, JointKind, JointLimits, Model, DEFAULT_GRAVITY};
+use crate::model::{Drive, Geometry, Joint, JointKind, JointLimits, Model, Shape, DEFAULT_GRAVITY};
 use crate::spatial::Transform;
 
 /// A float written so that it reads back to the same value (`inf` for infinities; `-0` as 0).
@@ -106,7 +106,8 @@ pub fn to_urdf_string(model: &Model) -> String {
         "<robot name=\"{}\" xmlns:arkad=\"{ARKAD_NAMESPACE}\">",
         escape(model.name())
     );
-    let _ = writeln!(ex.out, "  <link name=\"{}\"/>", escape(&ex.link_name[0]));
+    let root = link_xml(model, &ex.link_name[0], Some(0), "");
+    ex.out.push_str(&root);
     for k in 1..ex.nf {
         ex.ensure(k);
     }
@@ -290,8 +291,9 @@ impl<'m> Exporter<'m> {
             &mut self.taken_joints,
         );
         let origin = xyz_rpy_attrs(&self.relative(parent, &frame.joint_from_frame));
+        let link = link_xml(self.model, &self.link_name[k], Some(k), "");
         let out = &mut self.out;
-        let _ = writeln!(out, "  <link name=\"{}\"/>", escape(&self.link_name[k]));
+        out.push_str(&link);
         let _ = writeln!(out, "  <joint name=\"{}\" type=\"fixed\">", escape(&name));
         let _ = writeln!(out, "    <origin {origin}/>");
         let _ = writeln!(
@@ -353,25 +355,93 @@ impl<'m> Exporter<'m> {
     /// Writes body `i`'s link, with the whole body inertia as its `<inertial>` (none when
     /// the body has no mass and its centre of mass is at the origin).
     fn write_body_link(&mut self, i: usize) {
-        let name = escape(&self.link_name[self.body_link[i]]);
+        let k = self.body_link[i];
         let b = &self.model.link_inertias()[i];
-        let out = &mut self.out;
-        if b.is_zero() && b.com == Vector3::zeros() {
-            let _ = writeln!(out, "  <link name=\"{name}\"/>");
-            return;
+        let mut inertial = String::new();
+        if !(b.is_zero() && b.com == Vector3::zeros()) {
+            let _ = writeln!(inertial, "    <inertial>");
+            let _ = writeln!(
+                inertial,
+                "      <origin xyz=\"{}\" rpy=\"0 0 0\"/>",
+                nums(b.com.as_slice())
+            );
+            let _ = writeln!(inertial, "      <mass value=\"{}\"/>", num(b.mass));
+            let _ = writeln!(
+                inertial,
+                "      <inertia {}/>",
+                inertia_attrs(&b.inertia_com)
+            );
+            let _ = writeln!(inertial, "    </inertial>");
         }
-        let _ = writeln!(out, "  <link name=\"{name}\">");
-        let _ = writeln!(out, "    <inertial>");
-        let _ = writeln!(
-            out,
-            "      <origin xyz=\"{}\" rpy=\"0 0 0\"/>",
-            nums(b.com.as_slice())
-        );
-        let _ = writeln!(out, "      <mass value=\"{}\"/>", num(b.mass));
-        let _ = writeln!(out, "      <inertia {}/>", inertia_attrs(&b.inertia_com));
-        let _ = writeln!(out, "    </inertial>");
-        let _ = writeln!(out, "  </link>");
+        let frame = (k < self.nf).then_some(k);
+        let link = link_xml(self.model, &self.link_name[k], frame, &inertial);
+        self.out.push_str(&link);
     }
+}
+
+/// A `<link>` called `name` holding `inner` (an `<inertial>`, or nothing) and the visual and
+/// collision elements of `frame`, whose frame is the link's.
+fn link_xml(model: &Model, name: &str, frame: Option<usize>, inner: &str) -> String {
+    let geometry = frame.and_then(|k| model.geometry().iter().find(|g| g.frame == k));
+    let name = escape(name);
+    if inner.is_empty() && geometry.is_none() {
+        return format!("  <link name=\"{name}\"/>\n");
+    }
+    let mut out = format!("  <link name=\"{name}\">\n{inner}");
+    if let Some(g) = geometry {
+        for v in &g.visuals {
+            write_geometry(&mut out, "visual", v);
+        }
+        for c in &g.collisions {
+            write_geometry(&mut out, "collision", c);
+        }
+    }
+    out.push_str("  </link>\n");
+    out
+}
+
+/// One `<visual>` or `<collision>` element (`tag`), with its material when it has one.
+fn write_geometry(out: &mut String, tag: &str, g: &Geometry) {
+    match &g.name {
+        Some(n) => {
+            let _ = writeln!(out, "    <{tag} name=\"{}\">", escape(n));
+        }
+        None => {
+            let _ = writeln!(out, "    <{tag}>");
+        }
+    }
+    let _ = writeln!(out, "      <origin {}/>", xyz_rpy_attrs(&g.origin));
+    let shape = match &g.shape {
+        Shape::Box { size } => format!("<box size=\"{}\"/>", nums(size)),
+        Shape::Cylinder { radius, length } => format!(
+            "<cylinder radius=\"{}\" length=\"{}\"/>",
+            num(*radius),
+            num(*length)
+        ),
+        Shape::Sphere { radius } => format!("<sphere radius=\"{}\"/>", num(*radius)),
+        Shape::Mesh(m) => format!(
+            "<mesh filename=\"{}\" scale=\"{}\"/>",
+            escape(&m.uri),
+            nums(&m.scale)
+        ),
+    };
+    let _ = writeln!(out, "      <geometry>{shape}</geometry>");
+    if let Some(m) = &g.material {
+        let name = m
+            .name
+            .as_ref()
+            .map(|n| format!(" name=\"{}\"", escape(n)))
+            .unwrap_or_default();
+        let _ = writeln!(out, "      <material{name}>");
+        if let Some(c) = m.rgba {
+            let _ = writeln!(out, "        <color rgba=\"{}\"/>", nums(&c));
+        }
+        if let Some(t) = &m.texture {
+            let _ = writeln!(out, "        <texture filename=\"{}\"/>", escape(t));
+        }
+        let _ = writeln!(out, "      </material>");
+    }
+    let _ = writeln!(out, "    </{tag}>");
 }
 
 /// Each body's link frame: the frame at the body origin, preferring the joint's reported

@@ -1,5 +1,8 @@
-//! `arkad info`: the model, its DH table or joint list, limits and masses; with `--q`, the
-//! pose of every joint frame; with `--export`, the model as TOML or URDF.
+//! `arkad info`: the model, its DH table or joint list, limits and masses, its SRDF; with
+//! `--q`, the pose of every joint frame; with `--geometry`, each link's visual and collision
+//! elements (`geometry.rs`); with `--export`, the model as TOML or URDF.
+
+mod geometry;
 
 use arkad::kinematics::redundancy_class;
 use arkad::kinematics::{forward_kinematics, update_frames};
@@ -8,7 +11,7 @@ use arkad::model::urdf::to_urdf_string;
 use arkad::Model;
 use serde_json::{json, Value};
 
-use crate::args::{parse_q, show_joint_value, OutputFormat, RobotArgs};
+use crate::args::{configuration, show_joint_value, OutputFormat, RobotArgs};
 use crate::output::{check_output_files, clean, opt, print_json, rows, PoseSummary};
 use crate::{CliError, CliResult};
 
@@ -25,8 +28,15 @@ pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
     /// Also compute the pose of every joint frame at this configuration.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "state")]
     q: Option<String>,
+    /// As --q, a group state of the SRDF.
+    #[arg(long)]
+    state: Option<String>,
+    /// List each link's visual and collision elements (reading the mesh files) instead of
+    /// the summary.
+    #[arg(long, conflicts_with = "export")]
+    geometry: bool,
     /// Read and print angles in degrees.
     #[arg(long)]
     deg: bool,
@@ -47,6 +57,10 @@ pub struct Args {
 /// Prints or exports the model.
 pub fn run(args: Args) -> CliResult {
     check_output_files([("--out", args.out.as_deref())])?;
+    if args.geometry {
+        let loaded = args.robot.load_with_meshes(args.deg)?;
+        return geometry::print_geometry(&loaded.model, &loaded.warnings, args.output.json);
+    }
     let model = args.robot.load(args.deg)?.model;
     if let Some(format) = args.export {
         let text = match format {
@@ -62,14 +76,19 @@ pub fn run(args: Args) -> CliResult {
             }
         };
     }
-    let q = args
-        .q
-        .as_deref()
-        .map(|t| parse_q(&model, "--q", t, args.deg))
-        .transpose()?;
+    let q = match (&args.q, &args.state) {
+        (None, None) => None,
+        (q, state) => Some(configuration(
+            &model,
+            q.as_deref(),
+            state.as_deref(),
+            args.deg,
+        )?),
+    };
     let redundancy = redundancy_class(&model, args.task_dof)?;
     if args.output.json {
         let mut v = info_json(&model, q.as_deref());
+        v["srdf"] = geometry::semantics_json(&model);
         v["redundancy"] = json!({
             "class": redundancy.class.name(),
             "joints": redundancy.joints,
@@ -80,6 +99,7 @@ pub fn run(args: Args) -> CliResult {
         return print_json(&v);
     }
     print_summary(&model, args.deg)?;
+    geometry::print_semantics(&model)?;
     outln!(
         "redundancy: {} for a {}-DOF task ({} joints, operational space {}; degree {})",
         redundancy.class,
