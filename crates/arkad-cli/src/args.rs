@@ -205,24 +205,36 @@ impl RobotArgs {
 
     /// Loads the robot and applies --tool, --payload and --gravity; mesh files are not read.
     pub fn load(&self, deg: bool) -> Result<Loaded, CliError> {
-        self.load_robot(deg, false)
+        self.load_robot(deg, false, false)
     }
 
     /// [`load`](Self::load), reading the mesh files too; what could not be read is in
     /// [`Loaded::warnings`] (for `--json` outputs), not printed. Without --ee or --group
     /// the model is the full tree, not reduced to a chain.
     pub fn load_with_meshes(&self, deg: bool) -> Result<Loaded, CliError> {
-        self.load_robot(deg, true)
+        self.load_robot(deg, true, true)
     }
 
-    fn load_robot(&self, deg: bool, read_meshes: bool) -> Result<Loaded, CliError> {
+    /// [`load`](Self::load) (the same chain), reading the mesh files too, for the commands
+    /// that draw the robot (`view`, `report`); what could not be read is in
+    /// [`Loaded::warnings`].
+    pub fn load_for_drawing(&self, deg: bool) -> Result<Loaded, CliError> {
+        self.load_robot(deg, true, false)
+    }
+
+    fn load_robot(
+        &self,
+        deg: bool,
+        read_meshes: bool,
+        keep_full: bool,
+    ) -> Result<Loaded, CliError> {
         let mut options = LoadOptions::default();
         options.ee.clone_from(&self.ee);
         options.group.clone_from(&self.group);
         options.srdf.clone_from(&self.srdf);
         options.packages = self.package_resolver()?;
         options.read_meshes = read_meshes;
-        options.keep_full = read_meshes;
+        options.keep_full = keep_full;
         let mut loaded = robots::load_with(&self.robot, &options)?;
         // A file's doubtful numbers are the user's to know of; the built-ins' are documented.
         if std::path::Path::new(&self.robot).is_file() {

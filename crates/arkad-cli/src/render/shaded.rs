@@ -11,7 +11,7 @@
 //! cell doubles until at most [`MAX_TRIANGLES`] remain. At a cell under a pixel the drawing
 //! is unchanged.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 use arkad::model::{Geometry, Shape};
 use arkad::{Data, Model};
@@ -193,22 +193,31 @@ fn sphere(r: f64) -> Part {
     (v, t, None)
 }
 
-/// The triangles with their vertices snapped to a grid of `cell` (m), those that collapse
-/// to a segment or a point dropped, and duplicates drawn once.
+/// The triangles with each vertex moved to the mean of the vertices in its cell of a grid of
+/// `cell` (m), those that collapse to a segment or a point dropped, and duplicates drawn once.
+/// The mean, not the cell's centre, keeps faces at their slant: snapped to the grid they
+/// would turn into steps edge-on to the axis-aligned views.
 fn cluster(triangles: &[Triangle], cell: f64) -> Vec<Triangle> {
-    let snap = |p: &Vector3<f64>| p.map(|x| (x / cell).round() as i64);
+    let key = |p: &Vector3<f64>| p.map(|x| (x / cell).floor() as i64);
+    let mut sums: HashMap<Vector3<i64>, (Vector3<f64>, f64)> = HashMap::new();
+    for p in triangles.iter().flat_map(|t| t.points.iter()) {
+        let s = sums.entry(key(p)).or_insert((Vector3::zeros(), 0.0));
+        s.0 += p;
+        s.1 += 1.0;
+    }
+    let mean = |k: &Vector3<i64>| sums.get(k).map_or(Vector3::zeros(), |(s, n)| s / *n);
     let mut seen = HashSet::new();
     triangles
         .iter()
         .filter_map(|t| {
-            let keys = t.points.each_ref().map(snap);
+            let keys = t.points.each_ref().map(key);
             if keys[0] == keys[1] || keys[1] == keys[2] || keys[0] == keys[2] {
                 return None;
             }
             let mut sorted = keys;
             sorted.sort_by_key(|k| (k.x, k.y, k.z));
             seen.insert(sorted).then(|| Triangle {
-                points: keys.map(|k| k.map(|x| x as f64 * cell)),
+                points: keys.each_ref().map(mean),
                 rgb: t.rgb,
             })
         })
@@ -227,7 +236,7 @@ pub fn decimate(triangles: Vec<Triangle>, pixel: f64) -> Vec<Triangle> {
         if kept.len() <= MAX_TRIANGLES {
             return kept;
         }
-        cell *= 2.0;
+        cell *= 1.25;
     }
 }
 

@@ -76,7 +76,14 @@ pub fn run(args: Args) -> CliResult {
     let parallel = arkad::parallel::robots::find(&args.robot.robot);
     let serial = match parallel {
         Some(_) => None,
-        None => Some(args.robot.load(false)?.model),
+        None => {
+            // The sketch draws the visual meshes; one not found is drawn as its stick only.
+            let loaded = args.robot.load_for_drawing(false)?;
+            for w in &loaded.warnings {
+                eprintln!("warning: {w}");
+            }
+            Some(loaded.model)
+        }
     };
     check_cap(
         "--samples",

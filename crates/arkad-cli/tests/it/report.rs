@@ -490,3 +490,31 @@ fn the_sketch_draws_the_visual_shapes_in_their_colours_under_the_skeleton() {
     assert_eq!(order[1], "polyline");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_panda_with_its_meshes_is_drawn_in_a_page_under_five_megabytes() {
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/robots/example-robot-data/robots/panda_description/urdf/panda.urdf"
+    );
+    let dir = scratch("panda-meshes");
+    let text = report(
+        urdf,
+        &dir,
+        &["--ee", "panda_hand_tcp", "--bench-iters", "0"],
+    );
+    // The page limit the issue sets; the sketch is about a third of it.
+    assert!(text.len() < 5_000_000, "{} bytes", text.len());
+    let doc = parse(&text);
+    let views = sketch_polygons(&doc);
+    assert_eq!(views.len(), 3);
+    for fills in &views {
+        // 135 000 triangles in the DAE files, decimated to the budget but not to nothing.
+        assert!(fills.len() > 1000 && fills.len() <= 6000, "{}", fills.len());
+        // The panda's own colours: its white shells and its black joint caps.
+        let colours: Vec<[u8; 3]> = fills.iter().map(|f| rgb(f)).collect();
+        assert!(colours.iter().any(|c| c.iter().all(|&v| v > 200)), "white");
+        assert!(colours.iter().any(|c| c.iter().all(|&v| v < 60)), "black");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

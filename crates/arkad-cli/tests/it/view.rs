@@ -887,10 +887,17 @@ fn evaluate_json(tab: &headless_chrome::Tab, expression: &str) -> Value {
 fn check_drawing(tab: &headless_chrome::Tab, port: u16) {
     let urdf = std::fs::read_to_string(PANDA_URDF).unwrap();
     let doc = roxmltree::Document::parse(&urdf).unwrap();
-    let visuals = doc.descendants().filter(|n| n.has_tag_name("visual")).count();
+    let visuals = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("visual"))
+        .count();
     assert_eq!(visuals, 11, "link0–7, the hand and two fingers");
     let (_, model) = http(port, "GET", "/api/model", "");
-    assert_eq!(model["geometry"]["unresolved"], json!([]), "every mesh resolves");
+    assert_eq!(
+        model["geometry"]["unresolved"],
+        json!([]),
+        "every mesh resolves"
+    );
     let page = evaluate_json(
         tab,
         "JSON.stringify({ drawn: document.body.dataset.drawnVisuals, unresolved: document.getElementById('unresolved').textContent,
@@ -903,7 +910,12 @@ fn check_drawing(tab: &headless_chrome::Tab, port: u16) {
     let count = fetched.len();
     fetched.sort();
     fetched.dedup();
-    assert_eq!(fetched.len(), count, "a mesh was fetched twice: {:?}", page["fetches"]);
+    assert_eq!(
+        fetched.len(),
+        count,
+        "a mesh was fetched twice: {:?}",
+        page["fetches"]
+    );
     assert_eq!(json!(count), model["geometry"]["meshes"]);
 
     // Only the visual shapes: hide the rest and wait for a new frame.
@@ -929,7 +941,12 @@ fn check_drawing(tab: &headless_chrome::Tab, port: u16) {
     // library), placed by the link's pose, its corners projected by the page's camera.
     let (_, state) = http(port, "GET", "/api/state", "");
     let mut corners = Vec::new();
-    for (k, link) in model["geometry"]["links"].as_array().unwrap().iter().enumerate() {
+    for (k, link) in model["geometry"]["links"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+    {
         let pose: Vec<Vec<f64>> = serde_json::from_value(state["link_poses"][k].clone()).unwrap();
         for e in link["visuals"].as_array().unwrap() {
             let aabb: [[f64; 3]; 2] = serde_json::from_value(e["aabb"].clone()).unwrap();
@@ -982,7 +999,10 @@ fn check_drawing(tab: &headless_chrome::Tab, port: u16) {
     println!("pixels: {pixels}");
     let f = |k: &str| pixels[k].as_f64().unwrap();
     // The box is on the canvas and the camera shows the whole arm, not a corner of it.
-    assert!(f("insideArea") > 0.05 * (f("insideArea") + f("outsideArea")), "{pixels}");
+    assert!(
+        f("insideArea") > 0.05 * (f("insideArea") + f("outsideArea")),
+        "{pixels}"
+    );
     // An arm fills much of its box (a quarter at least, seen from the side); outside it only
     // the end-effector triad (drawn at the tool point, partly beyond the hand) may differ.
     assert!(f("inside") > 0.25 * f("insideArea"), "{pixels}");

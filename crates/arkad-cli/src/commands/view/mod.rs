@@ -103,7 +103,12 @@ pub struct Args {
 
 /// Starts the server, prints its URL and serves until interrupted.
 pub fn run(args: Args) -> CliResult {
-    let model = args.robot.load(false)?.model;
+    let loaded = args.robot.load_for_drawing(false)?;
+    // A mesh that is not found only leaves its link drawn as a stick: a warning, not an error.
+    for w in &loaded.warnings {
+        eprintln!("warning: {w}");
+    }
+    let model = loaded.model;
     let mut viewer = Viewer::new(model)?;
     if let Some(path) = &args.traj {
         let text = std::fs::read_to_string(path)
