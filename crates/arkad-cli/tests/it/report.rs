@@ -498,11 +498,7 @@ fn the_panda_with_its_meshes_is_drawn_in_a_page_under_five_megabytes() {
         "/../../tests/data/robots/example-robot-data/robots/panda_description/urdf/panda.urdf"
     );
     let dir = scratch("panda-meshes");
-    let text = report(
-        urdf,
-        &dir,
-        &["--ee", "panda_hand_tcp", "--bench-iters", "0"],
-    );
+    let text = report(urdf, &dir, &["--ee", "panda_hand_tcp"]);
     // The page limit the issue sets; the sketch is about a third of it.
     assert!(text.len() < 5_000_000, "{} bytes", text.len());
     let doc = parse(&text);

@@ -1003,9 +1003,10 @@ fn check_drawing(tab: &headless_chrome::Tab, port: u16) {
         f("insideArea") > 0.05 * (f("insideArea") + f("outsideArea")),
         "{pixels}"
     );
-    // An arm fills much of its box (a quarter at least, seen from the side); outside it only
-    // the end-effector triad (drawn at the tool point, partly beyond the hand) may differ.
-    assert!(f("inside") > 0.25 * f("insideArea"), "{pixels}");
+    // An arm fills a good part of its box (28 % at the start configuration, seen from the
+    // front-right: 15 % leaves room for a camera moved a little); outside it only the
+    // end-effector triad (at the tool point, partly beyond the hand) may differ (0.3 %).
+    assert!(f("inside") > 0.15 * f("insideArea"), "{pixels}");
     assert!(f("outside") < 0.01 * f("outsideArea"), "{pixels}");
     // Back to the default toggles for the rest of the test.
     tab.evaluate(
