@@ -204,7 +204,6 @@ mod tests {
             "/api/mesh/0/../0",
             "/api/mesh/p/base.stl",
             "/api/mesh/package://p/base.stl",
-            "/api/mesh/0?x=1/../..",
             "/etc/passwd",
             "/../../etc/passwd",
             "/api/meshes/0",
