@@ -10,16 +10,19 @@
 //! TOML export ([`parallel`]); every answer of an accepted request is finite ([`streams`]); an
 //! OTG answer respects its limits and reaches its target ([`streams::otg_json`]); the
 //! command line's own stream answers hold no `null` outside an error record, and the viewer
-//! answers every connection with HTTP ([`cli`]).
+//! answers every connection with HTTP ([`cli`]); an accepted mesh file has triangles whose
+//! indices are in range and finite vertices ([`mesh`]).
 
 pub mod cli;
 pub mod csv;
+pub mod mesh;
 pub mod model;
 pub mod parallel;
 pub mod streams;
 
 pub use cli::{cli_eval, cli_ik, cli_otg, view_http};
 pub use csv::csv;
+pub use mesh::mesh;
 pub use model::{toml_robot, urdf};
 pub use parallel::{toml_mechanism, toml_parallel};
 pub use streams::{eval_json, ik_json, otg_json};

@@ -38,6 +38,7 @@ mod parallel_stewart;
 mod readme;
 mod redundancy;
 mod singularity;
+mod srdf;
 mod statics;
 mod trajectory_laws;
 mod trajectory_micro_interpolation;

@@ -84,7 +84,7 @@ pub fn read_mesh_bytes(
     .map_err(|panic| {
         format!(
             "the mesh reader failed on malformed input ({})",
-            panic_message(&panic)
+            panic_message(&*panic)
         )
     })?
     .map_err(|e| e.to_string())?;
@@ -128,7 +128,7 @@ pub fn read_mesh_bytes(
 }
 
 /// The text of a caught panic, when it is a string.
-fn panic_message(panic: &Box<dyn std::any::Any + Send>) -> String {
+fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {
     panic
         .downcast_ref::<&str>()
         .map(|s| s.to_string())
