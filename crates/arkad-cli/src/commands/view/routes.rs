@@ -9,6 +9,7 @@ use serde_json::Value;
 use super::api::{ApiError, Viewer};
 use super::assets;
 use super::http::{Request, Response};
+use super::scene::{mesh_bytes, MESH_ROUTE};
 
 /// The host names of this server: loopback only.
 const LOOPBACK_NAMES: [&str; 3] = ["127.0.0.1", "localhost", "[::1]"];
@@ -105,6 +106,22 @@ pub fn handle(viewer: &Mutex<Viewer>, port: u16, request: &Request) -> Response 
     route(viewer, method, path, query, &request.body)
 }
 
+/// `GET /api/mesh/ID`: the mesh the server named `ID`, encoded (see `scene.rs`); 404 for any
+/// other name. The path is not decoded: `%2e%2e`, `..` or a file name is simply no id.
+fn mesh(viewer: &Mutex<Viewer>, id: &str) -> Response {
+    // Only the shared handle is taken under the lock; encoding runs without it.
+    let found = lock(viewer).scene().mesh(id);
+    match found {
+        Some(data) => Response {
+            status: 200,
+            content_type: "application/octet-stream",
+            body: mesh_bytes(&data),
+            allow: None,
+        },
+        None => Response::error(404, format!("no such mesh: {id}")),
+    }
+}
+
 /// The routing table: one arm per (method, path), then the 405s of known paths.
 fn route(viewer: &Mutex<Viewer>, method: &str, path: &str, query: &str, body: &[u8]) -> Response {
     let allow = |methods: &'static str| Response {
@@ -129,9 +146,11 @@ fn route(viewer: &Mutex<Viewer>, method: &str, path: &str, query: &str, body: &[
             let name = query_name(query).unwrap_or("uploaded trajectory");
             lock(viewer).load_trajectory(name, text)
         }),
+        ("GET", _) if path.starts_with(MESH_ROUTE) => mesh(viewer, &path[MESH_ROUTE.len()..]),
         (_, "/" | "/index.html" | "/viewer.js" | "/favicon.ico" | "/api/model") => allow("GET"),
         (_, "/api/state" | "/api/trajectory") => allow("GET, POST"),
         (_, "/api/joint") => allow("POST"),
+        (_, _) if path.starts_with(MESH_ROUTE) => allow("GET"),
         _ => Response::error(404, format!("no such path: {path}")),
     }
 }
@@ -158,6 +177,44 @@ mod tests {
                 .collect(),
             body: Vec::new(),
         }
+    }
+
+    #[test]
+    fn meshes_are_served_by_their_id_only() {
+        let viewer =
+            Mutex::new(Viewer::new(super::super::scene::fixtures::model_with_meshes()).unwrap());
+        let get = |target: &str, method: &str| {
+            let mut r = request(method, &[("Host", "127.0.0.1:8080")]);
+            r.target = target.into();
+            handle(&viewer, 8080, &r)
+        };
+        let ok = get("/api/mesh/0", "GET");
+        assert_eq!(ok.status, 200);
+        assert_eq!(ok.content_type, "application/octet-stream");
+        assert_eq!(&ok.body[..4], b"ARKM");
+        assert_eq!(ok.body, mesh_bytes(&super::super::scene::fixtures::part()));
+        for target in [
+            "/api/mesh/1",
+            "/api/mesh/",
+            "/api/mesh/00",
+            "/api/mesh/../../etc/passwd",
+            "/api/mesh/%2e%2e/%2e%2e/etc/passwd",
+            "/api/mesh/..%2f..%2fetc%2fpasswd",
+            "/api/mesh//etc/passwd",
+            "/api/mesh/0/../0",
+            "/api/mesh/p/base.stl",
+            "/api/mesh/package://p/base.stl",
+            "/etc/passwd",
+            "/../../etc/passwd",
+            "/api/meshes/0",
+        ] {
+            let r = get(target, "GET");
+            assert_eq!(r.status, 404, "{target}");
+            assert!(!r.body.starts_with(b"ARKM"), "{target}");
+        }
+        // The query is not part of the id; the path alone names the mesh.
+        assert_eq!(get("/api/mesh/0?v=1", "GET").status, 200);
+        assert_eq!(get("/api/mesh/0", "POST").status, 405);
     }
 
     #[test]
