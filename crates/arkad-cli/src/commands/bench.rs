@@ -35,6 +35,15 @@ pub struct Args {
     /// Gravity in the world frame: gx,gy,gz (m/s²).
     #[arg(long, allow_hyphen_values = true)]
     gravity: Option<String>,
+    /// Where package NAME is: resolves package://NAME/… URIs (repeatable; as every command).
+    #[arg(long = "package-path", value_name = "NAME=DIR")]
+    pub package_path: Vec<String>,
+    /// The SRDF; by default srdf/NAME.srdf beside the description's urdf/ folder.
+    #[arg(long)]
+    pub srdf: Option<std::path::PathBuf>,
+    /// A planning group of the SRDF whose tip is the end effector (instead of --ee).
+    #[arg(long, conflicts_with = "ee")]
+    pub group: Option<String>,
     /// Calls per timed loop (--iters × --reps at most 10⁸).
     #[arg(long, default_value_t = 100_000)]
     iters: usize,
@@ -94,6 +103,9 @@ pub fn run(args: Args) -> CliResult {
         tool: args.tool.clone(),
         payload: args.payload.clone(),
         gravity: args.gravity.clone(),
+        package_path: args.package_path.clone(),
+        srdf: args.srdf.clone(),
+        group: args.group.clone(),
     };
     if !args.otg_problems.is_empty() {
         return Err(CliError::Input(
