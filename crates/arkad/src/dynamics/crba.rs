@@ -23,6 +23,7 @@ use nalgebra::DMatrix;
 
 use super::{DynamicsData, DynamicsOptions};
 use crate::error::Result;
+use crate::kinematics::forward::for_each_parent_from_child;
 use crate::model::{Data, Model};
 
 /// The joint-space inertia matrix `M(q)` (nq × nq, kg·m² / kg), into
@@ -66,9 +67,7 @@ pub fn crba<'a>(
 fn local_composites(model: &Model, d: &mut DynamicsData, q: &[f64], chain: bool) {
     let (b, c) = (&mut d.body, &d.consts);
     let joints = model.joints();
-    for (i, j) in joints.iter().enumerate() {
-        b.x[i] = j.parent_from_child(j.value(q));
-    }
+    for_each_parent_from_child(model, q, |i, _, _, x| b.x[i] = x);
     let n = joints.len();
     if chain {
         b.inertia[n - 1] = c.inertia[n - 1];
@@ -199,9 +198,7 @@ pub(crate) fn world_bodies_from_q(model: &Model, data: &mut Data, q: &[f64]) {
         ..
     } = data;
     let (w, c) = (&mut d.world, &d.consts);
-    for (i, j) in model.joints().iter().enumerate() {
-        let qi = j.value(q);
-        let x = j.parent_from_child(qi);
+    for_each_parent_from_child(model, q, |i, j, qi, x| {
         let world = match j.parent {
             Some(p) => world_from_joint[p] * x,
             None => x,
@@ -211,7 +208,7 @@ pub(crate) fn world_bodies_from_q(model: &Model, data: &mut Data, q: &[f64]) {
         world_from_joint[i] = world;
         w.s[i] = c.s[i].transform(&world);
         w.inertia[i] = c.inertia[i].transform(&world);
-    }
+    });
 }
 
 /// Equations (3)–(4) from `world.alpha` and `world.s`.

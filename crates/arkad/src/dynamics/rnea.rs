@@ -20,7 +20,7 @@ use nalgebra::{DVector, Vector3};
 use super::friction::joint_friction;
 use super::{check_result, check_vector, DynamicsData, DynamicsOptions};
 use crate::error::{Error, Result};
-use crate::kinematics::forward::forward_pass as kinematics_pass;
+use crate::kinematics::forward::{for_each_parent_from_child, forward_pass as kinematics_pass};
 use crate::model::{Data, Model};
 use crate::spatial::{Force, Motion};
 
@@ -224,8 +224,7 @@ pub(crate) fn forward_pass<const VEL: bool, const ACC: bool>(
         ..
     } = d;
     let a0 = Motion::new(-model.gravity(), Vector3::zeros());
-    for (i, j) in model.joints().iter().enumerate() {
-        let x = j.parent_from_child(j.value(q));
+    for_each_parent_from_child(model, q, |i, j, _, x| {
         let s = consts.s[i];
         let (mut v, mut a) = match j.parent {
             Some(p) => (
@@ -255,7 +254,7 @@ pub(crate) fn forward_pass<const VEL: bool, const ACC: bool>(
         body.v[i] = v;
         body.a[i] = a;
         body.f[i] = f;
-    }
+    });
 }
 
 /// Equation (4): joint torques into `d.joint.tau`, forces accumulated towards the root.

@@ -4,7 +4,7 @@
 //! (Siciliano et al. 2009, §2.9, eq. 2.50, generalised to trees as in Featherstone 2008, §4.1).
 
 use crate::error::Result;
-use crate::model::{Data, Model};
+use crate::model::{Data, Joint, Model};
 use crate::spatial::Transform;
 
 /// Computes `data.joint_values`, `data.parent_from_joint` and `data.world_from_joint` for
@@ -17,15 +17,56 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 
 /// The base-to-tip pass, after the arguments were checked.
 pub(crate) fn forward_pass(model: &Model, data: &mut Data, q: &[f64]) {
-    for (i, joint) in model.joints().iter().enumerate() {
-        let qi = joint.value(q);
-        data.joint_values[i] = qi;
-        let parent_from_child = joint.parent_from_child(qi);
-        data.parent_from_joint[i] = parent_from_child;
-        data.world_from_joint[i] = match joint.parent {
-            Some(p) => data.world_from_joint[p] * parent_from_child,
+    let Data {
+        joint_values,
+        parent_from_joint,
+        world_from_joint,
+        ..
+    } = data;
+    for_each_parent_from_child(model, q, |i, joint, qi, parent_from_child| {
+        joint_values[i] = qi;
+        parent_from_joint[i] = parent_from_child;
+        world_from_joint[i] = match joint.parent {
+            Some(p) => world_from_joint[p] * parent_from_child,
             None => parent_from_child,
         };
+    });
+}
+
+/// Joints per block of sines and cosines taken at once.
+const SIN_COS_BLOCK: usize = 8;
+
+/// Calls `f(i, joint_i, q_i, parent_from_child_i(q_i))` for every joint in order (parents
+/// first), the sines and cosines of each block of joints taken at once
+/// ([`sin_cos_block`](crate::numeric::sincos::sin_cos_block)) rather than one libm call each.
+/// The shared first step of every base-to-tip pass.
+#[inline(always)]
+pub(crate) fn for_each_parent_from_child(
+    model: &Model,
+    q: &[f64],
+    mut f: impl FnMut(usize, &Joint, f64, Transform),
+) {
+    let mut values = [0.0; SIN_COS_BLOCK];
+    let mut sin = [0.0; SIN_COS_BLOCK];
+    let mut cos = [0.0; SIN_COS_BLOCK];
+    for (b, block) in model.joints().chunks(SIN_COS_BLOCK).enumerate() {
+        for (v, joint) in values.iter_mut().zip(block) {
+            *v = joint.value(q);
+        }
+        crate::numeric::sincos::sin_cos_block(&values, &mut sin, &mut cos);
+        let start = b * SIN_COS_BLOCK;
+        for (k, (joint, ((&qi, &s), &c))) in block
+            .iter()
+            .zip(values.iter().zip(&sin).zip(&cos))
+            .enumerate()
+        {
+            f(
+                start + k,
+                joint,
+                qi,
+                joint.parent_from_child_sin_cos(qi, s, c),
+            );
+        }
     }
 }
 

@@ -238,10 +238,20 @@ impl Joint {
     /// axis-aligned joints (a rotation about a frame axis touches two columns only).
     #[inline(always)]
     pub fn parent_from_child(&self, q: f64) -> Transform {
+        let (s, c) = match self.kind {
+            JointKind::Revolute => q.sin_cos(),
+            JointKind::Prismatic => (0.0, 1.0),
+        };
+        self.parent_from_child_sin_cos(q, s, c)
+    }
+
+    /// [`parent_from_child`](Self::parent_from_child) given `s = sin q`, `c = cos q` (read by
+    /// revolute joints only), so that the passes can take the sines of all joints at once.
+    #[inline(always)]
+    pub(crate) fn parent_from_child_sin_cos(&self, q: f64, s: f64, c: f64) -> Transform {
         let p = &self.parent_from_joint;
         match self.kind {
             JointKind::Revolute => {
-                let (s, c) = q.sin_cos();
                 let r = p.rotation.matrix();
                 let (i, j) = match self.fast_axis {
                     Axis::X => (1, 2),
