@@ -193,6 +193,35 @@ impl ArticulatedInertia {
         }
     }
 
+    /// The same articulated inertia in frame A, given `a_from_b = (R, p)` (self is in B):
+    /// `X*·IA·X⁻¹` (Featherstone eq. 2.66). With the blocks rotated, `A' = R·A·Rᵀ` (and `B'`,
+    /// `D'` alike) and `P = S(p)`: `A_A = A'`, `B_A = B' − A'·P`,
+    /// `D_A = D' + P·B' − B'ᵀ·P − P·A'·P`.
+    #[inline]
+    pub fn transform(&self, a_from_b: &Transform) -> Self {
+        let r: &Matrix3<f64> = a_from_b.rotation.matrix();
+        let p = skew(&a_from_b.translation.vector);
+        let a = r * self.a * r.transpose();
+        let b = r * self.b * r.transpose();
+        let d = r * self.d * r.transpose();
+        let ap = a * p;
+        let pb = p * b;
+        let mut d_a = d + pb + pb.transpose() - p * ap;
+        // Exactly symmetric, as the congruence is in exact arithmetic.
+        for i in 0..3 {
+            for j in i + 1..3 {
+                let m = 0.5 * (d_a[(i, j)] + d_a[(j, i)]);
+                d_a[(i, j)] = m;
+                d_a[(j, i)] = m;
+            }
+        }
+        Self {
+            a,
+            b: b - ap,
+            d: d_a,
+        }
+    }
+
     /// `IA ← IA − k·u·uᵀ` for a force-like 6-vector `u` (the projection of ABA, RBDA eq. 7.39).
     #[inline]
     pub fn sub_outer(&mut self, u: &Force, k: f64) {
@@ -239,6 +268,9 @@ mod tests {
         assert!((rate - expected).norm() < 1e-14);
         let a = ArticulatedInertia::from_rigid(&i);
         assert!((a.to_matrix6() - i.to_matrix6()).norm() < 1e-15);
+        // The articulated transform of a rigid inertia is the rigid one.
+        let moved = a.transform(&t).to_matrix6() - i.transform(&t).to_matrix6();
+        assert!(moved.norm() < 1e-14, "{moved}");
         assert!((a.mul_motion(&m).to_vector6() - i.mul_motion(&m).to_vector6()).norm() < 1e-15);
     }
 }

@@ -14,6 +14,7 @@
 //! this `main.rs` beside the modules, its default `FileFailurePersistence::SourceParallel`
 //! resolves `tests/it/<name>.rs` to that file, and replays its seeds before new cases.
 
+mod aba_precision;
 mod analytic_jacobian;
 mod calibration;
 mod dynamics_identities;
