@@ -6,6 +6,10 @@ use serde_json::{json, Map, Value};
 
 use crate::args::{check_cap, RobotArgs, MAX_TIMED_CALLS};
 use crate::bench::serial::{measure, pinocchio_ns, Timings};
+
+/// What the Pinocchio column is: figures stored from one earlier run, so its ratio drifts with
+/// this machine's load; same-run ratios come from the script it names.
+const PINOCCHIO_SOURCE: &str = "a stored reference run (tests/data/peers/README.md), not timed now: for same-run ratios run tools/bench/vs_pinocchio.sh";
 use crate::bench::{ik, parallel, topp, trajectory};
 use crate::output::print_json;
 use crate::{CliError, CliResult};
@@ -99,7 +103,7 @@ pub fn run(args: Args) -> CliResult {
                 (k.to_string(), json!({"ns_per_call": v, "ruckig": peer}))
             })
             .collect();
-        let mut v = json!({"robot": model.name(), "ns_per_call": ns, "pinocchio": peer, "trajectory": traj});
+        let mut v = json!({"robot": model.name(), "ns_per_call": ns, "pinocchio": peer, "pinocchio_source": PINOCCHIO_SOURCE, "trajectory": traj});
         if !ik_stats.is_empty() {
             v["ik"] = Value::Array(ik_stats.iter().map(|s| s.to_json()).collect());
         }
@@ -121,9 +125,15 @@ pub fn run(args: Args) -> CliResult {
         "{:<16} {:>10} {:>10} {:>7}  what",
         "key",
         "ns/call",
-        "pinocchio",
-        "ratio"
+        "pinocchio†",
+        "ratio†"
     )?;
+    if results
+        .iter()
+        .any(|(k, _, _)| pinocchio_ns(model.name(), k).is_some())
+    {
+        outln!("† pinocchio: {PINOCCHIO_SOURCE}")?;
+    }
     if !has_dynamics {
         outln!("(no dynamics entries: the model has no inertia, so M is singular)")?;
     }
