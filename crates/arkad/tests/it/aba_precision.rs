@@ -12,6 +12,10 @@
 //!   pivoting, refined with double-double residuals until the correction stops shrinking): at
 //!   most 1e-11 relative, what a solve that is stable for this scaling of M gives (a
 //!   normwise-stable one would be allowed cond(M)·1e-16 ≈ 1e-9).
+//!
+//! Measured (seed 18, 200 states): backward error up to 4.6e-19, agreement up to 3.0e-16. The
+//! world-frame ABA arkad had before differed from the refined solve by 1.4e-11 at the first
+//! state already (its backward error was 4.1e-18: the loss is in the forward error).
 
 use arkad::dynamics::{aba, crba, nonlinear_effects, DynamicsOptions};
 use arkad::Model;
