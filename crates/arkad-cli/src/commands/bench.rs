@@ -12,6 +12,10 @@ use crate::bench::{ik, otg, parallel, topp, trajectory};
 use crate::output::print_json;
 use crate::{CliError, CliResult};
 
+/// What the Pinocchio column is: figures stored from one earlier run, so its ratio drifts with
+/// this machine's load; same-run ratios come from the script it names.
+const PINOCCHIO_SOURCE: &str = "a stored reference run (tests/data/peers/README.md), not timed now: for same-run ratios run tools/bench/vs_pinocchio.sh";
+
 /// IK targets of the solve-rate statistics: at most this many (up to some minutes of solves
 /// per method).
 const MAX_IK_TARGETS: f64 = 1e6;
@@ -152,7 +156,7 @@ pub fn run(args: Args) -> CliResult {
                 (k.to_string(), json!({"ns_per_call": v, "ruckig": peer}))
             })
             .collect();
-        let mut v = json!({"robot": model.name(), "ns_per_call": ns, "pinocchio": peer, "trajectory": traj});
+        let mut v = json!({"robot": model.name(), "ns_per_call": ns, "pinocchio": peer, "pinocchio_source": PINOCCHIO_SOURCE, "trajectory": traj});
         if !ik_stats.is_empty() {
             v["ik"] = Value::Array(ik_stats.iter().map(|s| s.to_json()).collect());
         }
@@ -174,9 +178,15 @@ pub fn run(args: Args) -> CliResult {
         "{:<16} {:>10} {:>10} {:>7}  what",
         "key",
         "ns/call",
-        "pinocchio",
-        "ratio"
+        "pinocchio†",
+        "ratio†"
     )?;
+    if results
+        .iter()
+        .any(|(k, _, _)| pinocchio_ns(model.name(), k).is_some())
+    {
+        outln!("† pinocchio: {PINOCCHIO_SOURCE}")?;
+    }
     if !has_dynamics {
         outln!("(no dynamics entries: the model has no inertia, so M is singular)")?;
     }
