@@ -20,6 +20,8 @@ pub(crate) mod sampling;
 pub mod toml;
 #[cfg(feature = "urdf")]
 pub mod urdf;
+#[cfg(feature = "urdf")]
+pub mod xacro;
 
 pub use data::Data;
 pub use dh::inertia_tensor;

@@ -46,3 +46,4 @@ mod trajectory_paths;
 mod trajectory_topp;
 mod urdf;
 mod workspace;
+mod xacro;
