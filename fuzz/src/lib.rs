@@ -10,19 +10,22 @@
 //! TOML export ([`parallel`]); every answer of an accepted request is finite ([`streams`]); an
 //! OTG answer respects its limits and reaches its target ([`streams::otg_json`]); the
 //! command line's own stream answers hold no `null` outside an error record, and the viewer
-//! answers every connection with HTTP ([`cli`]).
+//! answers every connection with HTTP ([`cli`]); a xacro expansion is well-formed XML within
+//! its caps ([`xacro`]).
 
 pub mod cli;
 pub mod csv;
 pub mod model;
 pub mod parallel;
 pub mod streams;
+pub mod xacro;
 
 pub use cli::{cli_eval, cli_ik, cli_otg, view_http};
 pub use csv::csv;
 pub use model::{toml_robot, urdf};
 pub use parallel::{toml_mechanism, toml_parallel};
 pub use streams::{eval_json, ik_json, otg_json};
+pub use xacro::xacro;
 
 /// The input as text, or `None` for bytes that are not UTF-8: every reader fuzzed here takes
 /// `&str` (the CLI reads files with `read_to_string`, which rejects such bytes before parsing).

@@ -23,6 +23,7 @@ const TARGETS: &[(&str, Target)] = &[
     ("cli_ik", arkad_fuzz::cli_ik),
     ("cli_otg", arkad_fuzz::cli_otg),
     ("view_http", arkad_fuzz::view_http),
+    ("xacro", arkad_fuzz::xacro),
 ];
 
 /// The files of `folder`, sorted so that failures list in a stable order; none if absent.

@@ -5,7 +5,11 @@
 //! flag says something of its own (what its JSON holds, which angles `--deg` converts) keeps
 //! its own field.
 
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
 use arkad::model::robots::{self, Loaded};
+use arkad::model::xacro::{self, XacroOptions};
 use arkad::model::JointKind;
 use arkad::spatial::{Inertia, Transform, TransformExt};
 use arkad::Model;
@@ -16,8 +20,13 @@ use crate::CliError;
 /// The robot argument and the options that modify the model.
 #[derive(clap::Args, Debug, Clone)]
 pub struct RobotArgs {
-    /// A built-in robot name (see `arkad robots`), a .urdf file or a .toml file.
+    /// A built-in robot name (see `arkad robots`), a .urdf, .xacro (.urdf.xacro) or .toml
+    /// file, or `-`: a URDF, xacro or TOML description on standard input (told apart by
+    /// content).
     pub robot: String,
+    /// A xacro argument NAME=VALUE for `$(arg NAME)` (repeatable; xacro robots only).
+    #[arg(long = "xacro-arg", value_name = "NAME=VALUE")]
+    pub xacro_arg: Vec<String>,
     /// End-effector frame (URDF models): the chain from the root to it is the model.
     #[arg(long)]
     pub ee: Option<String>,
@@ -137,16 +146,65 @@ fn parse_fixed<const N: usize>(what: &str, text: &str, names: &str) -> Result<[f
     })
 }
 
+/// Largest robot description read from standard input (64 MiB).
+const MAX_STDIN_BYTES: u64 = 64 << 20;
+
+/// The description a robot argument names, before the end effector is chosen.
+struct Described {
+    full: Model,
+    /// The URDF text a xacro description expanded to.
+    expansion: Option<String>,
+    /// Whether its warnings are the user's to see (a file or standard input, not a built-in).
+    from_user: bool,
+}
+
 impl RobotArgs {
     /// Loads the robot and applies --tool, --payload and --gravity.
     pub fn load(&self, deg: bool) -> Result<Loaded, CliError> {
-        let Loaded { mut model, full } = robots::load(&self.robot, self.ee.as_deref())?;
-        // A file's doubtful numbers are the user's to know of; the built-ins' are documented.
-        if std::path::Path::new(&self.robot).is_file() {
-            for w in full.warnings() {
-                eprintln!("warning: {w}");
-            }
+        Ok(self.load_with_expansion(deg)?.0)
+    }
+
+    /// Refuses `-` as the robot for `command`, which reads its own data from standard input.
+    pub fn reject_stdin(&self, command: &str) -> Result<(), CliError> {
+        if self.robot == "-" {
+            return Err(CliError::Input(format!(
+                "ROBOT '-': {command} reads its requests from standard input, so the robot cannot come from there too; give a file"
+            )));
         }
+        Ok(())
+    }
+
+    /// Whether the model is the description as written: no --ee, --tool, --payload or
+    /// --gravity (what `info --export urdf` of a xacro file writes as the expansion).
+    pub fn is_unmodified(&self) -> bool {
+        self.ee.is_none() && self.tool.is_none() && self.payload.is_none() && self.gravity.is_none()
+    }
+
+    /// [`Self::load`], with the URDF text a xacro description expanded to.
+    pub fn load_with_expansion(&self, deg: bool) -> Result<(Loaded, Option<String>), CliError> {
+        let (Loaded { mut model, full }, expansion) = match self.describe()? {
+            Some(d) => {
+                if d.from_user {
+                    for w in d.full.warnings() {
+                        eprintln!("warning: {w}");
+                    }
+                }
+                (
+                    robots::chain(d.full, self.ee.as_deref(), None)?,
+                    d.expansion,
+                )
+            }
+            None => {
+                let loaded = robots::load(&self.robot, self.ee.as_deref())?;
+                // A file's doubtful numbers are the user's to know of; the built-ins' are documented.
+                if Path::new(&self.robot).is_file() {
+                    for w in loaded.full.warnings() {
+                        eprintln!("warning: {w}");
+                    }
+                }
+                (loaded, None)
+            }
+        };
         if let Some(t) = &self.tool {
             let [x, y, z, r, p, w] = parse_fixed::<6>("--tool", t, "x,y,z,roll,pitch,yaw")?;
             let k = if deg {
@@ -168,8 +226,117 @@ impl RobotArgs {
             model =
                 model.with_gravity(Vector3::from(parse_fixed::<3>("--gravity", g, "gx,gy,gz")?))?;
         }
-        Ok(Loaded { model, full })
+        Ok((Loaded { model, full }, expansion))
     }
+
+    /// The descriptions this layer reads itself: `-` and xacro files (`None`: a built-in,
+    /// a .urdf or a .toml, which the library's `robots::load` resolves).
+    fn describe(&self) -> Result<Option<Described>, CliError> {
+        let lower = self.robot.to_ascii_lowercase();
+        let is_xacro = lower.ends_with(".xacro");
+        if self.robot != "-" && !is_xacro {
+            if !self.xacro_arg.is_empty() {
+                return Err(CliError::Input(format!(
+                    "--xacro-arg: '{}' is not a xacro description (.xacro)",
+                    self.robot
+                )));
+            }
+            return Ok(None);
+        }
+        let args = self.xacro_args()?;
+        if is_xacro {
+            let path = PathBuf::from(&self.robot);
+            let find = |name: &str| find_package(&path, name);
+            let options = XacroOptions::new().with_find_package(&find);
+            let options = args.into_iter().fold(options, |o, (n, v)| o.with_arg(n, v));
+            let urdf = xacro::expand_xacro_file(&path, &options)?;
+            let full = Model::from_urdf_str(&urdf, &format!("{} (expanded)", path.display()))?;
+            return Ok(Some(Described {
+                full,
+                expansion: Some(urdf),
+                from_user: true,
+            }));
+        }
+        let mut text = String::new();
+        std::io::stdin()
+            .take(MAX_STDIN_BYTES + 1)
+            .read_to_string(&mut text)
+            .map_err(|e| CliError::Input(format!("ROBOT '-': standard input: {e}")))?;
+        if text.len() as u64 > MAX_STDIN_BYTES {
+            return Err(CliError::Input(format!(
+                "ROBOT '-': standard input holds more than {MAX_STDIN_BYTES} bytes"
+            )));
+        }
+        if text.trim().is_empty() {
+            return Err(CliError::Input("ROBOT '-': standard input is empty".into()));
+        }
+        const SOURCE: &str = "<stdin>";
+        let (full, expansion) = if !text
+            .trim_start_matches('\u{feff}')
+            .trim_start()
+            .starts_with('<')
+        {
+            if !args.is_empty() {
+                return Err(CliError::Input(
+                    "--xacro-arg: standard input holds TOML, not xacro".into(),
+                ));
+            }
+            (arkad::model::toml::from_toml_str(&text, SOURCE)?, None)
+        } else if xacro::looks_like_xacro(&text) {
+            let dir = std::env::current_dir().unwrap_or_default();
+            let anchor = dir.join(SOURCE);
+            let find = |name: &str| find_package(&anchor, name);
+            let options = XacroOptions::new()
+                .with_find_package(&find)
+                .with_base_dir(dir);
+            let options = args.into_iter().fold(options, |o, (n, v)| o.with_arg(n, v));
+            let urdf = xacro::expand_xacro_str(&text, SOURCE, &options)?;
+            let full = Model::from_urdf_str(&urdf, "<stdin> (expanded)")?;
+            (full, Some(urdf))
+        } else {
+            if !args.is_empty() {
+                return Err(CliError::Input(
+                    "--xacro-arg: standard input holds URDF, not xacro".into(),
+                ));
+            }
+            (Model::from_urdf_str(&text, SOURCE)?, None)
+        };
+        Ok(Some(Described {
+            full,
+            expansion,
+            from_user: true,
+        }))
+    }
+
+    /// The `--xacro-arg NAME=VALUE` pairs.
+    fn xacro_args(&self) -> Result<Vec<(String, String)>, CliError> {
+        self.xacro_arg
+            .iter()
+            .map(|a| match a.split_once('=') {
+                Some((n, v)) if !n.trim().is_empty() => Ok((n.trim().to_string(), v.to_string())),
+                _ => Err(CliError::Input(format!(
+                    "--xacro-arg '{a}': expected NAME=VALUE"
+                ))),
+            })
+            .collect()
+    }
+}
+
+/// `$(find NAME)` for a description at `description`: the nearest directory named NAME
+/// among the folders above it, or beside one of them.
+///
+/// A stand-in: the package resolver of issue 17 (`--package-path`, `ARKAD_PACKAGE_PATH`,
+/// `ROS_PACKAGE_PATH`, `AMENT_PREFIX_PATH`) replaces this one function.
+fn find_package(description: &Path, name: &str) -> Option<PathBuf> {
+    let dir = std::path::absolute(description).ok()?;
+    dir.ancestors().skip(1).find_map(|a| {
+        if a.file_name().is_some_and(|n| n == name) {
+            Some(a.to_path_buf())
+        } else {
+            let beside = a.join(name);
+            beside.is_dir().then_some(beside)
+        }
+    })
 }
 
 /// Parses a configuration for `model` given with `flag` (`--q`, `--seed`, `--q0`, …, named in

@@ -12,6 +12,7 @@ mod output;
 mod args;
 mod bench;
 mod commands;
+mod joints;
 mod render;
 mod report;
 mod stream;

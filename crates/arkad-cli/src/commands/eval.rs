@@ -1,5 +1,6 @@
 //! `arkad eval`: the batch interface. Reads JSON lines `{"q": [...], "qd": [...], "qdd": [...],
-//! "tau": [...]}` (only `q` required) from standard input and writes one JSON line per input
+//! "tau": [...]}` (only `q` required; each a list, or an object keyed by joint name) from
+//! standard input and writes one JSON line per input
 //! line, in order. A key whose inputs are missing from the line is left out; a bad line gets
 //! `{"error": "…"}` and the rest go on: a line that is not UTF-8 or not a JSON object, an
 //! empty line, an unknown key, a wrong count, or inputs so large that a result overflows (no
@@ -8,6 +9,8 @@
 use arkad::kinematics::{forward_kinematics, update_frames};
 use arkad::{Data, Model};
 use serde_json::{json, Map, Value};
+
+use crate::joints::{joint_vector, key_by_name, JointNames};
 
 use crate::args::RobotArgs;
 use crate::output::rows;
@@ -25,14 +28,24 @@ pub struct Args {
     /// Rigid bodies only: leave out motor inertia and friction in the dynamics keys.
     #[arg(long)]
     rigid: bool,
+    #[command(flatten)]
+    names: JointNames,
 }
+
+/// The answer keys that are one value per joint (what `--names` keys by joint name).
+const JOINT_KEYS: [&str; 5] = ["g", "h", "friction", "rnea", "aba"];
 
 /// Runs the loop over standard input.
 pub fn run(args: Args) -> CliResult {
+    args.robot.reject_stdin("eval")?;
     let model = args.robot.load(false)?.model;
     let mut data = model.data();
     answer_lines(std::io::stdin().lock(), std::io::stdout().lock(), |line| {
-        answer_line(&model, &mut data, line, args.rigid)
+        let mut answer = answer_line(&model, &mut data, line, args.rigid);
+        if args.names.names {
+            key_by_name(&model, &mut answer, &JOINT_KEYS);
+        }
+        answer
     })
 }
 
@@ -45,23 +58,12 @@ pub fn answer_line(model: &Model, data: &mut Data, line: &[u8], rigid: bool) -> 
     }
 }
 
-/// Reads a vector field of the request: absent → `None`; wrong type or length → error.
-fn vector(req: &Map<String, Value>, key: &str, n: usize) -> Result<Option<Vec<f64>>, String> {
-    let Some(v) = req.get(key) else {
-        return Ok(None);
-    };
-    let list = v
-        .as_array()
-        .ok_or_else(|| format!("\"{key}\" must be a list of numbers"))?;
-    let values: Option<Vec<f64>> = list.iter().map(Value::as_f64).collect();
-    let values = values.ok_or_else(|| format!("\"{key}\" must be a list of numbers"))?;
-    if values.len() != n {
-        return Err(format!(
-            "\"{key}\": expected {n} values, got {}",
-            values.len()
-        ));
-    }
-    Ok(Some(values))
+/// Reads a vector field of the request: absent → `None`; a list or an object keyed by joint
+/// name ([`joint_vector`]), else an error.
+fn vector(model: &Model, req: &Map<String, Value>, key: &str) -> Result<Option<Vec<f64>>, String> {
+    req.get(key)
+        .map(|v| joint_vector(model, key, v))
+        .transpose()
 }
 
 /// Evaluates one request line.
@@ -74,11 +76,10 @@ fn evaluate(model: &Model, data: &mut Data, line: &str, rigid: bool) -> Result<V
             KEYS.map(|k| format!("\"{k}\"")).join(", ")
         ));
     }
-    let n = model.nq();
-    let q = vector(req, "q", n)?.ok_or("missing \"q\"")?;
-    let qd = vector(req, "qd", n)?;
-    let qdd = vector(req, "qdd", n)?;
-    let tau = vector(req, "tau", n)?;
+    let q = vector(model, req, "q")?.ok_or("missing \"q\"")?;
+    let qd = vector(model, req, "qd")?;
+    let qdd = vector(model, req, "qdd")?;
+    let tau = vector(model, req, "tau")?;
     forward_kinematics(model, data, &q).map_err(|e| e.to_string())?;
     update_frames(model, data);
     let joint_poses: Vec<_> = data.joint_poses(model).map(rows).collect();

@@ -9,7 +9,7 @@
 //! The pose's rotation is `Rz(yaw)·Ry(pitch)·Rx(roll)`; `--matrix` takes the 4 × 4 homogeneous
 //! matrix row by row. Exit status 0 when the solve converged, 3 when it did not (the result is
 //! printed all the same), 2 for bad input. In batch mode each line `{"pose": [[4×4]], "seed":
-//! [...]}` (seed optional, radians and metres) gets one line `{"status", "q", "residual_pos",
+//! [...]}` (seed optional, radians and metres; a list, or an object keyed by joint name) gets one line `{"status", "q", "residual_pos",
 //! "residual_rot", "iterations", "time_us"}` (with `--all` also `"solutions"`), a bad line
 //! `{"error": "…"}` (also a line that is not UTF-8, or empty: see [`crate::stream`]); the exit
 //! status is 0 whenever standard input could be read.
@@ -60,6 +60,8 @@ pub struct Args {
     /// Machine-readable output (the object of a batch line).
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    names: crate::joints::JointNames,
     /// Read JSON lines {"pose": [[…]], "seed": […]} from standard input.
     #[arg(long)]
     batch: bool,
@@ -130,11 +132,14 @@ pub fn run(args: Args) -> CliResult {
             "--deg does not apply to --batch (its JSON is in radians and metres)".into(),
         ));
     }
+    if args.batch {
+        args.robot.reject_stdin("ik --batch")?;
+    }
     let model = args.robot.load(args.deg)?.model;
     let settings = settings(&args)?;
     let mut solver = IkSolver::new(&model, settings)?;
     if args.batch {
-        return batch(&model, &mut solver, args.all);
+        return batch(&model, &mut solver, args.all, args.names.names);
     }
     let target = target(&args)?;
     let seed = args
@@ -155,6 +160,9 @@ pub fn run(args: Args) -> CliResult {
         let mut v = reply(&report, &q, time_us);
         if args.all {
             v["solutions"] = solutions_json(&solutions);
+        }
+        if args.names.names {
+            crate::joints::key_by_name(&model, &mut v, &["q"]);
         }
         print_json(&v)?;
     } else {
@@ -313,26 +321,18 @@ fn parse_line(model: &Model, line: &str) -> Result<(Transform, Option<Vec<f64>>)
     let pose = Transform::try_from_matrix4(&m).map_err(|e| e.to_string())?;
     let seed = match req.get("seed") {
         None | Some(Value::Null) => None,
-        Some(v) => {
-            let list = v.as_array().ok_or("\"seed\" must be a list of numbers")?;
-            let values: Option<Vec<f64>> = list.iter().map(Value::as_f64).collect();
-            let values = values.ok_or("\"seed\" must be a list of numbers")?;
-            if values.len() != model.nq() {
-                return Err(format!(
-                    "\"seed\": expected {} values, got {}",
-                    model.nq(),
-                    values.len()
-                ));
-            }
-            Some(values)
-        }
+        Some(v) => Some(crate::joints::joint_vector(model, "seed", v)?),
     };
     Ok((pose, seed))
 }
 
-fn batch(model: &Model, solver: &mut IkSolver<'_>, all: bool) -> CliResult {
+fn batch(model: &Model, solver: &mut IkSolver<'_>, all: bool, names: bool) -> CliResult {
     answer_lines(std::io::stdin().lock(), std::io::stdout().lock(), |line| {
-        answer_line(model, solver, line, all)
+        let mut answer = answer_line(model, solver, line, all);
+        if names {
+            crate::joints::key_by_name(model, &mut answer, &["q"]);
+        }
+        answer
     })
 }
 

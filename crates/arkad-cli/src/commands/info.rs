@@ -1,5 +1,6 @@
 //! `arkad info`: the model, its DH table or joint list, limits and masses; with `--q`, the
-//! pose of every joint frame; with `--export`, the model as TOML or URDF.
+//! pose of every joint frame; with `--export`, the model as TOML or URDF (for a xacro
+//! description without --ee, --tool, --payload or --gravity, its expansion).
 
 use arkad::kinematics::redundancy_class;
 use arkad::kinematics::{forward_kinematics, update_frames};
@@ -47,11 +48,14 @@ pub struct Args {
 /// Prints or exports the model.
 pub fn run(args: Args) -> CliResult {
     check_output_files([("--out", args.out.as_deref())])?;
-    let model = args.robot.load(args.deg)?.model;
+    let (loaded, expansion) = args.robot.load_with_expansion(args.deg)?;
+    let model = loaded.model;
     if let Some(format) = args.export {
-        let text = match format {
-            Format::Toml => to_toml_string(&model),
-            Format::Urdf => to_urdf_string(&model),
+        let text = match (format, expansion) {
+            (Format::Toml, _) => to_toml_string(&model),
+            // A xacro description as written: its expansion, what ROS's xacro would print.
+            (Format::Urdf, Some(urdf)) if args.robot.is_unmodified() => urdf,
+            (Format::Urdf, _) => to_urdf_string(&model),
         };
         return match &args.out {
             Some(path) => std::fs::write(path, text)

@@ -15,6 +15,7 @@ mod cli_hardening;
 mod cli_ik_algebraic;
 mod cli_topp;
 mod cli_traj;
+mod cli_xacro;
 mod common;
 mod hardening;
 mod report;

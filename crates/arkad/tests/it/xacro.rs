@@ -25,27 +25,56 @@ fn find_package(name: &str) -> Option<PathBuf> {
 
 /// (input, oracle's expansion, arguments), as in `tools/xacro/expand.py`.
 const CASES: [(&str, &str, &[(&str, &str)]); 9] = [
-    ("robots/xacro/abb_irb140_description/urdf/irb140.xacro", "xacro/expanded/irb140.urdf", &[]),
-    ("robots/xacro/kuka_description/kuka_kr3/urdf/kr3r540.xacro", "xacro/expanded/kr3r540.urdf", &[]),
+    (
+        "robots/xacro/abb_irb140_description/urdf/irb140.xacro",
+        "xacro/expanded/irb140.urdf",
+        &[],
+    ),
+    (
+        "robots/xacro/kuka_description/kuka_kr3/urdf/kr3r540.xacro",
+        "xacro/expanded/kr3r540.urdf",
+        &[],
+    ),
     (
         "robots/xacro/unimation_puma560_description/urdf/puma560_robot.urdf.xacro",
         "xacro/expanded/puma560_robot.urdf",
         &[],
     ),
-    ("xacro/arkad_fixtures/urdf/blocks.urdf.xacro", "xacro/arkad_fixtures/expanded/blocks.urdf", &[]),
-    ("xacro/arkad_fixtures/urdf/conditionals.urdf.xacro", "xacro/arkad_fixtures/expanded/conditionals.urdf", &[]),
+    (
+        "xacro/arkad_fixtures/urdf/blocks.urdf.xacro",
+        "xacro/arkad_fixtures/expanded/blocks.urdf",
+        &[],
+    ),
+    (
+        "xacro/arkad_fixtures/urdf/conditionals.urdf.xacro",
+        "xacro/arkad_fixtures/expanded/conditionals.urdf",
+        &[],
+    ),
     (
         "xacro/arkad_fixtures/urdf/element_attribute.urdf.xacro",
         "xacro/arkad_fixtures/expanded/element_attribute.urdf",
         &[],
     ),
-    ("xacro/arkad_fixtures/urdf/args.urdf.xacro", "xacro/arkad_fixtures/expanded/args.urdf", &[]),
+    (
+        "xacro/arkad_fixtures/urdf/args.urdf.xacro",
+        "xacro/arkad_fixtures/expanded/args.urdf",
+        &[],
+    ),
     (
         "xacro/arkad_fixtures/urdf/args.urdf.xacro",
         "xacro/arkad_fixtures/expanded/args_given.urdf",
-        &[("robot_name", "given"), ("prefix", "left_"), ("arm_length", "0.7"), ("with_tool", "true")],
+        &[
+            ("robot_name", "given"),
+            ("prefix", "left_"),
+            ("arm_length", "0.7"),
+            ("with_tool", "true"),
+        ],
     ),
-    ("xacro/arkad_fixtures/urdf/namespaces.urdf.xacro", "xacro/arkad_fixtures/expanded/namespaces.urdf", &[]),
+    (
+        "xacro/arkad_fixtures/urdf/namespaces.urdf.xacro",
+        "xacro/arkad_fixtures/expanded/namespaces.urdf",
+        &[],
+    ),
 ];
 
 fn options(args: &[(&str, &str)]) -> XacroOptions<'static> {
@@ -83,7 +112,11 @@ fn canon(node: roxmltree::Node) -> Canon {
             .filter(|t| !t.is_empty())
             .map(str::to_string)
             .collect(),
-        children: node.children().filter(|c| c.is_element()).map(canon).collect(),
+        children: node
+            .children()
+            .filter(|c| c.is_element())
+            .map(canon)
+            .collect(),
     }
 }
 
@@ -97,7 +130,11 @@ fn expansions_equal_the_oracle() {
         let ours = xacro::expand_xacro_file(&data_dir().join(input), &options(args))
             .unwrap_or_else(|e| panic!("{input}: {e}"));
         let theirs = std::fs::read_to_string(data_dir().join(expected)).unwrap();
-        assert_eq!(canon_text(&ours), canon_text(&theirs), "{input} with {args:?}");
+        assert_eq!(
+            canon_text(&ours),
+            canon_text(&theirs),
+            "{input} with {args:?}"
+        );
     }
 }
 
@@ -153,7 +190,10 @@ fn expressions_follow_python() {
     ];
     for (expr, want) in cases {
         let out = expand(&robot(&format!("<link name=\"{expr}\"/>"))).unwrap();
-        assert!(out.contains(&format!("<link name=\"{want}\"/>")), "{expr}: {out}");
+        assert!(
+            out.contains(&format!("<link name=\"{want}\"/>")),
+            "{expr}: {out}"
+        );
     }
 }
 
@@ -171,8 +211,14 @@ fn unsupported_constructs_are_errors_at_their_line() {
         ("<link name=\"${2 ** 100}\"/>", "overflow"),
         ("<link name=\"${sqrt(-1)}\"/>", "domain"),
         ("<link name=\"${1/0}\"/>", "division by zero"),
-        ("<xacro:if value=\"maybe\"><link name=\"a\"/></xacro:if>", "not a boolean"),
-        ("<xacro:include filename=\"other.xacro\"/>", "includes are disabled"),
+        (
+            "<xacro:if value=\"maybe\"><link name=\"a\"/></xacro:if>",
+            "not a boolean",
+        ),
+        (
+            "<xacro:include filename=\"other.xacro\"/>",
+            "includes are disabled",
+        ),
         ("<link name=\"$(find pkg)\"/>", "find pkg"),
         ("<link name=\"$(arg missing)\"/>", "missing"),
     ];
@@ -190,10 +236,16 @@ fn macro_errors_name_the_macro() {
         ("<xacro:m a=\"1\"/>", "not enough blocks"),
         ("<xacro:m a=\"1\"><x/><y/></xacro:m>", "unused block"),
         ("<xacro:m><x/></xacro:m>", "undefined parameters [a]"),
-        ("<xacro:m a=\"1\" c=\"2\"><x/></xacro:m>", "invalid parameter"),
+        (
+            "<xacro:m a=\"1\" c=\"2\"><x/></xacro:m>",
+            "invalid parameter",
+        ),
     ] {
         let err = expand(&robot(&format!("{m}\n{call}"))).unwrap_err();
-        assert!(err.contains("xacro:m") && err.contains(needle), "{call}: {err}");
+        assert!(
+            err.contains("xacro:m") && err.contains(needle),
+            "{call}: {err}"
+        );
     }
 }
 
@@ -226,7 +278,11 @@ fn hostile_files_stop_at_the_caps() {
     .unwrap_err();
     assert!(err.contains("circular"), "{err}");
     // Deep parentheses.
-    let deep = format!("<link name=\"${{{}1{}}}\"/>", "(".repeat(5000), ")".repeat(5000));
+    let deep = format!(
+        "<link name=\"${{{}1{}}}\"/>",
+        "(".repeat(5000),
+        ")".repeat(5000)
+    );
     assert!(expand(&robot(&deep)).unwrap_err().contains("nested deeper"));
 }
 
@@ -236,7 +292,11 @@ fn include_cycles_are_errors() {
     std::fs::create_dir_all(&dir).unwrap();
     let a = dir.join("a.xacro");
     std::fs::write(&a, robot("<xacro:include filename=\"b.xacro\"/>")).unwrap();
-    std::fs::write(dir.join("b.xacro"), robot("<xacro:include filename=\"a.xacro\"/>")).unwrap();
+    std::fs::write(
+        dir.join("b.xacro"),
+        robot("<xacro:include filename=\"a.xacro\"/>"),
+    )
+    .unwrap();
     let err = xacro::expand_xacro_file(Path::new(&a), &XacroOptions::new())
         .unwrap_err()
         .to_string();
@@ -246,11 +306,18 @@ fn include_cycles_are_errors() {
 
 #[test]
 fn the_prefix_counts_whatever_its_namespace() {
-    for uri in ["http://ros.org/wiki/xacro", "http://wiki.ros.org/xacro", "urn:anything"] {
+    for uri in [
+        "http://ros.org/wiki/xacro",
+        "http://wiki.ros.org/xacro",
+        "urn:anything",
+    ] {
         let text = format!(
             "<robot name=\"r\" xmlns:xacro=\"{uri}\"><xacro:property name=\"n\" value=\"l\"/><link name=\"${{n}}\"/></robot>"
         );
         let out = expand(&text).unwrap();
-        assert!(out.contains("<link name=\"l\"/>") && !out.contains("xacro"), "{uri}: {out}");
+        assert!(
+            out.contains("<link name=\"l\"/>") && !out.contains("xacro"),
+            "{uri}: {out}"
+        );
     }
 }

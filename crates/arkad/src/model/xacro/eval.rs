@@ -150,13 +150,13 @@ pub(super) fn float_repr(v: f64) -> String {
         let text = if point <= 0 {
             format!("0.{}{}", "0".repeat((-point) as usize), digits)
         } else if point as usize >= digits.len() {
-            format!(
-                "{}{}.0",
-                digits,
-                "0".repeat(point as usize - digits.len())
-            )
+            format!("{}{}.0", digits, "0".repeat(point as usize - digits.len()))
         } else {
-            format!("{}.{}", &digits[..point as usize], &digits[point as usize..])
+            format!(
+                "{}.{}",
+                &digits[..point as usize],
+                &digits[point as usize..]
+            )
         };
         format!("{sign}{text}")
     } else {
@@ -325,7 +325,9 @@ fn binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, String> {
             let times = repeat(s.len(), n.as_int().unwrap_or(0))?;
             return Ok(Value::Str(Rc::from(s.repeat(times).as_str())));
         }
-        (BinOp::Mul, Value::List(l), n) | (BinOp::Mul, n, Value::List(l)) if n.as_int().is_some() => {
+        (BinOp::Mul, Value::List(l), n) | (BinOp::Mul, n, Value::List(l))
+            if n.as_int().is_some() =>
+        {
             let times = repeat(l.len(), n.as_int().unwrap_or(0))?;
             let v: Vec<Value> = (0..times).flat_map(|_| l.iter().cloned()).collect();
             return Ok(Value::List(Rc::new(v)));
@@ -349,7 +351,14 @@ fn binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, String> {
         BinOp::FloorDiv => float((x / y).floor(), "//"),
         BinOp::Mod => {
             let m = x % y;
-            float(if m != 0.0 && (m < 0.0) != (y < 0.0) { m + y } else { m }, "%")
+            float(
+                if m != 0.0 && (m < 0.0) != (y < 0.0) {
+                    m + y
+                } else {
+                    m
+                },
+                "%",
+            )
         }
         BinOp::Pow => {
             if x == 0.0 && y < 0.0 {
@@ -378,13 +387,19 @@ fn int_binary(op: BinOp, x: i64, y: i64) -> Result<Value, String> {
         BinOp::FloorDiv | BinOp::Mod if y == 0 => {
             return Err("integer division or modulo by zero".to_string())
         }
-        BinOp::FloorDiv => Value::Int(x.checked_div_euclid(y).map_or_else(
-            || Err(overflow()),
-            |_| Ok(floor_div(x, y)),
-        )?),
+        BinOp::FloorDiv => Value::Int(
+            x.checked_div_euclid(y)
+                .map_or_else(|| Err(overflow()), |_| Ok(floor_div(x, y)))?,
+        ),
         BinOp::Mod => Value::Int(x.checked_rem(y).map_or_else(
             || Err(overflow()),
-            |m| Ok(if m != 0 && (m < 0) != (y < 0) { m + y } else { m }),
+            |m| {
+                Ok(if m != 0 && (m < 0) != (y < 0) {
+                    m + y
+                } else {
+                    m
+                })
+            },
         )?),
         BinOp::Pow if y < 0 => {
             if x == 0 {
@@ -490,20 +505,27 @@ fn subscript(base: &Value, index: &Value) -> Result<Value, String> {
         Value::List(items) => Ok(items[pick(items.len())?].clone()),
         Value::Str(s) => {
             let chars: Vec<char> = s.chars().collect();
-            Ok(Value::Str(Rc::from(chars[pick(chars.len())?].to_string().as_str())))
+            Ok(Value::Str(Rc::from(
+                chars[pick(chars.len())?].to_string().as_str(),
+            )))
         }
-        other => Err(format!("'{}' object is not subscriptable", other.type_name())),
+        other => Err(format!(
+            "'{}' object is not subscriptable",
+            other.type_name()
+        )),
     }
 }
 
 /// The builtin functions, also the `math` functions under their bare names.
-const BUILTINS: [&str; 9] = ["abs", "min", "max", "round", "int", "float", "str", "bool", "len"];
+const BUILTINS: [&str; 9] = [
+    "abs", "min", "max", "round", "int", "float", "str", "bool", "len",
+];
 
 const MATH_FUNCTIONS: [&str; 33] = [
-    "sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh",
-    "asinh", "acosh", "atanh", "exp", "expm1", "log", "log10", "log2", "log1p", "pow", "fabs",
-    "floor", "ceil", "trunc", "fmod", "hypot", "degrees", "radians", "copysign", "isnan",
-    "isinf", "isfinite",
+    "sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "asinh",
+    "acosh", "atanh", "exp", "expm1", "log", "log10", "log2", "log1p", "pow", "fabs", "floor",
+    "ceil", "trunc", "fmod", "hypot", "degrees", "radians", "copysign", "isnan", "isinf",
+    "isfinite",
 ];
 
 /// A global name: the builtins, `math`, `python`, and the math module's members.
@@ -609,10 +631,15 @@ fn unary_math(name: &str, x: f64) -> Result<Value, String> {
 
 fn to_int(v: f64, name: &str) -> Result<Value, String> {
     if !v.is_finite() {
-        return Err(format!("{name}(): cannot convert {} to an integer", float_repr(v)));
+        return Err(format!(
+            "{name}(): cannot convert {} to an integer",
+            float_repr(v)
+        ));
     }
     if v.abs() >= 9.2e18 {
-        return Err(format!("{name}(): integer overflow (arkad's integers are 64-bit)"));
+        return Err(format!(
+            "{name}(): integer overflow (arkad's integers are 64-bit)"
+        ));
     }
     Ok(Value::Int(v as i64))
 }
@@ -682,7 +709,10 @@ fn call(name: &str, args: &[Value]) -> Result<Value, String> {
                 };
                 float(v, name)
             }
-            _ => Err(format!("round() takes 1 or 2 arguments, got {}", args.len())),
+            _ => Err(format!(
+                "round() takes 1 or 2 arguments, got {}",
+                args.len()
+            )),
         },
         "int" => {
             arity(name, args, 1)?;
@@ -693,10 +723,9 @@ fn call(name: &str, args: &[Value]) -> Result<Value, String> {
                     .parse::<i64>()
                     .map(Value::Int)
                     .map_err(|_| format!("invalid literal for int() with base 10: '{s}'")),
-                v => v
-                    .as_int()
-                    .map(Value::Int)
-                    .ok_or_else(|| format!("int() argument must be a number, not '{}'", v.type_name())),
+                v => v.as_int().map(Value::Int).ok_or_else(|| {
+                    format!("int() argument must be a number, not '{}'", v.type_name())
+                }),
             }
         }
         "float" => {
@@ -772,7 +801,11 @@ pub(super) fn parse_python_float(text: &str) -> Option<f64> {
     let body = lower.trim_start_matches(['+', '-']);
     if matches!(body, "inf" | "infinity" | "nan") {
         return t.parse::<f64>().ok().or_else(|| {
-            let v = if body == "nan" { f64::NAN } else { f64::INFINITY };
+            let v = if body == "nan" {
+                f64::NAN
+            } else {
+                f64::INFINITY
+            };
             Some(if lower.starts_with('-') { -v } else { v })
         });
     }

@@ -92,6 +92,13 @@ impl<'o, 'a> Expander<'o, 'a> {
 
     /// Expands a document's root element.
     pub(super) fn root(&mut self, root: &Element) -> Result<Element> {
+        if root.name.starts_with("xacro:") {
+            return Err(at(
+                &root.loc,
+                &root.name,
+                "the root element cannot be a xacro construct",
+            ));
+        }
         let mut unused = Vec::new();
         self.element(root, 0, 0, &mut unused)
     }
@@ -236,9 +243,7 @@ impl<'o, 'a> Expander<'o, 'a> {
             }
             "if" | "unless" => {
                 let cond = required(e, "value")?;
-                let v = self
-                    .text(cond, sym)
-                    .map_err(|m| at(&e.loc, &e.name, m))?;
+                let v = self.text(cond, sym).map_err(|m| at(&e.loc, &e.name, m))?;
                 let keep = boolean(&v).ok_or_else(|| {
                     at(
                         &e.loc,
@@ -265,8 +270,9 @@ impl<'o, 'a> Expander<'o, 'a> {
                     .text(name, sym)
                     .map_err(|m| at(&e.loc, "xacro:element", m))?
                     .to_text();
-                if name.is_empty() {
-                    return Err(at(&e.loc, "xacro:element", "empty name"));
+                // `xacro:NAME` is a macro call under a computed name, as in xacro.
+                if !name.starts_with("xacro:") || name.len() == 6 {
+                    self.check_name(&e.loc, "xacro:element", &name)?;
                 }
                 let renamed = Element {
                     name,
@@ -295,9 +301,7 @@ impl<'o, 'a> Expander<'o, 'a> {
                     .text(value, sym)
                     .map_err(|m| at(&e.loc, "xacro:attribute", m))?
                     .to_text();
-                if name.is_empty() {
-                    return Err(at(&e.loc, "xacro:attribute", "empty name"));
-                }
+                self.check_name(&e.loc, "xacro:attribute", &name)?;
                 self.spend(&e.loc, 0, name.len() + value.len())?;
                 match attrs.iter_mut().find(|(n, _)| *n == name) {
                     Some(slot) => slot.1 = value,
@@ -339,12 +343,22 @@ impl<'o, 'a> Expander<'o, 'a> {
             ));
         }
         if name.starts_with("__") {
-            return Err(at(&e.loc, construct, format!("property names must not start with a double underscore: '{name}'")));
+            return Err(at(
+                &e.loc,
+                construct,
+                format!("property names must not start with a double underscore: '{name}'"),
+            ));
         }
         let flag = |this: &mut Self, attr: &str, default: &str| -> Result<bool> {
             let text = e.attr(attr).unwrap_or(default);
             let v = this.text(text, sym).map_err(|m| at(&e.loc, construct, m))?;
-            boolean(&v).ok_or_else(|| at(&e.loc, construct, format!("{attr}=\"{text}\" is not a boolean")))
+            boolean(&v).ok_or_else(|| {
+                at(
+                    &e.loc,
+                    construct,
+                    format!("{attr}=\"{text}\" is not a boolean"),
+                )
+            })
         };
         let remove = flag(self, "remove", "false")?;
         let mut value = e.attr("value").map(str::to_string);
@@ -355,7 +369,13 @@ impl<'o, 'a> Expander<'o, 'a> {
             .count()
             > 1
         {
-            return Err(at(&e.loc, construct, format!("the attributes default, value and remove are mutually exclusive: '{name}'")));
+            return Err(at(
+                &e.loc,
+                construct,
+                format!(
+                    "the attributes default, value and remove are mutually exclusive: '{name}'"
+                ),
+            ));
         }
         if remove {
             let mut t = Some(sym);
@@ -404,7 +424,8 @@ impl<'o, 'a> Expander<'o, 'a> {
                 let v = if lazy {
                     Value::Str(Rc::from(text.as_str()))
                 } else {
-                    self.text(&text, sym).map_err(|m| at(&e.loc, construct, m))?
+                    self.text(&text, sym)
+                        .map_err(|m| at(&e.loc, construct, m))?
                 };
                 (name, literal_entry(v, lazy))
             }
@@ -418,10 +439,18 @@ impl<'o, 'a> Expander<'o, 'a> {
         let construct = "xacro:macro";
         let mut name = required(e, "name")?;
         if name == "call" {
-            return Err(at(&e.loc, construct, "invalid use of the macro name 'call'"));
+            return Err(at(
+                &e.loc,
+                construct,
+                "invalid use of the macro name 'call'",
+            ));
         }
         if name.contains('.') {
-            return Err(at(&e.loc, construct, format!("macro names must not contain '.' (reserved for namespaces): '{name}'")));
+            return Err(at(
+                &e.loc,
+                construct,
+                format!("macro names must not contain '.' (reserved for namespaces): '{name}'"),
+            ));
         }
         if let Some(n) = name.strip_prefix("xacro:") {
             name = n;
@@ -441,7 +470,12 @@ impl<'o, 'a> Expander<'o, 'a> {
 
     /// Finds macro `fullname` from table `mac` (a dotted name goes through the namespaces
     /// of includes), with the symbol table its body is evaluated under.
-    fn resolve_macro(&self, fullname: &str, mac: usize, sym: usize) -> Option<(Rc<Macro>, usize, usize)> {
+    fn resolve_macro(
+        &self,
+        fullname: &str,
+        mac: usize,
+        sym: usize,
+    ) -> Option<(Rc<Macro>, usize, usize)> {
         let find = |mut t: usize, name: &str| -> Option<Rc<Macro>> {
             loop {
                 if let Some(m) = self.macros[t].macros.get(name) {
@@ -478,24 +512,47 @@ impl<'o, 'a> Expander<'o, 'a> {
     }
 
     /// A macro call `<xacro:NAME attrs>blocks</xacro:NAME>` (xacro's `handle_macro_call`).
-    fn call(&mut self, e: &Element, name: &str, sym: usize, mac: usize, out: &mut Vec<Node>) -> Result<()> {
+    fn call(
+        &mut self,
+        e: &Element,
+        name: &str,
+        sym: usize,
+        mac: usize,
+        out: &mut Vec<Node>,
+    ) -> Result<()> {
         let tag = format!("xacro:{name}");
         let (m, m_mac, m_sym) = self.resolve_macro(name, mac, sym).ok_or_else(|| {
-            at(&e.loc, &tag, format!("unknown macro name or unsupported xacro construct: {tag}"))
+            at(
+                &e.loc,
+                &tag,
+                format!("unknown macro name or unsupported xacro construct: {tag}"),
+            )
         })?;
         self.enter(&e.loc, &tag)?;
         let scope = self.symbols.len();
-        self.symbols.push(SymTable { parent: Some(m_sym), entries: HashMap::new(), namespace: false });
+        self.symbols.push(SymTable {
+            parent: Some(m_sym),
+            entries: HashMap::new(),
+            namespace: false,
+        });
         let scoped_macros = self.macros.len();
-        self.macros.push(MacroTable { parent: Some(m_mac), macros: HashMap::new(), namespaces: HashMap::new() });
+        self.macros.push(MacroTable {
+            parent: Some(m_mac),
+            macros: HashMap::new(),
+            namespaces: HashMap::new(),
+        });
         let mut params = m.params.clone();
         for (n, v) in &e.attrs {
             let Some(k) = params.iter().position(|p| p == n) else {
                 return Err(at(&e.loc, &tag, format!("invalid parameter \"{n}\"")));
             };
             params.remove(k);
-            let v = self.text(v, sym).map_err(|msg| at(&e.loc, &tag, format!("parameter '{n}': {msg}")))?;
-            self.symbols[scope].entries.insert(n.clone(), literal_entry(v, false));
+            let v = self
+                .text(v, sym)
+                .map_err(|msg| at(&e.loc, &tag, format!("parameter '{n}': {msg}")))?;
+            self.symbols[scope]
+                .entries
+                .insert(n.clone(), literal_entry(v, false));
         }
         // The blocks, evaluated in the caller's scope, are the call's element children.
         let mut content = Vec::new();
@@ -506,9 +563,17 @@ impl<'o, 'a> Expander<'o, 'a> {
             Node::Text(_) => None,
         });
         for p in params.clone().iter().filter(|p| p.starts_with('*')) {
-            let b = blocks.next().ok_or_else(|| at(&e.loc, &tag, format!("not enough blocks for parameter '{p}'")))?;
+            let b = blocks.next().ok_or_else(|| {
+                at(
+                    &e.loc,
+                    &tag,
+                    format!("not enough blocks for parameter '{p}'"),
+                )
+            })?;
             params.retain(|q| q != p);
-            self.symbols[scope].entries.insert(p.clone(), Entry::Value(Value::Block(Rc::new(b))));
+            self.symbols[scope]
+                .entries
+                .insert(p.clone(), Entry::Value(Value::Block(Rc::new(b))));
         }
         if let Some(b) = blocks.next() {
             return Err(at(&b.loc, &tag, format!("unused block \"{}\"", b.name)));
@@ -520,16 +585,30 @@ impl<'o, 'a> Expander<'o, 'a> {
                     let forwarded = if *forward { self.lookup(sym, &p) } else { None };
                     let v = match (forwarded, default) {
                         (Some(t), _) => self.resolve(t, &p).map_err(|msg| at(&e.loc, &tag, msg))?,
-                        (None, Some(d)) => self.text(d, sym).map_err(|msg| at(&e.loc, &tag, format!("default of '{p}': {msg}")))?,
-                        (None, None) => return Err(at(&e.loc, &tag, format!("undefined property to forward: {p}"))),
+                        (None, Some(d)) => self
+                            .text(d, sym)
+                            .map_err(|msg| at(&e.loc, &tag, format!("default of '{p}': {msg}")))?,
+                        (None, None) => {
+                            return Err(at(
+                                &e.loc,
+                                &tag,
+                                format!("undefined property to forward: {p}"),
+                            ))
+                        }
                     };
-                    self.symbols[scope].entries.insert(p, literal_entry(v, false));
+                    self.symbols[scope]
+                        .entries
+                        .insert(p, literal_entry(v, false));
                 }
                 None => missing.push(p),
             }
         }
         if !missing.is_empty() {
-            return Err(at(&e.loc, &tag, format!("undefined parameters [{}]", missing.join(","))));
+            return Err(at(
+                &e.loc,
+                &tag,
+                format!("undefined parameters [{}]", missing.join(",")),
+            ));
         }
         let mut dropped = Vec::new();
         self.children(&m.body.children, scope, scoped_macros, out, &mut dropped)?;
@@ -539,16 +618,24 @@ impl<'o, 'a> Expander<'o, 'a> {
 
     /// `<xacro:insert_block name>`: a `**` block (or block property) inserts its content, a
     /// `*` block the element itself; evaluated again in the current scope, as xacro does.
-    fn insert_block(&mut self, e: &Element, sym: usize, mac: usize, out: &mut Vec<Node>, attrs: &mut Vec<(String, String)>) -> Result<()> {
+    fn insert_block(
+        &mut self,
+        e: &Element,
+        sym: usize,
+        mac: usize,
+        out: &mut Vec<Node>,
+        attrs: &mut Vec<(String, String)>,
+    ) -> Result<()> {
         let construct = "xacro:insert_block";
         let name = required(e, "name")?;
         let (block, content_only) = [(format!("**{name}"), true), (format!("*{name}"), false)]
             .into_iter()
             .find_map(|(key, content)| {
-                self.lookup(sym, &key).and_then(|t| match &self.symbols[t].entries[&key] {
-                    Entry::Value(Value::Block(b)) => Some((Rc::clone(b), content)),
-                    _ => None,
-                })
+                self.lookup(sym, &key)
+                    .and_then(|t| match &self.symbols[t].entries[&key] {
+                        Entry::Value(Value::Block(b)) => Some((Rc::clone(b), content)),
+                        _ => None,
+                    })
             })
             .ok_or_else(|| at(&e.loc, construct, format!("undefined block \"{name}\"")))?;
         let (nodes, bytes) = block.size();
@@ -569,16 +656,33 @@ impl<'o, 'a> Expander<'o, 'a> {
     fn include(&mut self, e: &Element, sym: usize, mac: usize, out: &mut Vec<Node>) -> Result<()> {
         let construct = "xacro:include";
         let spec = required(e, "filename")?;
-        let spec = self.text(spec, sym).map_err(|m| at(&e.loc, construct, m))?.to_text();
+        let spec = self
+            .text(spec, sym)
+            .map_err(|m| at(&e.loc, construct, m))?
+            .to_text();
         if spec.contains(['*', '?', '[']) {
-            return Err(at(&e.loc, construct, format!("glob patterns in filenames are not supported: '{spec}'")));
+            return Err(at(
+                &e.loc,
+                construct,
+                format!("glob patterns in filenames are not supported: '{spec}'"),
+            ));
         }
         let optional = match e.attr("optional") {
-            Some(t) => boolean(&Value::Str(Rc::from(t))).ok_or_else(|| at(&e.loc, construct, format!("optional=\"{t}\" is not a boolean")))?,
+            Some(t) => boolean(&Value::Str(Rc::from(t))).ok_or_else(|| {
+                at(
+                    &e.loc,
+                    construct,
+                    format!("optional=\"{t}\" is not a boolean"),
+                )
+            })?,
             None => false,
         };
         if !self.options.allow_files {
-            return Err(at(&e.loc, construct, format!("'{spec}': includes are disabled")));
+            return Err(at(
+                &e.loc,
+                construct,
+                format!("'{spec}': includes are disabled"),
+            ));
         }
         let mut path = PathBuf::from(&spec);
         if path.is_relative() {
@@ -587,12 +691,22 @@ impl<'o, 'a> Expander<'o, 'a> {
             }
         }
         if self.files.iter().any(|f| f == &path) {
-            return Err(at(&e.loc, construct, format!("'{}' includes itself (an include cycle)", path.display())));
+            return Err(at(
+                &e.loc,
+                construct,
+                format!("'{}' includes itself (an include cycle)", path.display()),
+            ));
         }
         let text = match std::fs::read_to_string(&path) {
             Ok(t) => t,
             Err(_) if optional => return Ok(()),
-            Err(err) => return Err(at(&e.loc, construct, format!("cannot read '{}': {err}", path.display()))),
+            Err(err) => {
+                return Err(at(
+                    &e.loc,
+                    construct,
+                    format!("cannot read '{}': {err}", path.display()),
+                ))
+            }
         };
         self.spend(&e.loc, 0, text.len())?;
         let source: Rc<str> = Rc::from(path.display().to_string().as_str());
@@ -604,13 +718,26 @@ impl<'o, 'a> Expander<'o, 'a> {
         }
         let (isym, imac) = match e.attr("ns") {
             Some(ns) => {
-                let ns = self.text(ns, sym).map_err(|m| at(&e.loc, construct, m))?.to_text();
+                let ns = self
+                    .text(ns, sym)
+                    .map_err(|m| at(&e.loc, construct, m))?
+                    .to_text();
                 let m = self.macros.len();
-                self.macros.push(MacroTable { parent: None, macros: HashMap::new(), namespaces: HashMap::new() });
+                self.macros.push(MacroTable {
+                    parent: None,
+                    macros: HashMap::new(),
+                    namespaces: HashMap::new(),
+                });
                 self.macros[mac].namespaces.insert(ns.clone(), m);
                 let s = self.symbols.len();
-                self.symbols.push(SymTable { parent: Some(sym), entries: HashMap::new(), namespace: true });
-                self.symbols[sym].entries.insert(ns, Entry::Value(Value::Namespace(s)));
+                self.symbols.push(SymTable {
+                    parent: Some(sym),
+                    entries: HashMap::new(),
+                    namespace: true,
+                });
+                self.symbols[sym]
+                    .entries
+                    .insert(ns, Entry::Value(Value::Namespace(s)));
                 (s, m)
             }
             None => (sym, mac),
@@ -621,6 +748,34 @@ impl<'o, 'a> Expander<'o, 'a> {
         self.children(&parsed.root.children, isym, imac, out, &mut dropped)?;
         self.files.pop();
         self.depth -= 1;
+        Ok(())
+    }
+
+    /// A computed element or attribute name must be an XML name whose prefix, if any, is
+    /// declared (and not a namespace declaration), so that the output stays well-formed XML.
+    fn check_name(&self, loc: &Loc, construct: &str, name: &str) -> Result<()> {
+        let valid = name
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_alphabetic() || c == '_')
+            && name
+                .chars()
+                .all(|c| c.is_alphanumeric() || matches!(c, '_' | '-' | '.' | ':'));
+        let prefix_ok = match name.split_once(':') {
+            None => true,
+            Some((p, local)) => {
+                !local.is_empty()
+                    && !local.contains(':')
+                    && self.namespaces.iter().any(|(q, _)| q == p)
+            }
+        };
+        if !valid || !prefix_ok || name.starts_with("xmlns") || name.starts_with("xacro:") {
+            return Err(at(
+                loc,
+                construct,
+                format!("'{name}' is not a usable XML name"),
+            ));
+        }
         Ok(())
     }
 
@@ -651,16 +806,24 @@ impl<'o, 'a> Expander<'o, 'a> {
         };
         if self.resolving.iter().any(|(k, n)| *k == t && n == name) {
             let chain: Vec<&str> = self.resolving.iter().map(|(_, n)| n.as_str()).collect();
-            return Err(format!("circular variable definition: {} -> {name}", chain.join(" -> ")));
+            return Err(format!(
+                "circular variable definition: {} -> {name}",
+                chain.join(" -> ")
+            ));
         }
         if self.resolving.len() >= self.options.max_depth {
-            return Err(format!("properties nested deeper than {} levels", self.options.max_depth));
+            return Err(format!(
+                "properties nested deeper than {} levels",
+                self.options.max_depth
+            ));
         }
         self.resolving.push((t, name.to_string()));
         let v = self.text(&text, t);
         self.resolving.pop();
         let v = literal(v?);
-        self.symbols[t].entries.insert(name.to_string(), Entry::Value(v.clone()));
+        self.symbols[t]
+            .entries
+            .insert(name.to_string(), Entry::Value(v.clone()));
         Ok(v)
     }
 
@@ -699,7 +862,10 @@ impl<'o, 'a> Expander<'o, 'a> {
 
     fn expression(&mut self, text: &str, sym: usize) -> std::result::Result<Value, String> {
         let e = parser::parse(text)?;
-        let mut scope = Scope { x: self, table: sym };
+        let mut scope = Scope {
+            x: self,
+            table: sym,
+        };
         eval::eval(&e, &mut scope)
     }
 
@@ -821,16 +987,44 @@ fn is_identifier(name: &str) -> bool {
     let mut chars = name.chars();
     let keyword = matches!(
         name,
-        "and" | "or" | "not" | "if" | "else" | "in" | "is" | "for" | "lambda" | "None" | "True"
-            | "False" | "def" | "class" | "return" | "import" | "from" | "while" | "with"
-            | "yield" | "pass" | "del" | "global" | "try" | "except" | "raise" | "assert"
-            | "elif" | "break" | "continue" | "finally" | "as" | "async" | "await"
+        "and"
+            | "or"
+            | "not"
+            | "if"
+            | "else"
+            | "in"
+            | "is"
+            | "for"
+            | "lambda"
+            | "None"
+            | "True"
+            | "False"
+            | "def"
+            | "class"
+            | "return"
+            | "import"
+            | "from"
+            | "while"
+            | "with"
+            | "yield"
+            | "pass"
+            | "del"
+            | "global"
+            | "try"
+            | "except"
+            | "raise"
+            | "assert"
+            | "elif"
+            | "break"
+            | "continue"
+            | "finally"
+            | "as"
+            | "async"
+            | "await"
             | "nonlocal"
     );
     !keyword
-        && chars
-            .next()
-            .is_some_and(|c| c.is_alphabetic() || c == '_')
+        && chars.next().is_some_and(|c| c.is_alphabetic() || c == '_')
         && chars.all(|c| c.is_alphanumeric() || c == '_')
 }
 

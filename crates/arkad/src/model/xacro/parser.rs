@@ -208,8 +208,7 @@ impl Parser {
                 Some(Token::Op("!=")) => CmpOp::Ne,
                 Some(Token::Name(n)) if n == "in" => CmpOp::In,
                 Some(Token::Name(n)) if n == "not" => {
-                    if !matches!(self.tokens.get(self.pos + 1), Some(Token::Name(m)) if m == "in")
-                    {
+                    if !matches!(self.tokens.get(self.pos + 1), Some(Token::Name(m)) if m == "in") {
                         return Err("expected 'in' after 'not'".to_string());
                     }
                     self.pos += 1;
@@ -366,8 +365,8 @@ impl Parser {
                 "True" => Expr::Bool(true),
                 "False" => Expr::Bool(false),
                 "None" => Expr::None,
-                "lambda" | "for" | "yield" | "await" | "import" | "is" | "if" | "else"
-                | "and" | "or" | "in" => {
+                "lambda" | "for" | "yield" | "await" | "import" | "is" | "if" | "else" | "and"
+                | "or" | "in" => {
                     return Err(format!("unsupported Python construct '{n}' in expression"))
                 }
                 _ => Expr::Name(n),
