@@ -24,7 +24,13 @@ fn find_package(name: &str) -> Option<PathBuf> {
 }
 
 /// (input, oracle's expansion, arguments), as in `tools/xacro/expand.py`.
-const CASES: [(&str, &str, &[(&str, &str)]); 9] = [
+type Case = (
+    &'static str,
+    &'static str,
+    &'static [(&'static str, &'static str)],
+);
+
+const CASES: [Case; 9] = [
     (
         "robots/xacro/abb_irb140_description/urdf/irb140.xacro",
         "xacro/expanded/irb140.urdf",
@@ -320,4 +326,14 @@ fn the_prefix_counts_whatever_its_namespace() {
             "{uri}: {out}"
         );
     }
+}
+
+#[test]
+fn abs_is_only_python_abs_as_in_xacro() {
+    assert!(expand(&robot("<link name=\"${abs(-1)}\"/>"))
+        .unwrap_err()
+        .contains("abs"));
+    assert!(expand(&robot("<link name=\"${python.abs(-1)}\"/>"))
+        .unwrap()
+        .contains("name=\"1\""));
 }

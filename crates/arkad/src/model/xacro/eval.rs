@@ -1,8 +1,8 @@
 //! Values and the evaluation of expressions with Python's semantics, as xacro's `eval` gives
 //! them: integers and floats (true division `/`, floor division `//`, a modulo with the sign
 //! of the divisor, `**`), strings (`+` concatenates), booleans that count as integers, `and`
-//! / `or` returning an operand, chained comparisons; the builtins xacro exposes (`abs`, `min`,
-//! `max`, `round`, `int`, `float`, `str`, `bool`, `len`) and Python's `math` module, also
+//! / `or` returning an operand, chained comparisons; the builtins xacro exposes (`min`, `max`,
+//! `round`, `int`, `float`, `str`, `bool`, `len`; `python.abs`) and Python's `math` module, also
 //! without the `math.` prefix as xacro allows (`pi`, `radians(90)`).
 //!
 //! Where Python would answer with a big integer or a huge string, the evaluation stops with an
@@ -516,8 +516,12 @@ fn subscript(base: &Value, index: &Value) -> Result<Value, String> {
     }
 }
 
-/// The builtin functions, also the `math` functions under their bare names.
-const BUILTINS: [&str; 9] = [
+/// The builtin functions xacro 2.1.1 exposes by their bare names (`abs` only as
+/// `python.abs`).
+const BUILTINS: [&str; 8] = ["min", "max", "round", "int", "float", "str", "bool", "len"];
+
+/// The members of the `python` namespace.
+const PYTHON_BUILTINS: [&str; 9] = [
     "abs", "min", "max", "round", "int", "float", "str", "bool", "len",
 ];
 
@@ -542,7 +546,7 @@ pub(super) fn global(name: &str) -> Option<Value> {
 
 fn module_member(module: &str, name: &str) -> Result<Value, String> {
     if module == "python" {
-        return BUILTINS
+        return PYTHON_BUILTINS
             .iter()
             .find(|b| **b == name)
             .map(|b| Value::Builtin(b))

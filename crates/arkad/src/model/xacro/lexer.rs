@@ -217,7 +217,7 @@ mod tests {
                 Token::Int(2),
                 Token::Op("**"),
                 Token::Op("-"),
-                Token::Float(-15.0f64.abs()),
+                Token::Float(15.0),
                 Token::Op("//"),
                 Token::Name("x".into()),
             ]

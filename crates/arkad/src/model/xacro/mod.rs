@@ -20,7 +20,7 @@
 //!   new scope under the caller's (dynamic scoping, as xacro); `<xacro:call macro>`.
 //! - **Expressions** `${…}`: Python's arithmetic, comparisons, `and`/`or`/`not`,
 //!   conditional expressions, string concatenation, `pi` and the `math` functions, the
-//!   builtins `abs min max round int float str bool len` (the evaluator is in `eval.rs`). A
+//!   builtins `min max round int float str bool len` (and `python.abs`) (the evaluator is in `eval.rs`). A
 //!   text that is one `${…}` keeps its type; floats print as Python's `repr`. `$${` escapes.
 //! - **Conditionals** `xacro:if` / `xacro:unless` (`true`, `false`, `1`, `0`, or any
 //!   expression's truth value), `xacro:element xacro:name`, `xacro:attribute name value`.
