@@ -11,7 +11,8 @@
 //! OTG answer respects its limits and reaches its target ([`streams::otg_json`]); the
 //! command line's own stream answers hold no `null` outside an error record, and the viewer
 //! answers every connection with HTTP ([`cli`]); an accepted mesh file has triangles whose
-//! indices are in range and finite vertices ([`mesh`]).
+//! indices are in range and finite vertices ([`mesh`]); a xacro expansion is well-formed XML
+//! within its caps ([`xacro`]).
 
 pub mod cli;
 pub mod csv;
@@ -19,6 +20,7 @@ pub mod mesh;
 pub mod model;
 pub mod parallel;
 pub mod streams;
+pub mod xacro;
 
 pub use cli::{cli_eval, cli_ik, cli_otg, view_http};
 pub use csv::csv;
@@ -26,6 +28,7 @@ pub use mesh::mesh;
 pub use model::{toml_robot, urdf};
 pub use parallel::{toml_mechanism, toml_parallel};
 pub use streams::{eval_json, ik_json, otg_json};
+pub use xacro::xacro;
 
 /// The input as text, or `None` for bytes that are not UTF-8: every reader fuzzed here takes
 /// `&str` (the CLI reads files with `read_to_string`, which rejects such bytes before parsing).

@@ -5,7 +5,11 @@
 //! flag says something of its own (what its JSON holds, which angles `--deg` converts) keeps
 //! its own field.
 
+use std::io::Read;
+use std::path::Path;
+
 use arkad::model::robots::{self, LoadOptions, Loaded};
+use arkad::model::xacro::{self, XacroOptions};
 use arkad::model::{JointKind, PackageResolver};
 use arkad::spatial::{Inertia, Transform, TransformExt};
 use arkad::Model;
@@ -16,8 +20,13 @@ use crate::CliError;
 /// The robot argument and the options that modify the model.
 #[derive(clap::Args, Debug, Clone)]
 pub struct RobotArgs {
-    /// A built-in robot name (see `arkad robots`), a .urdf file or a .toml file.
+    /// A built-in robot name (see `arkad robots`), a .urdf, .xacro (.urdf.xacro) or .toml
+    /// file, or `-`: a URDF, xacro or TOML description on standard input (told apart by
+    /// content).
     pub robot: String,
+    /// A xacro argument NAME=VALUE for `$(arg NAME)` (repeatable; xacro robots only).
+    #[arg(long = "xacro-arg", value_name = "NAME=VALUE")]
+    pub xacro_arg: Vec<String>,
     /// End-effector frame (URDF models): the chain from the root to it is the model.
     #[arg(long)]
     pub ee: Option<String>,
@@ -192,6 +201,9 @@ fn parse_fixed<const N: usize>(what: &str, text: &str, names: &str) -> Result<[f
     })
 }
 
+/// Largest robot description read from standard input (64 MiB).
+const MAX_STDIN_BYTES: u64 = 64 << 20;
+
 impl RobotArgs {
     /// How package URIs resolve: the --package-path pairs, then the environment
     /// (`ARKAD_PACKAGE_PATH`, `ROS_PACKAGE_PATH`, `AMENT_PREFIX_PATH`).
@@ -222,6 +234,26 @@ impl RobotArgs {
         self.load_robot(deg, true, false)
     }
 
+    /// Refuses `-` as the robot for `command`, which reads its own data from standard input.
+    pub fn reject_stdin(&self, command: &str) -> Result<(), CliError> {
+        if self.robot == "-" {
+            return Err(CliError::Input(format!(
+                "ROBOT '-': {command} reads its requests from standard input, so the robot cannot come from there too; give a file"
+            )));
+        }
+        Ok(())
+    }
+
+    /// Whether the model is the description as written: no --ee, --group, --tool, --payload
+    /// or --gravity (what `info --export urdf` of a xacro file writes as the expansion).
+    pub fn is_unmodified(&self) -> bool {
+        self.ee.is_none()
+            && self.group.is_none()
+            && self.tool.is_none()
+            && self.payload.is_none()
+            && self.gravity.is_none()
+    }
+
     fn load_robot(
         &self,
         deg: bool,
@@ -235,9 +267,14 @@ impl RobotArgs {
         options.packages = self.package_resolver()?;
         options.read_meshes = read_meshes;
         options.keep_full = keep_full;
-        let mut loaded = robots::load_with(&self.robot, &options)?;
+        options.xacro_args = self.xacro_args()?;
+        let mut loaded = if self.robot == "-" {
+            self.load_stdin(&options)?
+        } else {
+            robots::load_with(&self.robot, &options)?
+        };
         // A file's doubtful numbers are the user's to know of; the built-ins' are documented.
-        if std::path::Path::new(&self.robot).is_file() {
+        if self.robot == "-" || Path::new(&self.robot).is_file() {
             for w in loaded.full.warnings() {
                 eprintln!("warning: {w}");
             }
@@ -266,6 +303,72 @@ impl RobotArgs {
         }
         loaded.model = model;
         Ok(loaded)
+    }
+
+    /// `-` as the robot: a URDF, xacro or TOML description on standard input, told apart by
+    /// content (TOML does not start with `<`; xacro binds or uses the `xacro:` prefix).
+    /// Relative paths and `$(find …)` resolve against the working directory.
+    fn load_stdin(&self, options: &LoadOptions) -> Result<Loaded, CliError> {
+        let mut text = String::new();
+        std::io::stdin()
+            .take(MAX_STDIN_BYTES + 1)
+            .read_to_string(&mut text)
+            .map_err(|e| CliError::Input(format!("ROBOT '-': standard input: {e}")))?;
+        if text.len() as u64 > MAX_STDIN_BYTES {
+            return Err(CliError::Input(format!(
+                "ROBOT '-': standard input holds more than {MAX_STDIN_BYTES} bytes"
+            )));
+        }
+        if text.trim().is_empty() {
+            return Err(CliError::Input("ROBOT '-': standard input is empty".into()));
+        }
+        const SOURCE: &str = "<stdin>";
+        let dir = std::env::current_dir().unwrap_or_default();
+        let anchor = dir.join(SOURCE);
+        let is_xml = text
+            .trim_start_matches('\u{feff}')
+            .trim_start()
+            .starts_with('<');
+        let is_xacro = is_xml && xacro::looks_like_xacro(&text);
+        if !is_xacro && !options.xacro_args.is_empty() {
+            let kind = if is_xml { "URDF" } else { "TOML" };
+            return Err(CliError::Input(format!(
+                "--xacro-arg: standard input holds {kind}, not xacro"
+            )));
+        }
+        let (full, expansion) = if !is_xml {
+            (arkad::model::toml::from_toml_str(&text, SOURCE)?, None)
+        } else if is_xacro {
+            let packages = options.packages.clone().with_description_file(&anchor);
+            let find = |name: &str| packages.find_package(name);
+            let xacro_options = options.xacro_args.iter().fold(
+                XacroOptions::new()
+                    .with_find_package(&find)
+                    .with_base_dir(dir.clone()),
+                |o, (n, v)| o.with_arg(n.clone(), v.clone()),
+            );
+            let urdf = xacro::expand_xacro_str(&text, SOURCE, &xacro_options)?;
+            let full = Model::from_urdf_str(&urdf, "<stdin> (expanded)")?;
+            (full, Some(urdf))
+        } else {
+            (Model::from_urdf_str(&text, SOURCE)?, None)
+        };
+        let mut loaded = robots::load_described(full, None, Some(&anchor), options)?;
+        loaded.expansion = expansion;
+        Ok(loaded)
+    }
+
+    /// The `--xacro-arg NAME=VALUE` pairs.
+    fn xacro_args(&self) -> Result<Vec<(String, String)>, CliError> {
+        self.xacro_arg
+            .iter()
+            .map(|a| match a.split_once('=') {
+                Some((n, v)) if !n.trim().is_empty() => Ok((n.trim().to_string(), v.to_string())),
+                _ => Err(CliError::Input(format!(
+                    "--xacro-arg '{a}': expected NAME=VALUE"
+                ))),
+            })
+            .collect()
     }
 }
 

@@ -39,6 +39,9 @@ pub struct Args {
     /// Gravity in the world frame: gx,gy,gz (m/s²).
     #[arg(long, allow_hyphen_values = true)]
     gravity: Option<String>,
+    /// A xacro argument NAME=VALUE for `$(arg NAME)` (repeatable; xacro robots only).
+    #[arg(long = "xacro-arg", value_name = "NAME=VALUE")]
+    pub xacro_arg: Vec<String>,
     /// Where package NAME is: resolves package://NAME/… URIs (repeatable; as every command).
     #[arg(long = "package-path", value_name = "NAME=DIR")]
     pub package_path: Vec<String>,
@@ -103,6 +106,7 @@ pub fn run(args: Args) -> CliResult {
     };
     let robot = RobotArgs {
         robot: name,
+        xacro_arg: args.xacro_arg.clone(),
         ee: args.ee.clone(),
         tool: args.tool.clone(),
         payload: args.payload.clone(),

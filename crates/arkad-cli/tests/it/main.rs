@@ -17,6 +17,7 @@ mod cli_ik_algebraic;
 mod cli_otg;
 mod cli_topp;
 mod cli_traj;
+mod cli_xacro;
 mod common;
 mod hardening;
 mod report;

@@ -26,6 +26,8 @@ pub mod srdf;
 pub mod toml;
 #[cfg(feature = "urdf")]
 pub mod urdf;
+#[cfg(feature = "urdf")]
+pub mod xacro;
 
 pub use data::Data;
 pub use dh::inertia_tensor;

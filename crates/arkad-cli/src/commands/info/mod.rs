@@ -1,6 +1,7 @@
 //! `arkad info`: the model, its DH table or joint list, limits and masses, its SRDF; with
 //! `--q`, the pose of every joint frame; with `--geometry`, each link's visual and collision
-//! elements (`geometry.rs`); with `--export`, the model as TOML or URDF.
+//! elements (`geometry.rs`); with `--export`, the model as TOML or URDF (for a xacro
+//! description without --ee, --group, --tool, --payload or --gravity, its expansion).
 
 mod geometry;
 
@@ -61,11 +62,14 @@ pub fn run(args: Args) -> CliResult {
         let loaded = args.robot.load_with_meshes(args.deg)?;
         return geometry::print_geometry(&loaded.model, &loaded.warnings, args.output.json);
     }
-    let model = args.robot.load(args.deg)?.model;
+    let loaded = args.robot.load(args.deg)?;
+    let (model, expansion) = (loaded.model, loaded.expansion);
     if let Some(format) = args.export {
-        let text = match format {
-            Format::Toml => to_toml_string(&model),
-            Format::Urdf => to_urdf_string(&model),
+        let text = match (format, expansion) {
+            (Format::Toml, _) => to_toml_string(&model),
+            // A xacro description as written: its expansion, what ROS's xacro would print.
+            (Format::Urdf, Some(urdf)) if args.robot.is_unmodified() => urdf,
+            (Format::Urdf, _) => to_urdf_string(&model),
         };
         return match &args.out {
             Some(path) => std::fs::write(path, text)

@@ -178,6 +178,9 @@ pub struct Loaded {
     pub warnings: Vec<String>,
     /// The SRDF file read, if any (given, or found beside the package's `urdf/` folder).
     pub srdf: Option<std::path::PathBuf>,
+    /// The URDF text a xacro description expanded to (what `--export urdf` of an unmodified
+    /// xacro model writes).
+    pub expansion: Option<String>,
 }
 
 impl Loaded {
@@ -188,6 +191,7 @@ impl Loaded {
             full,
             warnings: Vec::new(),
             srdf: None,
+            expansion: None,
         }
     }
 }
@@ -211,6 +215,8 @@ pub struct LoadOptions {
     /// Whether to skip the reduction to a chain when neither `ee` nor `group` is given:
     /// [`Loaded::model`] is then the full model, branches and all (for listing geometry).
     pub keep_full: bool,
+    /// `NAME=VALUE` pairs for a xacro description's `$(arg NAME)` (`--xacro-arg`).
+    pub xacro_args: Vec<(String, String)>,
 }
 
 /// [`load`] with an SRDF, a planning group as end effector, and mesh files (see
@@ -222,14 +228,49 @@ pub fn load_with(robot: &str, options: &LoadOptions) -> Result<Loaded> {
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    let (mut full, default_ee, file) = match ext.as_deref() {
+    let mut expansion = None;
+    let (full, default_ee, file) = match ext.as_deref() {
         Some("urdf") | Some("xml") => (super::urdf::from_urdf_file(path)?, None, Some(path)),
         Some("toml") => (super::toml::from_toml_file(path)?, None, Some(path)),
+        Some("xacro") => {
+            let packages = options.packages.clone().with_description_file(path);
+            let find = |name: &str| packages.find_package(name);
+            let xacro = options.xacro_args.iter().fold(
+                super::xacro::XacroOptions::new().with_find_package(&find),
+                |o, (n, v)| o.with_arg(n.clone(), v.clone()),
+            );
+            let urdf = super::xacro::expand_xacro_file(path, &xacro)?;
+            let full =
+                super::urdf::from_urdf_str(&urdf, &format!("{} (expanded)", path.display()))?;
+            expansion = Some(urdf);
+            (full, None, Some(path))
+        }
         _ => {
             let b = find(robot).ok_or_else(|| unknown_robot(robot))?;
             (b.full_model()?, b.default_ee(), None)
         }
     };
+    if expansion.is_none() && !options.xacro_args.is_empty() {
+        return Err(Error::invalid(
+            "--xacro-arg",
+            format!("'{robot}' is not a xacro description (.xacro)"),
+        ));
+    }
+    let mut loaded = load_described(full, default_ee, file, options)?;
+    loaded.expansion = expansion;
+    Ok(loaded)
+}
+
+/// The steps of [`load_with`] after the description is read, for a description the caller
+/// read itself (standard input): the SRDF, the meshes (resolved against `file`, the
+/// description's path, when there is one), and the chain to the end effector (`default_ee`
+/// when `options` names none).
+pub fn load_described(
+    mut full: Model,
+    default_ee: Option<&str>,
+    file: Option<&Path>,
+    options: &LoadOptions,
+) -> Result<Loaded> {
     let srdf = match (&options.srdf, file) {
         (Some(p), _) => Some(p.clone()),
         (None, Some(f)) => super::srdf::find_srdf(f, full.name()),
