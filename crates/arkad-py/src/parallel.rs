@@ -164,7 +164,8 @@ impl Delta {
     }
 
     /// The platform position for actuator angles (3,): "position" (3,), "conditioning",
-    /// "status" ("assembled", "out_of_limits", "unreachable", "singular"), "assembled".
+    /// "status" ("assembled", "out_of_limits", "unreachable", "singular", "check_failed": the
+    /// inverse kinematics does not reproduce the angles at the computed position), "assembled".
     fn fk<'py>(&self, py: Python<'py>, angles: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
         let angles = fixed::<3>(angles, "angles")?;
         let fk = delta_fk(&self.robot, &angles).or_py()?;
@@ -176,6 +177,7 @@ impl Delta {
             DeltaFkStatus::OutOfLimits { .. } => "out_of_limits",
             DeltaFkStatus::Unreachable => "unreachable",
             DeltaFkStatus::Singular => "singular",
+            DeltaFkStatus::CheckFailed { .. } => "check_failed",
         };
         d.set_item("status", status)?;
         d.set_item("assembled", fk.assembled())?;

@@ -142,3 +142,48 @@ fn otg_limits_outside_the_range_are_bad_input() {
     );
     assert!(stderr_line(&out).contains("max_velocity"));
 }
+
+/// `manipulability` and `singularity` of the Stanford arm with its prismatic joint at 1e200 m
+/// printed nulls with exit 0, `statics --tau 1e308,…` a wrench of nulls: exit 2 naming the
+/// input. The Jacobian itself is representable and still printed.
+#[test]
+fn kinematic_overflow_is_bad_input() {
+    for big in ["1e308", "1e200", "-1e308"] {
+        let q = format!("0.1,0.2,{big},0.3,0.4,0.5");
+        for command in ["manipulability", "singularity"] {
+            let out = arkad(&[command, "stanford", "--q", &q, "--json"]);
+            assert_eq!(out.status.code(), Some(2), "{command} {big}");
+            let e = stderr_line(&out);
+            assert!(e.contains("invalid q:") && e.contains("overflows"), "{e}");
+        }
+        let j = json(&arkad(&["jacobian", "stanford", "--q", &q, "--json"]));
+        assert!(!j.to_string().contains("null"), "{j}");
+    }
+    let q = "0.1,0.2,0.3,0,0.3,0";
+    let out = arkad(&[
+        "statics",
+        "puma560",
+        "--q",
+        q,
+        "--tau",
+        "1e308,0,0,0,0,0",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr_line(&out).contains("invalid tau:"));
+    let w = "1e300,1e300,1e300,1e300,1e300,1e300";
+    let reach = "0.1,0.2,1e100,0.3,0.4,0.5";
+    let out = arkad(&["statics", "stanford", "--q", reach, "--wrench", w, "--json"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr_line(&out).contains("invalid wrench:"));
+    let out = arkad(&[
+        "manipulability",
+        "puma560",
+        "--q",
+        q,
+        "--tool",
+        "1e200,0,0,0,0,0",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr_line(&out).contains("invalid tool:"));
+}

@@ -274,5 +274,11 @@ pub fn ee_analytic_jacobian(
     let pose = ee_jacobian_into_scratch(model, data, ReferenceFrame::LocalWorldAligned);
     let phi = orientation.coordinates(&pose.rotation);
     analytic_jacobian(orientation, &phi, &data.jacobian.scratch, out)?;
+    super::overflow::check_result(
+        Some(model),
+        "analytical Jacobian",
+        out.iter().copied(),
+        &[("q", &data.joint_values)],
+    )?;
     Ok(phi)
 }

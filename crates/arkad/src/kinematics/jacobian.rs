@@ -43,6 +43,7 @@ use nalgebra::{
     Vector6, U1, U3, U6,
 };
 
+use super::overflow::check_result;
 use super::task_space::TaskSvd;
 use crate::error::{check_finite, check_len, Error, Result};
 use crate::model::{Data, JointKind, Model};
@@ -349,7 +350,12 @@ pub fn ee_jacobian(
     check_len("Jacobian columns", out.ncols(), model.nq())?;
     let (body, pose) = ee_pose_of(model, &data.world_from_joint);
     pose_jacobian(model, &data.world_from_joint, body, &pose, reference, out);
-    Ok(())
+    check_result(
+        Some(model),
+        "Jacobian",
+        out.iter().copied(),
+        &[("q", &data.joint_values)],
+    )
 }
 
 /// Forward kinematics and the world-aligned end-effector Jacobian at `q`, into
@@ -379,6 +385,7 @@ pub fn compute_ee_jacobian<'a>(
         let p = (data.world_from_joint[b] * local).coords;
         add_point_columns(model, &data.world_from_joint, b, &p, out);
     }
+    check_result(Some(model), "Jacobian", out.iter().copied(), &[("q", q)])?;
     Ok(out)
 }
 
@@ -793,6 +800,14 @@ pub fn compute_ee_jacobian_dot<'a>(
         ee,
         ee_dot,
     );
+    let inputs: [(&str, &[f64]); 2] = [("q", q), ("qd", qd)];
+    check_result(Some(model), "Jacobian", ee.iter().copied(), &inputs)?;
+    check_result(
+        Some(model),
+        "Jacobian derivative",
+        ee_dot.iter().copied(),
+        &inputs,
+    )?;
     Ok(ee_dot)
 }
 

@@ -19,6 +19,7 @@
 use nalgebra::{Matrix2, Matrix3, Matrix6xX, SymmetricEigen, Vector2, Vector3, Vector6};
 
 use super::jacobian::compute_ee_jacobian;
+use super::overflow::check_result;
 use super::task_space::{TaskSpace, TaskSvd};
 use crate::error::{Error, Result};
 use crate::model::{Data, Model};
@@ -68,7 +69,9 @@ pub fn ee_manipulability(
 ) -> Result<f64> {
     compute_ee_jacobian(model, data, q)?;
     data.jacobian.svd.compute(&data.jacobian.ee, task)?;
-    Ok(manipulability(&data.jacobian.svd))
+    let w = manipulability(&data.jacobian.svd);
+    check_result(Some(model), "manipulability", [w], &[("q", q)])?;
+    Ok(w)
 }
 
 /// A 3-D ellipsoid: unit principal axes (the columns of `axes`) and radii.
@@ -200,7 +203,7 @@ pub fn analyze_manipulability(
     let translational = sub_ellipsoids(j, TaskSpace::POSITION, svd)?;
     let rotational = sub_ellipsoids(j, TaskSpace::ORIENTATION, svd)?;
     svd.compute(j, task)?;
-    Ok(ManipulabilityReport {
+    let report = ManipulabilityReport {
         task,
         measure: manipulability(svd),
         condition_number: condition_number(svd),
@@ -212,5 +215,29 @@ pub fn analyze_manipulability(
         translational,
         rotational,
         planes: plane_ellipses(j),
-    })
+    };
+    check_report(model, &report, q)?;
+    Ok(report)
+}
+
+/// The overflow check of a report: every value that is finite for finite inputs (the
+/// condition number and the force radii are infinite at a singularity, by definition).
+fn check_report(model: &Model, r: &ManipulabilityReport, q: &[f64]) -> Result<()> {
+    let pairs = [&r.translational, &r.rotational];
+    let values = std::iter::once(r.measure)
+        .chain(r.singular_values.iter().copied())
+        .chain(r.axes.iter().flat_map(|a| a.iter().copied()))
+        .chain(pairs.into_iter().flat_map(|p| {
+            p.velocity
+                .radii
+                .iter()
+                .chain(p.velocity.axes.iter())
+                .copied()
+        }))
+        .chain(
+            r.planes
+                .iter()
+                .flat_map(|e| e.velocity_radii.iter().chain(e.axes.iter()).copied()),
+        );
+    check_result(Some(model), "manipulability", values, &[("q", q)])
 }

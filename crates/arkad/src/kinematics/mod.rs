@@ -4,6 +4,7 @@ pub(crate) mod analytic_jacobian;
 pub(crate) mod forward;
 pub(crate) mod jacobian;
 pub(crate) mod manipulability;
+pub(crate) mod overflow;
 pub(crate) mod redundancy;
 pub(crate) mod redundancy_class;
 pub(crate) mod singularity;

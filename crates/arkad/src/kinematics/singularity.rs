@@ -36,6 +36,7 @@ use nalgebra::{
 use super::jacobian::{
     compute_ee_jacobian, ee_jacobian_dot, ee_pose_from_joints, point_jacobian, ReferenceFrame,
 };
+use super::overflow::check_result;
 use super::task_space::{TaskSpace, RANK_TOLERANCE};
 use crate::error::{check_len, Error, Result};
 use crate::model::{Data, DhConvention, JointKind, Model};
@@ -228,6 +229,14 @@ pub fn analyze_singularity(
     let j = data.jacobian.ee.clone();
     data.jacobian.svd.compute(&j, task)?;
     let svd = &data.jacobian.svd;
+    // Entries near the top of the double range overflow inside the SVD: stop before the
+    // analysis reads NaN singular values as a rank.
+    check_result(
+        Some(model),
+        "singular value decomposition",
+        svd.singular_values().iter().copied(),
+        &[("q", q)],
+    )?;
     let singular_values = svd.singular_values().to_vec();
     let full_rank = singular_values.len();
     let rank = svd.rank(settings.rank_tolerance);
@@ -263,7 +272,7 @@ pub fn analyze_singularity(
     } else {
         None
     };
-    Ok(SingularityReport {
+    let report = SingularityReport {
         task,
         rank,
         full_rank,
@@ -282,7 +291,28 @@ pub fn analyze_singularity(
         null_motions,
         aligned_axes: aligned_axes(model, data),
         wrist_partition,
-    })
+    };
+    check_report(model, &report, q)?;
+    Ok(report)
+}
+
+/// The overflow check of a report: every value that is finite for finite inputs (the
+/// condition number is infinite at a singularity, by definition).
+fn check_report(model: &Model, r: &SingularityReport, q: &[f64]) -> Result<()> {
+    let values = r
+        .singular_values
+        .iter()
+        .copied()
+        .chain(r.determinant)
+        .chain(r.lost_directions.iter().flat_map(|l| {
+            l.direction
+                .iter()
+                .chain(&l.curvature)
+                .copied()
+                .chain([l.singular_value])
+        }))
+        .chain(r.null_motions.iter().flat_map(|v| v.iter().copied()));
+    check_result(Some(model), "singularity analysis", values, &[("q", q)])
 }
 
 /// Orthonormal basis of `ker J_task`: the right singular vectors of the zero-padded square

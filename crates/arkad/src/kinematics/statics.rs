@@ -18,6 +18,7 @@
 use nalgebra::{DVector, Matrix6xX, Vector6};
 
 use super::jacobian::{compute_ee_jacobian, frame_jacobian_into_scratch, ReferenceFrame};
+use super::overflow::check_result;
 use super::task_space::{TaskSpace, RANK_TOLERANCE};
 use crate::error::{check_finite, check_len, Result};
 use crate::model::{Data, Model};
@@ -28,10 +29,22 @@ pub fn joint_torques(
     wrench: &Vector6<f64>,
     out: &mut DVector<f64>,
 ) -> Result<()> {
+    torques_of_wrench(None, j, wrench, out, &[("wrench", wrench.as_slice())])
+}
+
+/// [`joint_torques`], with the inputs an overflow of `τ` is blamed on (the one of largest
+/// magnitude is named).
+fn torques_of_wrench(
+    model: Option<&Model>,
+    j: &Matrix6xX<f64>,
+    wrench: &Vector6<f64>,
+    out: &mut DVector<f64>,
+    inputs: &[(&str, &[f64])],
+) -> Result<()> {
     check_len("joint torques", out.len(), j.ncols())?;
     check_finite("wrench", wrench.as_slice())?;
     out.gemv_tr(1.0, j, wrench, 0.0);
-    Ok(())
+    check_result(model, "joint torque", out.iter().copied(), inputs)
 }
 
 /// The joint torques that hold the wrench the end effector exerts on the environment, expressed
@@ -58,7 +71,8 @@ pub fn ee_joint_torques(
     out: &mut DVector<f64>,
 ) -> Result<()> {
     compute_ee_jacobian(model, data, q)?;
-    joint_torques(&data.jacobian.ee, wrench, out)
+    let inputs: [(&str, &[f64]); 2] = [("q", q), ("wrench", wrench.as_slice())];
+    torques_of_wrench(Some(model), &data.jacobian.ee, wrench, out, &inputs)
 }
 
 /// The joint torques for a wrench exerted at frame `frame` (world axes at its origin); needs
@@ -71,7 +85,8 @@ pub fn frame_joint_torques(
     out: &mut DVector<f64>,
 ) -> Result<()> {
     frame_jacobian_into_scratch(model, data, frame, ReferenceFrame::LocalWorldAligned)?;
-    joint_torques(&data.jacobian.scratch, wrench, out)
+    let inputs: [(&str, &[f64]); 2] = [("q", &data.joint_values), ("wrench", wrench.as_slice())];
+    torques_of_wrench(Some(model), &data.jacobian.scratch, wrench, out, &inputs)
 }
 
 /// The least-squares wrench a torque vector implies, and how well it explains it.
@@ -102,11 +117,25 @@ pub fn wrench_from_torques(
     compute_ee_jacobian(model, data, q)?;
     let svd = &mut data.jacobian.svd;
     svd.compute(&data.jacobian.ee, task)?;
+    let inputs: [(&str, &[f64]); 2] = [("q", q), ("tau", tau.as_slice())];
+    // NaN singular values (an overflow inside the SVD) would read as rank 0.
+    check_result(
+        Some(model),
+        "singular value decomposition",
+        svd.singular_values().iter().copied(),
+        &inputs[..1],
+    )?;
     let wrench = svd.solve_transposed(tau, RANK_TOLERANCE);
     let mut residual = 0.0;
     for (k, &t) in tau.iter().enumerate() {
         residual += (data.jacobian.ee.column(k).dot(&wrench) - t).powi(2);
     }
+    check_result(
+        Some(model),
+        "least-squares wrench",
+        wrench.iter().copied().chain([residual]),
+        &inputs,
+    )?;
     Ok(WrenchEstimate {
         wrench,
         residual: residual.sqrt(),

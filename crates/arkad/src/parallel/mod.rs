@@ -72,6 +72,7 @@ pub(crate) mod workspace;
 pub use delta::{
     delta_fk, delta_ik, delta_jacobian, delta_torques, delta_workspace, delta_workspace_bounds,
     DeltaFk, DeltaFkStatus, DeltaIk, DeltaIkStatus, DeltaJacobian, DeltaRobot,
+    DELTA_FK_CHECK_TOLERANCE,
 };
 #[cfg(feature = "toml")]
 pub use robots::{ParallelKind, ParallelRobot};

@@ -6,18 +6,24 @@ use std::time::Instant;
 
 use arkad::dynamics::{gravity, rnea, DynamicsOptions};
 use arkad::io::csv::Table;
+use arkad::kinematics::{
+    analyze_manipulability, analyze_singularity, compute_ee_jacobian, ee_joint_torques,
+    ee_manipulability, wrench_from_torques, SingularitySettings, TaskSpace,
+};
 use arkad::model::robots::builtin;
 use arkad::model::toml::from_toml_str;
 use arkad::model::urdf::from_urdf_str;
 use arkad::model::{Frame, Model};
 use arkad::model::{Joint, JointKind, ModelParts};
-use arkad::parallel::{delta_fk, delta_ik, robots, DeltaIkStatus};
+use arkad::parallel::{
+    delta_fk, delta_ik, robots, DeltaFkStatus, DeltaIkStatus, DeltaRobot, DELTA_FK_CHECK_TOLERANCE,
+};
 use arkad::spatial::{Inertia, Transform};
 use arkad::trajectory::{
     sample, synchronise, CubicSpline, EndConditions, LawKind, Limits, Move, Point, PolyKind,
     Polynomial, SyncOptions, Trajectory,
 };
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{DVector, Matrix3, Vector3, Vector6};
 
 /// A serial chain of `n` revolute joints, each 1 cm above its parent.
 fn chain_parts(n: usize) -> ModelParts {
@@ -340,6 +346,109 @@ fn delta_ik_answers_pass_the_forward_check() {
     assert!(ik.reachable());
     let fk = delta_fk(&d, &ik.angles).unwrap();
     assert!((fk.position - below).amax() < 1e-9);
+}
+
+/// Delta FK is checked by the inverse map too (the check itself, and that it rejects a wrong
+/// position, is the unit test of `parallel/delta/fk.rs`): every answer reported assembled
+/// gives its input angles back through the IK, to 1e-12 rad (the round-trip bound of
+/// parallel_delta.rs away from singularities) and far below the check's tolerance; a robot
+/// whose squared dimensions overflow is never reported assembled.
+#[test]
+fn delta_fk_answers_pass_the_inverse_check() {
+    let huge = DeltaRobot::new("huge", 0.2, 0.045, 0.35, 1e200).unwrap();
+    let fk = delta_fk(&huge, &[0.3, 0.3, 0.3]).unwrap();
+    assert!(!fk.assembled(), "{fk:?}");
+    let d = robots::delta("delta").unwrap();
+    let mut assembled = 0;
+    for a in 0..8 {
+        for b in 0..8 {
+            let angles = [0.15 * a as f64, 0.2 * b as f64 - 0.3, 0.5];
+            let fk = delta_fk(&d, &angles).unwrap();
+            assert!(
+                !matches!(fk.status, DeltaFkStatus::CheckFailed { .. }),
+                "{angles:?}: {fk:?}"
+            );
+            if !fk.assembled() || fk.conditioning > 1e3 {
+                continue;
+            }
+            assembled += 1;
+            let back = delta_ik(&d, &fk.position).unwrap();
+            for (got, want) in back.angles.iter().zip(angles) {
+                assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+            }
+        }
+    }
+    assert!(assembled > 20, "{assembled}");
+    assert!(DELTA_FK_CHECK_TOLERANCE <= 1e-9);
+}
+
+/// Prismatic joints near the top of the double range (the Stanford arm's at 1e200 m) gave
+/// finite poses and Jacobians, but manipulability and singularity analyses of nulls (the SVD
+/// overflows), and huge wrenches or torques gave statics of nulls: now each is an error
+/// naming the input, or a finite answer.
+#[test]
+fn kinematic_analyses_never_return_nan() {
+    let model = builtin("stanford").unwrap();
+    let mut data = model.data();
+    for big in [1e308, 1e200, -1e308, 1e155] {
+        let q = [0.1, 0.2, big, 0.3, 0.4, 0.5];
+        // The Jacobian itself is representable (entries up to ~1e307).
+        let j = compute_ee_jacobian(&model, &mut data, &q).unwrap();
+        assert!(j.iter().all(|v| v.is_finite()));
+        let named_q = |e: arkad::Error| {
+            let e = e.to_string();
+            assert!(
+                e.starts_with("invalid q:") && e.contains("overflows"),
+                "{e}"
+            );
+        };
+        named_q(analyze_manipulability(&model, &mut data, &q, TaskSpace::FULL).unwrap_err());
+        named_q(ee_manipulability(&model, &mut data, &q, TaskSpace::FULL).unwrap_err());
+        named_q(
+            analyze_singularity(&model, &mut data, &q, &SingularitySettings::default())
+                .unwrap_err(),
+        );
+        let tau = DVector::from_element(6, 1.0);
+        named_q(wrench_from_torques(&model, &mut data, &q, &tau, TaskSpace::FULL).unwrap_err());
+    }
+    // Denormal joint values are ordinary small numbers.
+    let q = [5e-324; 6];
+    assert!(analyze_singularity(&model, &mut data, &q, &SingularitySettings::default()).is_ok());
+    // Huge wrenches and torques on a finite configuration: the overflow names them.
+    let puma = builtin("puma560").unwrap();
+    let mut data = puma.data();
+    let q = [0.1, 0.2, 0.3, 0.0, 0.3, 0.0];
+    let mut out = DVector::zeros(6);
+    // Puma's τ = Jᵀ·γ of 1e308 N stays finite (J's entries are below 1): an answer.
+    ee_joint_torques(&puma, &mut data, &q, &Vector6::repeat(1e308), &mut out).unwrap();
+    assert!(out.iter().all(|v| v.is_finite()));
+    // The Stanford arm reaching 1e100 m with 1e300 N: τ overflows, the wrench is named.
+    let mut stanford_data = model.data();
+    let reach = [0.1, 0.2, 1e100, 0.3, 0.4, 0.5];
+    let e = ee_joint_torques(
+        &model,
+        &mut stanford_data,
+        &reach,
+        &Vector6::repeat(1e300),
+        &mut out,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.starts_with("invalid wrench:") && e.contains("overflows"),
+        "{e}"
+    );
+    for t in [1e308, 1e200] {
+        let mut tau = DVector::zeros(6);
+        tau[0] = t;
+        let e = wrench_from_torques(&puma, &mut data, &q, &tau, TaskSpace::FULL)
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("invalid tau:"), "{e}");
+    }
+    // Ordinary values are unchanged.
+    ee_joint_torques(&puma, &mut data, &q, &Vector6::repeat(1.0), &mut out).unwrap();
+    assert!(out.iter().all(|v| v.is_finite()));
 }
 
 /// A URDF mimic may come before its master (element order carries no meaning): the

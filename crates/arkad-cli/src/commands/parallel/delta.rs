@@ -152,6 +152,11 @@ fn assemble(
             "singular configuration: the lower arms are (nearly) coplanar, conditioning {:.3e}",
             fk.conditioning
         ))),
+        DeltaFkStatus::CheckFailed { arm, residual } => Err(CliError::NoSolution(format!(
+            "no trusted assembly: the inverse kinematics does not reproduce arm {}'s angle at \
+             the computed position (relative residual {residual:.3e})",
+            arm + 1
+        ))),
     }
 }
 

@@ -24,6 +24,19 @@
 //! condition number of the matrix of those directions, the same matrix whose singularity is
 //! the robot's parallel singularity ([`super::jacobian`]). [`DeltaFk::conditioning`]
 //! reports `κ`; round trips hold to `κ·1e-16·b`.
+//!
+//! # The check by the inverse map
+//!
+//! Before it is returned, every answer is checked by the inverse kinematics: each input
+//! angle `θᵢ` must be a root of the arm's closed-form IK equation at `p` (eq. 1 of
+//! [`super::ik`], `A cos θ + B sin θ = C`, whose two roots are the elbow-out angle
+//! [`super::delta_ik`] returns and the folded one), to [`DELTA_FK_CHECK_TOLERANCE`]
+//! relative to the squared size of the robot. The check is made on the equation rather than
+//! on the angles the IK solves from it, because comparing angles would amplify rounding by
+//! `κ` near the parallel singularity and by `1/√ε` near the serial one (where `acos` loses
+//! half the digits), so that a correct answer would fail; the equation's residual is
+//! `O(ε)` at any conditioning. An answer that fails (a wrong one, or one that overflowed) is
+//! [`DeltaFkStatus::CheckFailed`], never [`DeltaFkStatus::Assembled`].
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -32,6 +45,13 @@ use crate::error::{check_finite, Result};
 
 /// Conditioning `κ` above which the platform is reported as at a (parallel) singularity.
 pub const DELTA_SINGULAR_CONDITIONING: f64 = 1e8;
+
+/// Tolerance of the check every answer passes (module docs): the residual of each arm's IK
+/// equation at the answer, relative to the squared size of the robot and the position
+/// (`(R + r + a + b + ‖p‖)²`). Rounding leaves it near 1e-16 at any conditioning; like the
+/// Stewart platform's [`crate::parallel::FK_CHECK_TOLERANCE`], it is looser by far, so that
+/// only a wrong answer fails.
+pub const DELTA_FK_CHECK_TOLERANCE: f64 = 1e-9;
 
 /// The outcome of [`delta_fk`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,6 +70,16 @@ pub enum DeltaFkStatus {
     /// The sphere centres coincide or are collinear, or the intersection is tangent
     /// (`conditioning` above [`DELTA_SINGULAR_CONDITIONING`]): a singular configuration.
     Singular,
+    /// The answer failed the check by the inverse kinematics (module docs): the IK equation
+    /// of arm `arm` at `position` leaves `residual` (relative) for the input angle, above
+    /// [`DELTA_FK_CHECK_TOLERANCE`]; `position` is not to be trusted (it may be non-finite,
+    /// for dimensions so large that their squares overflow).
+    CheckFailed {
+        /// The first such arm, 0–2.
+        arm: usize,
+        /// Its relative residual (NaN when the position overflowed).
+        residual: f64,
+    },
 }
 
 /// Platform position for a set of actuator angles.
@@ -150,6 +180,15 @@ pub fn delta_fk(robot: &DeltaRobot, angles: &[f64; 3]) -> Result<DeltaFk> {
     let base = c[0] + ex * x + ey * y;
     let (p1, p2) = (base + ez * z, base - ez * z);
     let (position, mirror) = if p1.z <= p2.z { (p1, p2) } else { (p2, p1) };
+    if let Some((arm, residual)) = failed_ik_check(robot, angles, &position) {
+        return Ok(DeltaFk {
+            position,
+            mirror,
+            plane_distance: z,
+            status: DeltaFkStatus::CheckFailed { arm, residual },
+            ..singular
+        });
+    }
     let conditioning = arm_conditioning(robot, angles, &position);
     let [lo, hi] = robot.angle_limits();
     let status = if !(conditioning <= DELTA_SINGULAR_CONDITIONING) {
@@ -169,4 +208,53 @@ pub fn delta_fk(robot: &DeltaRobot, angles: &[f64; 3]) -> Result<DeltaFk> {
         conditioning,
         status,
     })
+}
+
+/// The check by the inverse map (module docs): the first arm whose IK equation (eq. 1 of
+/// [`super::ik`]) at `p` is not solved by its input angle to [`DELTA_FK_CHECK_TOLERANCE`],
+/// with its relative residual; `None` when all three are.
+fn failed_ik_check(
+    robot: &DeltaRobot,
+    angles: &[f64; 3],
+    p: &Vector3<f64>,
+) -> Option<(usize, f64)> {
+    let size = robot.base_radius()
+        + robot.platform_radius()
+        + robot.upper_arm()
+        + robot.lower_arm()
+        + p.norm();
+    DeltaRobot::directions()
+        .iter()
+        .enumerate()
+        .find_map(|(i, (c, s))| {
+            // Rz(−φᵢ)·p, as the IK does.
+            let x = c * p.x + s * p.y;
+            let y = -s * p.x + c * p.y;
+            let residual =
+                super::ik::arm_equation_residual(robot, x, y, p.z, angles[i]) / (size * size);
+            (!(residual <= DELTA_FK_CHECK_TOLERANCE)).then_some((i, residual))
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The check accepts the answer and rejects a position moved off it: it is not vacuous.
+    #[test]
+    fn the_ik_check_rejects_a_wrong_position() {
+        let d = DeltaRobot::new("d", 0.2, 0.045, 0.35, 0.8).unwrap();
+        let angles = [0.3, 0.5, 0.4];
+        let fk = delta_fk(&d, &angles).unwrap();
+        assert!(fk.assembled(), "{fk:?}");
+        assert_eq!(failed_ik_check(&d, &angles, &fk.position), None);
+        // The mirror branch is assembled by the same angles: it passes too.
+        assert_eq!(failed_ik_check(&d, &angles, &fk.mirror), None);
+        let off = fk.position + Vector3::new(0.0, 1e-5, 0.0);
+        let (arm, residual) = failed_ik_check(&d, &angles, &off).unwrap();
+        assert!(
+            arm < 3 && residual > DELTA_FK_CHECK_TOLERANCE,
+            "{arm} {residual:e}"
+        );
+    }
 }

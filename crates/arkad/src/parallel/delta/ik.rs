@@ -66,14 +66,29 @@ impl DeltaIk {
     }
 }
 
+/// The residual `A cos θ + B sin θ − C` of eq. 1 (module docs) for arm angle `theta`, with
+/// `(x, y, z)` in the arm's plane coordinates: zero when `theta` is one of the arm's two IK
+/// roots. The direct kinematics checks its answers with it.
+pub(crate) fn arm_equation_residual(robot: &DeltaRobot, x: f64, y: f64, z: f64, theta: f64) -> f64 {
+    let (ca, cb, cc) = arm_coefficients(robot, x, y, z);
+    (ca * theta.cos() + cb * theta.sin() - cc).abs()
+}
+
+/// `(A, B, C)` of eq. 1 (module docs) for the arm-plane coordinates `(x, y, z)`.
+fn arm_coefficients(robot: &DeltaRobot, x: f64, y: f64, z: f64) -> (f64, f64, f64) {
+    let (a, b) = (robot.upper_arm(), robot.lower_arm());
+    let u = robot.base_radius() - robot.platform_radius() - x;
+    (
+        2.0 * a * u,
+        2.0 * a * z,
+        b * b - a * a - u * u - y * y - z * z,
+    )
+}
+
 /// The angle of one arm (elbow-out branch), or `None` if it cannot reach; `(x, y, z)` in
 /// the arm's plane coordinates (module docs, eq. 1).
 pub(crate) fn arm_angle(robot: &DeltaRobot, x: f64, y: f64, z: f64) -> Option<f64> {
-    let (a, b) = (robot.upper_arm(), robot.lower_arm());
-    let u = robot.base_radius() - robot.platform_radius() - x;
-    let ca = 2.0 * a * u;
-    let cb = 2.0 * a * z;
-    let cc = b * b - a * a - u * u - y * y - z * z;
+    let (ca, cb, cc) = arm_coefficients(robot, x, y, z);
     let rho = ca.hypot(cb);
     if !(cc.abs() <= rho) || rho == 0.0 {
         return None;

@@ -48,7 +48,7 @@ pub mod ik;
 pub mod jacobian;
 pub mod workspace;
 
-pub use fk::{delta_fk, DeltaFk, DeltaFkStatus};
+pub use fk::{delta_fk, DeltaFk, DeltaFkStatus, DELTA_FK_CHECK_TOLERANCE};
 pub use ik::{delta_ik, DeltaIk, DeltaIkStatus};
 pub use jacobian::{delta_jacobian, delta_torques, DeltaJacobian};
 pub use workspace::{delta_workspace, delta_workspace_bounds};
