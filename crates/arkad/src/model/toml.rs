@@ -71,7 +71,7 @@ struct RobotFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     ee: Option<String>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    links: Vec<LinkEntry>,
+    links: Vec<toml::Spanned<LinkEntry>>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     joints: Vec<toml::Spanned<JointEntry>>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -263,10 +263,15 @@ pub fn from_toml_str(text: &str, source_name: &str) -> Result<Model> {
                     "a [[links]] table needs `convention`".into(),
                 )
             })?;
+            for (i, spanned) in file.links.iter().enumerate() {
+                check_link_numbers(spanned.get_ref(), &format!("link {}", i + 1))
+                    .map_err(|m| parse_error(source_name, line_at(text, spanned.span()), m))?;
+            }
             let mut table = DhTable::new(
                 convention,
                 file.links
                     .iter()
+                    .map(toml::Spanned::get_ref)
                     .map(|l| DhLink {
                         kind: l.joint,
                         a: l.a,
@@ -310,10 +315,8 @@ fn tree_model(
     text: &str,
 ) -> Result<Model> {
     let err = |m: String| parse_error(source, None, m);
-    // The 1-based line where an entry starts, so that its errors name file:line.
-    let line =
-        |span: std::ops::Range<usize>| text.get(..span.start).map(|t| t.matches('\n').count() + 1);
-    let err_at = |span: std::ops::Range<usize>, m: String| parse_error(source, line(span), m);
+    let err_at =
+        |span: std::ops::Range<usize>, m: String| parse_error(source, line_at(text, span), m);
     let root = file.root.clone().unwrap_or_else(|| "world".into());
     let mut frames = vec![Frame::new(root.clone(), None, Transform::identity())];
     let mut by_name: HashMap<String, usize> = HashMap::from([(root, 0)]);
@@ -453,17 +456,97 @@ fn finite(what: &str, field: &str, values: &[f64]) -> std::result::Result<(), St
     }
 }
 
+/// `Err` naming the element and field unless the single number `v` is finite.
+fn finite_scalar(what: &str, field: &str, v: f64) -> std::result::Result<(), String> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(format!("{what}: {field} = {v} is not finite"))
+    }
+}
+
+/// The 1-based line where an entry starts (`span` from [`toml::Spanned`]), so that its
+/// errors name file:line.
+pub(crate) fn line_at(text: &str, span: std::ops::Range<usize>) -> Option<usize> {
+    text.get(..span.start).map(|t| t.matches('\n').count() + 1)
+}
+
 /// The numbers of a tree-form joint that [`Model::new`] does not see as given: placement,
-/// axis and mimic coupling must be finite (the limits, drive and inertia are checked there).
+/// axis and mimic coupling must be finite; and the limit, drive and inertia numbers
+/// ([`check_common_numbers`]), which `Model::new` checks again, but without a line.
 fn check_joint_numbers(j: &JointEntry, what: &str) -> std::result::Result<(), String> {
     finite(what, "xyz", &j.xyz)?;
     finite(what, "rpy", &j.rpy)?;
     finite(what, "axis", &j.axis)?;
     if let Some(m) = &j.mimic {
-        finite(what, "mimic multiplier", &[m.multiplier])?;
-        finite(what, "mimic offset", &[m.offset])?;
+        finite_scalar(what, "mimic multiplier", m.multiplier)?;
+        finite_scalar(what, "mimic offset", m.offset)?;
     }
-    Ok(())
+    check_common_numbers(&j.common, what)
+}
+
+/// The numbers of a DH-form link, checked at its `[[links]]` entry so that the error names
+/// file:line and the link: the DH parameters must be finite, and the limit, drive and
+/// inertia numbers valid ([`check_common_numbers`]).
+fn check_link_numbers(l: &LinkEntry, what: &str) -> std::result::Result<(), String> {
+    for (field, v) in [
+        ("a", l.a),
+        ("alpha", l.alpha),
+        ("d", l.d),
+        ("theta", l.theta),
+        ("beta", l.beta),
+        ("offset", l.offset),
+    ] {
+        finite_scalar(what, field, v)?;
+    }
+    check_common_numbers(&l.common, what)?;
+    match super::negative_moment(&l.common.inertia().inertia_com) {
+        Some(why) => Err(format!("{what}: I: {why}")),
+        None => Ok(()),
+    }
+}
+
+/// The limit, drive and inertia numbers both forms share: position limits not NaN (±inf
+/// is "none") and in order; the velocity, acceleration, jerk and effort limits magnitudes
+/// (not NaN, not negative); mass finite and non-negative; centre of mass, inertia and drive
+/// finite.
+fn check_common_numbers(c: &Common, what: &str) -> std::result::Result<(), String> {
+    if let Some([lower, upper]) = c.qlim {
+        if lower.is_nan() || upper.is_nan() || lower > upper {
+            return Err(format!(
+                "{what}: qlim = [{lower}, {upper}] must be two numbers, lower ≤ upper"
+            ));
+        }
+    }
+    for (field, kind, v) in [
+        ("qdlim", "velocity", c.qdlim),
+        ("qddlim", "acceleration", c.qddlim),
+        ("qdddlim", "jerk", c.qdddlim),
+        ("taulim", "effort", c.taulim),
+    ] {
+        match v {
+            Some(v) if v.is_nan() => {
+                return Err(format!("{what}: {field}: the {kind} limit is NaN"))
+            }
+            Some(v) if v < 0.0 => {
+                return Err(format!(
+                    "{what}: {field} = {v}: negative {kind} limit (a limit is a magnitude)"
+                ))
+            }
+            _ => {}
+        }
+    }
+    if let Some(m) = c.m {
+        if !(m.is_finite() && m >= 0.0) {
+            return Err(format!("{what}: m = {m} must be finite and non-negative"));
+        }
+    }
+    finite(what, "r", &c.r.unwrap_or_default())?;
+    finite(what, "I", &c.I.unwrap_or_default().concat())?;
+    finite_scalar(what, "Jm", c.Jm.unwrap_or(0.0))?;
+    finite_scalar(what, "G", c.G.unwrap_or(1.0))?;
+    finite_scalar(what, "B", c.B.unwrap_or(0.0))?;
+    finite(what, "Tc", &c.Tc.unwrap_or_default())
 }
 
 /// Reads a robot description from a TOML file.
@@ -523,6 +606,7 @@ pub fn to_toml_string(model: &Model) -> String {
                 flip: l.flip,
                 common: Common::from_parts(&l.limits, &l.inertia, &l.drive),
             })
+            .map(|entry| toml::Spanned::new(0..0, entry))
             .collect();
     } else {
         tree_entries(model, &mut file);

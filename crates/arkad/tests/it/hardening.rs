@@ -16,7 +16,8 @@ use arkad::model::urdf::from_urdf_str;
 use arkad::model::{Frame, Model};
 use arkad::model::{Joint, JointKind, ModelParts};
 use arkad::parallel::{
-    delta_fk, delta_ik, robots, DeltaFkStatus, DeltaIkStatus, DeltaRobot, DELTA_FK_CHECK_TOLERANCE,
+    delta_fk, delta_ik, robots, DeltaFkStatus, DeltaIkStatus, DeltaRobot, StewartPlatform,
+    DELTA_FK_CHECK_TOLERANCE,
 };
 use arkad::spatial::{Inertia, Transform};
 use arkad::trajectory::{
@@ -147,8 +148,127 @@ fn tree_toml_numbers_are_checked_with_lines() {
         "child = \"l2\"\nmimic = { joint = \"j1\", multiplier = nan }\n",
     );
     assert!(
-        e.starts_with("two.toml:14:") && e.contains("mimic multiplier[0] = NaN"),
+        e.starts_with("two.toml:14:") && e.contains("mimic multiplier = NaN"),
         "{e}"
+    );
+}
+
+/// The DH form's numbers name file:line and the link too (they named only the file: "DH row
+/// 2: element 0 is NaN", "joint 'joint2': negative velocity limit -1").
+#[test]
+fn dh_toml_numbers_are_checked_with_lines() {
+    let text = "name = \"t\"\nconvention = \"standard\"\n\n[[links]]\njoint = \"revolute\"\n\
+                a = 0.5\n\n[[links]]\njoint = \"revolute\"\na = 0.3\nqlim = [-1.0, 1.0]\n";
+    assert!(from_toml_str(text, "dh.toml").is_ok());
+    let dh_error = |from: &str, to: &str| {
+        assert!(text.contains(from), "{from}");
+        from_toml_str(&text.replacen(from, to, 1), "dh.toml")
+            .unwrap_err()
+            .to_string()
+    };
+    for (from, to, says) in [
+        ("a = 0.3", "a = nan", "link 2: a = NaN is not finite"),
+        (
+            "a = 0.3",
+            "a = 0.3\nqdlim = -1.0",
+            "link 2: qdlim = -1: negative velocity limit",
+        ),
+        (
+            "a = 0.3",
+            "a = 0.3\ntaulim = nan",
+            "link 2: taulim: the effort limit is NaN",
+        ),
+        (
+            "a = 0.3",
+            "a = 0.3\nm = -2.0",
+            "link 2: m = -2 must be finite and non-negative",
+        ),
+        (
+            "qlim = [-1.0, 1.0]",
+            "qlim = [1.0, -1.0]",
+            "link 2: qlim = [1, -1]",
+        ),
+        (
+            "a = 0.3",
+            "a = 0.3\nr = [0.0, inf, 0.0]",
+            "link 2: r[1] = inf is not finite",
+        ),
+        (
+            "a = 0.3",
+            "a = 0.3\nm = 1.0\nI = [[-1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]]",
+            "link 2: I: inertia matrix has a negative principal moment",
+        ),
+        (
+            "a = 0.5",
+            "a = 0.5\nd = inf",
+            "link 1: d = inf is not finite",
+        ),
+    ] {
+        let e = dh_error(from, to);
+        let line = if says.starts_with("link 1") {
+            "dh.toml:4:"
+        } else {
+            "dh.toml:8:"
+        };
+        assert!(e.starts_with(line) && e.contains(says), "{to}: {e}");
+    }
+}
+
+/// The parallel-robot descriptions name file:line for a bad number too (they named only the
+/// file).
+#[test]
+fn parallel_toml_numbers_are_checked_with_lines() {
+    let delta = "kind = \"delta\"\nname = \"d\"\nbase_radius = 0.2\nplatform_radius = 0.045\n\
+                 upper_arm = 0.35\nlower_arm = 0.8\nangle_limits = [-0.7, 1.6]\nhome = [0.0, 0.0, -0.75]\n";
+    assert!(DeltaRobot::from_toml_str(delta, "d.toml").is_ok());
+    for (from, to, line, says) in [
+        (
+            "upper_arm = 0.35",
+            "upper_arm = nan",
+            5,
+            "invalid upper_arm",
+        ),
+        (
+            "lower_arm = 0.8",
+            "lower_arm = -0.8",
+            6,
+            "invalid lower_arm",
+        ),
+        ("[-0.7, 1.6]", "[1.6, -0.7]", 7, "invalid angle_limits"),
+        ("[0.0, 0.0, -0.75]", "[0.0, inf, -0.75]", 8, "invalid home"),
+    ] {
+        let e = DeltaRobot::from_toml_str(&delta.replacen(from, to, 1), "d.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with(&format!("d.toml:{line}:")) && e.contains(says),
+            "{e}"
+        );
+    }
+    // The built-in description, whose arrays list one point per line.
+    let stewart = robots::PARALLEL_BUILTINS
+        .iter()
+        .find(|b| b.name == "stewart-6-6")
+        .unwrap()
+        .text;
+    let lines: Vec<&str> = stewart.lines().collect();
+    let line_of = |key: &str| lines.iter().position(|l| l.starts_with(key)).unwrap() + 1;
+    let read = |text: String| {
+        StewartPlatform::from_toml_str(&text, "s.toml")
+            .unwrap_err()
+            .to_string()
+    };
+    let e = read(stewart.replacen("leg_limits = [", "leg_limits = [nan, ", 1));
+    let want = format!("s.toml:{}:", line_of("leg_limits"));
+    assert!(e.starts_with(&want) && e.contains("leg_limits"), "{e}");
+    // The third base point, on its own line (the line after `base_points = [` holds the first).
+    let third = lines[line_of("base_points") + 2];
+    let bad = third.replacen('[', "[nan, ", 1).replacen(", 0.0]", "]", 1);
+    let e = read(stewart.replacen(third, &bad, 1));
+    let want = format!("s.toml:{}:", line_of("base_points") + 3);
+    assert!(
+        e.starts_with(&want) && e.contains("base point 3"),
+        "{e}\n{bad}"
     );
 }
 

@@ -227,3 +227,93 @@ fn ruckig_duration_n1(inp: &OtgInput) -> Option<f64> {
     otg.calculate(&r, &mut traj).ok()?;
     Some(traj.get_duration())
 }
+
+/// One rest-to-rest move of every joint by `distance·(1 + k/10)` under `limits` (v, a, j per
+/// joint): the failures against Ruckig's duration (1e-8 relative) and the target (1e-8
+/// relative to the displacement's scale, velocity and acceleration to their limits').
+fn edge_failures(limits: &[(f64, f64, f64)], distance: f64) -> Vec<String> {
+    let mut inp = OtgInput::default();
+    for k in 0..DOF {
+        let (v, a, j) = limits[k % limits.len()];
+        inp.max_velocity.push(v);
+        inp.max_acceleration.push(a);
+        inp.max_jerk.push(j);
+        inp.current.position.push(0.0);
+        inp.target.position.push(distance * (1.0 + 0.1 * k as f64));
+        for s in [&mut inp.current, &mut inp.target] {
+            s.velocity.push(0.0);
+            s.acceleration.push(0.0);
+        }
+    }
+    let mut otg = Otg::new(DOF);
+    let mut traj = OtgTrajectory::new(DOF);
+    let label = format!("limits {limits:?}, distance {distance}");
+    match otg.calculate(&inp, &mut traj) {
+        Ok(OtgStatus::Solved) => {}
+        other => return vec![format!("{label}: {other:?}")],
+    }
+    let mut failures = Vec::new();
+    if let Some(t_ref) = ruckig_duration(&inp) {
+        let rel = (traj.duration - t_ref).abs() / t_ref;
+        if !(rel <= DURATION_TOL) {
+            failures.push(format!(
+                "{label}: duration {} vs Ruckig {t_ref}",
+                traj.duration
+            ));
+        }
+    }
+    for k in 0..DOF {
+        let [q, v, a, _] = traj.profiles[k].eval(traj.duration);
+        let want = inp.target.position[k];
+        if !((q - want).abs() <= FINAL_TOL * want.abs().max(1.0)
+            && v.abs() <= FINAL_TOL * inp.max_velocity[k].max(1.0)
+            && a.abs() <= FINAL_TOL * inp.max_acceleration[k].max(1.0))
+        {
+            failures.push(format!(
+                "{label}: joint {k} ({:?}) ends at q {q} (target {want}), v {v}, a {a}",
+                limits[k % limits.len()]
+            ));
+        }
+    }
+    failures
+}
+
+/// At the edges of `OTG_LIMIT_RANGE`, with every limit at the same edge (1e-6 or 1e6 for
+/// velocity, acceleration and jerk alike), the durations agree with Ruckig to 1e-8 relative
+/// and the final state is met to 1e-8 relative, over displacements of 1e-3 to 1e3.
+#[test]
+fn limits_at_the_edges_of_the_range_keep_their_accuracy() {
+    let [lo, hi] = arkad::trajectory::otg::OTG_LIMIT_RANGE;
+    for edge in [lo, hi] {
+        for distance in [1e-3, 1.0, 1e3] {
+            let f = edge_failures(&[(edge, edge, edge)], distance);
+            assert!(f.is_empty(), "{f:#?}");
+        }
+    }
+}
+
+/// The limits mixed across the range (v at 1e-6 with j at 1e6, …): a known accuracy loss,
+/// kept as a failing test for the OTG's owner (a jerk phase of a/j = 1e-12 s inside a move of
+/// 1e3 s loses the final position's digits: `(1e-6, 1e-6, 1e6)` moving 1.2e-3 ends at
+/// 1.115e-3). Run with `--ignored`.
+#[test]
+#[ignore = "known: mixed extreme limits lose the final state's accuracy"]
+fn mixed_limits_across_the_range_keep_their_accuracy() {
+    let [lo, hi] = arkad::trajectory::otg::OTG_LIMIT_RANGE;
+    let scales = [lo, 1.0, hi];
+    let mut failures = Vec::new();
+    for v in scales {
+        for a in scales {
+            for j in scales {
+                for distance in [1e-3, 1.0, 1e3] {
+                    failures.extend(edge_failures(&[(v, a, j)], distance));
+                }
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} failures: {failures:#?}",
+        failures.len()
+    );
+}

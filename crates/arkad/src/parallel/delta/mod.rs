@@ -84,14 +84,31 @@ struct DeltaFile {
     name: String,
     #[serde(default, skip_serializing_if = "String::is_empty")]
     description: String,
-    base_radius: f64,
-    platform_radius: f64,
-    upper_arm: f64,
-    lower_arm: f64,
+    base_radius: toml::Spanned<f64>,
+    platform_radius: toml::Spanned<f64>,
+    upper_arm: toml::Spanned<f64>,
+    lower_arm: toml::Spanned<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    angle_limits: Option<[f64; 2]>,
+    angle_limits: Option<toml::Spanned<[f64; 2]>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    home: Option<[f64; 3]>,
+    home: Option<toml::Spanned<[f64; 3]>>,
+}
+
+#[cfg(feature = "toml")]
+impl DeltaFile {
+    /// Where the key an argument error names (`base_radius`, …, `home`) is in the file: the
+    /// error of a bad number then names file:line.
+    fn span_of(&self, what: &str) -> Option<std::ops::Range<usize>> {
+        match what {
+            "base_radius" => Some(self.base_radius.span()),
+            "platform_radius" => Some(self.platform_radius.span()),
+            "upper_arm" => Some(self.upper_arm.span()),
+            "lower_arm" => Some(self.lower_arm.span()),
+            "angle_limits" => self.angle_limits.as_ref().map(toml::Spanned::span),
+            "home" => self.home.as_ref().map(toml::Spanned::span),
+            _ => None,
+        }
+    }
 }
 
 /// The actuator range when none is given: the upper arm anywhere from straight up to straight
@@ -278,6 +295,20 @@ impl DeltaRobot {
             line: None,
             message,
         };
+        // A bad number names file:line of its key.
+        let at_key = |e: Error| {
+            let line = match &e {
+                Error::InvalidArgument { what, .. } => file
+                    .span_of(what)
+                    .and_then(|span| crate::model::toml::line_at(text, span)),
+                _ => None,
+            };
+            Error::Parse {
+                source_name: source_name.to_string(),
+                line,
+                message: e.to_string(),
+            }
+        };
         if let Some(kind) = &file.kind {
             if kind != "delta" {
                 return Err(parse(format!(
@@ -286,21 +317,19 @@ impl DeltaRobot {
             }
         }
         let mut d = Self::new(
-            file.name,
-            file.base_radius,
-            file.platform_radius,
-            file.upper_arm,
-            file.lower_arm,
+            file.name.clone(),
+            *file.base_radius.get_ref(),
+            *file.platform_radius.get_ref(),
+            *file.upper_arm.get_ref(),
+            *file.lower_arm.get_ref(),
         )
-        .map_err(|e| parse(e.to_string()))?
-        .with_description(file.description);
-        if let Some(l) = file.angle_limits {
-            d = d.with_angle_limits(l).map_err(|e| parse(e.to_string()))?;
+        .map_err(at_key)?
+        .with_description(file.description.clone());
+        if let Some(l) = &file.angle_limits {
+            d = d.with_angle_limits(*l.get_ref()).map_err(at_key)?;
         }
-        if let Some(h) = file.home {
-            d = d
-                .with_home(Vector3::from(h))
-                .map_err(|e| parse(e.to_string()))?;
+        if let Some(h) = &file.home {
+            d = d.with_home(Vector3::from(*h.get_ref())).map_err(at_key)?;
         }
         Ok(d)
     }
@@ -322,13 +351,19 @@ impl DeltaRobot {
             kind: Some("delta".into()),
             name: self.name.clone(),
             description: self.description.clone(),
-            base_radius: self.base_radius,
-            platform_radius: self.platform_radius,
-            upper_arm: self.upper_arm,
-            lower_arm: self.lower_arm,
-            angle_limits: Some(self.angle_limits),
-            home: Some([self.home.x, self.home.y, self.home.z]),
+            base_radius: unspanned(self.base_radius),
+            platform_radius: unspanned(self.platform_radius),
+            upper_arm: unspanned(self.upper_arm),
+            lower_arm: unspanned(self.lower_arm),
+            angle_limits: Some(unspanned(self.angle_limits)),
+            home: Some(unspanned([self.home.x, self.home.y, self.home.z])),
         };
         toml::to_string(&file).expect("a delta description always serialises")
     }
+}
+
+/// A value to write (spans only matter when reading).
+#[cfg(feature = "toml")]
+fn unspanned<T>(value: T) -> toml::Spanned<T> {
+    toml::Spanned::new(0..0, value)
 }

@@ -218,13 +218,46 @@ struct StewartFile {
     name: String,
     #[serde(default, skip_serializing_if = "String::is_empty")]
     description: String,
-    base_points: Vec<[f64; 3]>,
-    platform_points: Vec<[f64; 3]>,
-    leg_limits: [f64; 2],
+    base_points: Vec<toml::Spanned<[f64; 3]>>,
+    platform_points: Vec<toml::Spanned<[f64; 3]>>,
+    leg_limits: toml::Spanned<[f64; 2]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    home: Option<[f64; 6]>,
+    home: Option<toml::Spanned<[f64; 6]>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    joint_limits: Option<StewartJointLimits>,
+    joint_limits: Option<toml::Spanned<StewartJointLimits>>,
+}
+
+#[cfg(feature = "toml")]
+impl StewartFile {
+    /// Where the value an argument error names (`base point 3`, `leg_limits`,
+    /// `joint_limits.universal`, `home`) is in the file: the error of a bad number then names
+    /// file:line.
+    fn span_of(&self, what: &str) -> Option<std::ops::Range<usize>> {
+        let point = |points: &[toml::Spanned<[f64; 3]>], number: &str| {
+            let i = number.parse::<usize>().ok()?.checked_sub(1)?;
+            points.get(i).map(toml::Spanned::span)
+        };
+        if let Some(n) = what.strip_prefix("base point ") {
+            return point(&self.base_points, n);
+        }
+        if let Some(n) = what.strip_prefix("platform point ") {
+            return point(&self.platform_points, n);
+        }
+        match what {
+            "leg_limits" => Some(self.leg_limits.span()),
+            "home" => self.home.as_ref().map(toml::Spanned::span),
+            _ if what.starts_with("joint_limits") => {
+                self.joint_limits.as_ref().map(toml::Spanned::span)
+            }
+            _ => None,
+        }
+    }
+}
+
+/// A value to write (spans only matter when reading).
+#[cfg(feature = "toml")]
+fn unspanned<T>(value: T) -> toml::Spanned<T> {
+    toml::Spanned::new(0..0, value)
 }
 
 /// A pose from `x, y, z, roll, pitch, yaw` (m, rad), `R = Rz(yaw)·Ry(pitch)·Rx(roll)`.
@@ -616,26 +649,40 @@ impl StewartPlatform {
                 )));
             }
         }
-        let points = |what: &str, v: &[[f64; 3]]| -> Result<[Vector3<f64>; 6]> {
+        // A bad number names file:line of its value.
+        let at_value = |e: Error| {
+            let line = match &e {
+                Error::InvalidArgument { what, .. } => file
+                    .span_of(what)
+                    .and_then(|span| crate::model::toml::line_at(text, span)),
+                _ => None,
+            };
+            Error::Parse {
+                source_name: source_name.to_string(),
+                line,
+                message: e.to_string(),
+            }
+        };
+        let points = |what: &str, v: &[toml::Spanned<[f64; 3]>]| -> Result<[Vector3<f64>; 6]> {
             if v.len() != 6 {
                 return Err(parse(format!("{what}: expected 6 points, got {}", v.len())));
             }
-            Ok(std::array::from_fn(|i| Vector3::from(v[i])))
+            Ok(std::array::from_fn(|i| Vector3::from(*v[i].get_ref())))
         };
         let b = points("base_points", &file.base_points)?;
         let p = points("platform_points", &file.platform_points)?;
-        let mut platform = Self::new(file.name, b, p, file.leg_limits)
-            .map_err(|e| parse(e.to_string()))?
-            .with_description(file.description);
-        if let Some(limits) = file.joint_limits {
+        let mut platform = Self::new(file.name.clone(), b, p, *file.leg_limits.get_ref())
+            .map_err(at_value)?
+            .with_description(file.description.clone());
+        if let Some(limits) = &file.joint_limits {
             platform = platform
-                .with_joint_limits(limits)
-                .map_err(|e| parse(e.to_string()))?;
+                .with_joint_limits(*limits.get_ref())
+                .map_err(at_value)?;
         }
-        if let Some(h) = file.home {
+        if let Some(h) = &file.home {
             platform = platform
-                .with_home(pose_from_xyz_rpy(h))
-                .map_err(|e| parse(e.to_string()))?;
+                .with_home(pose_from_xyz_rpy(*h.get_ref()))
+                .map_err(at_value)?;
         }
         Ok(platform)
     }
@@ -657,16 +704,20 @@ impl StewartPlatform {
             kind: Some("stewart".into()),
             name: self.name.clone(),
             description: self.description.clone(),
-            base_points: self.base_points.iter().map(|v| [v.x, v.y, v.z]).collect(),
+            base_points: self
+                .base_points
+                .iter()
+                .map(|v| unspanned([v.x, v.y, v.z]))
+                .collect(),
             platform_points: self
                 .platform_points
                 .iter()
-                .map(|v| [v.x, v.y, v.z])
+                .map(|v| unspanned([v.x, v.y, v.z]))
                 .collect(),
-            leg_limits: self.leg_limits,
-            home: Some(pose_to_xyz_rpy(&self.home)),
+            leg_limits: unspanned(self.leg_limits),
+            home: Some(unspanned(pose_to_xyz_rpy(&self.home))),
             joint_limits: (self.joint_limits != StewartJointLimits::default())
-                .then_some(self.joint_limits),
+                .then(|| unspanned(self.joint_limits)),
         };
         toml::to_string(&file).expect("a Stewart description always serialises")
     }
