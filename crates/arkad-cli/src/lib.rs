@@ -1,8 +1,9 @@
 //! `arkad`: the command-line shell over the arkad library. The only crate that prints.
 //!
 //! The commands live in this library target so that their pure parts (the per-line answers of
-//! the batch streams, the viewer's request handler) can be called without a process or a
-//! socket, by the fuzz targets; `src/main.rs` only calls [`run`].
+//! the batch streams, the viewer's request handler, the report) can be called without a
+//! process or a socket, by the fuzz targets and the Python package; `src/main.rs` only calls
+//! [`run`].
 //!
 //! Exit codes: 0 success, 1 an I/O failure on output, 2 bad input (unknown robot, malformed
 //! file, wrong joint count, …), 3 a solver found no solution.
@@ -29,6 +30,12 @@ pub mod entry_points {
         pub use crate::commands::ik::answer_line as ik_line;
         pub use crate::commands::otg::answer_line as otg_line;
         pub use crate::stream::{answer_lines, MAX_LINE_BYTES};
+    }
+
+    /// `arkad report`: the report built and written without printing (the Python package's
+    /// `arkad.report`).
+    pub mod report {
+        pub use crate::report::{write, Settings, Subject, Summary};
     }
 
     /// `arkad view`: the viewer's state, its request handler, and the whole exchange of one

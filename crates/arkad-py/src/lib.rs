@@ -12,6 +12,7 @@ mod identification;
 mod ik;
 mod model;
 mod parallel;
+mod report;
 mod trajectory;
 
 use pyo3::create_exception;
@@ -62,5 +63,6 @@ fn _arkad(m: &Bound<'_, PyModule>) -> PyResult<()> {
     parallel::register(m)?;
     identification::register(m)?;
     calibration::register(m)?;
+    report::register(m)?;
     Ok(())
 }

@@ -31,17 +31,45 @@ pub struct Args {
     /// Output folder; the report is DIR/index.html (created if missing).
     #[arg(long)]
     out: PathBuf,
+    #[command(flatten)]
+    settings: Settings,
+}
+
+/// What a report samples and times: the options of `arkad report` besides the robot and the
+/// folder, shared with the Python package's `arkad.report`.
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct Settings {
     /// Configurations sampled for the workspace (serial arms; parallel robots: cells of the
     /// workspace grid, about this many); at most 2·10⁷.
     #[arg(long, default_value_t = 50_000)]
-    samples: usize,
+    pub samples: usize,
     /// Seed of the workspace sampler.
     #[arg(long, default_value_t = 1)]
-    seed: u64,
+    pub seed: u64,
     /// Calls per timed loop in the timing section (0 skips the timing); three loops per
     /// entry, at most 10⁸ calls in all.
     #[arg(long, default_value_t = 10_000)]
-    bench_iters: usize,
+    pub bench_iters: usize,
+}
+
+impl Default for Settings {
+    /// The defaults of `arkad report`.
+    fn default() -> Self {
+        Self {
+            samples: 50_000,
+            seed: 1,
+            bench_iters: 10_000,
+        }
+    }
+}
+
+/// The robot a report is about: a serial model, or a built-in parallel robot by name.
+#[derive(Clone, Copy)]
+pub enum Subject<'a> {
+    /// A serial arm.
+    Serial(&'a arkad::Model),
+    /// A built-in parallel robot (`stewart-6-6`, `delta`, …).
+    Parallel(&'a str),
 }
 
 /// Timed loops per entry of the timing section (the median is shown).
@@ -78,31 +106,59 @@ pub fn run(args: Args) -> CliResult {
         Some(_) => None,
         None => Some(args.robot.load(false)?.model),
     };
+    let subject = match (&serial, parallel) {
+        (Some(model), _) => Subject::Serial(model),
+        (None, Some(b)) => Subject::Parallel(b.name),
+        (None, None) => unreachable!("a robot is either serial or parallel"),
+    };
+    let (path, bytes, summary) = write(subject, &args.out, &args.settings)?;
+    outln!("arkad report: {}", summary.robot)?;
+    for l in &summary.lines {
+        outln!("  {l}")?;
+    }
+    outln!(
+        "  {} KiB written in {:.1} s",
+        bytes.div_ceil(1024),
+        start.elapsed().as_secs_f64()
+    )?;
+    let shown = std::fs::canonicalize(&path).unwrap_or(path);
+    outln!("open {}", shown.display())?;
+    Ok(())
+}
+
+/// Builds the report of `subject` and writes it to `out/index.html` (the folder is created if
+/// missing): the path written, its size in bytes and the summary. The whole of `arkad report`
+/// but the printing; the Python package's `arkad.report` calls it. Errors name the flag
+/// (`--samples`, `--bench-iters`, `--out`) as the command line has them.
+pub fn write(
+    subject: Subject<'_>,
+    out: &Path,
+    settings: &Settings,
+) -> Result<(PathBuf, usize, Summary), CliError> {
     check_cap(
         "--samples",
-        args.samples,
-        args.samples as f64,
+        settings.samples,
+        settings.samples as f64,
         "workspace samples",
         MAX_WORKSPACE_SAMPLES,
     )?;
     check_cap(
         "--bench-iters",
-        args.bench_iters,
-        args.bench_iters as f64 * BENCH_REPS as f64,
+        settings.bench_iters,
+        settings.bench_iters as f64 * BENCH_REPS as f64,
         "timed calls per entry",
         MAX_TIMED_CALLS,
     )?;
-    if args.samples < 8 {
+    if settings.samples < 8 {
         return Err(CliError::Input(format!(
             "--samples {}: need at least 8",
-            args.samples
+            settings.samples
         )));
     }
-    let (path, mut file) = open_output(&args.out)?;
-    let built = match (&serial, parallel) {
-        (Some(model), _) => serial_report(model, &args),
-        (None, Some(b)) => parallel::report(b.name, &args),
-        (None, None) => unreachable!("a robot is either serial or parallel"),
+    let (path, mut file) = open_output(out)?;
+    let built = match subject {
+        Subject::Serial(model) => serial_report(model, settings),
+        Subject::Parallel(name) => parallel::report(name, settings),
     };
     let (page, summary) = match built {
         Ok(x) => x,
@@ -115,21 +171,10 @@ pub fn run(args: Args) -> CliResult {
     file.write_all(page.as_bytes())
         .and_then(|_| file.flush())
         .map_err(|e| CliError::Input(format!("--out {}: {e}", path.display())))?;
-    outln!("arkad report: {}", summary.robot)?;
-    for l in &summary.lines {
-        outln!("  {l}")?;
-    }
-    outln!(
-        "  {} KiB written in {:.1} s",
-        page.len().div_ceil(1024),
-        start.elapsed().as_secs_f64()
-    )?;
-    let shown = std::fs::canonicalize(&path).unwrap_or(path);
-    outln!("open {}", shown.display())?;
-    Ok(())
+    Ok((path, page.len(), summary))
 }
 
-fn serial_report(model: &arkad::Model, args: &Args) -> Result<(String, Summary), CliError> {
+fn serial_report(model: &arkad::Model, args: &Settings) -> Result<(String, Summary), CliError> {
     let has_dynamics = arkad::analysis::has_dynamics(model);
     let home = arkad::analysis::home_configuration(model);
     let sampled = workspace::sample(model, args.samples, args.seed)?;

@@ -16,7 +16,7 @@ use arkad::parallel::{
 use nalgebra::{Rotation3, Vector3};
 
 use super::html::{num, opt, sci, Page, Table};
-use super::{Args, Summary, BENCH_REPS};
+use super::{Settings, Summary, BENCH_REPS};
 use crate::commands::workspace::bar;
 use crate::render;
 use crate::render::plot::{maps, series, MapPanel, Series};
@@ -40,7 +40,7 @@ fn sections() -> [(&'static str, &'static str); 5] {
 }
 
 /// Builds the page of the built-in parallel robot `name`.
-pub fn report(name: &str, args: &Args) -> Result<(String, Summary), CliError> {
+pub fn report(name: &str, args: &Settings) -> Result<(String, Summary), CliError> {
     let robot = robots::builtin(name)?;
     let mut nav = sections().to_vec();
     nav.push(("timing", "Timing"));

@@ -218,6 +218,10 @@ class Delta:
     def fk(self, angles: ArrayLike) -> dict[str, Any]:
         """angles (3,) -> "position" (3,), "conditioning", "status", "assembled"."""
 
+def report(model: Union[Model, str], out_dir: Union[str, "os.PathLike[str]"], samples: int = 50000, seed: int = 1, bench_iters: int = 10000) -> str:
+    """The HTML report of `arkad report` for a Model (or a built-in parallel robot's name) into
+    out_dir; returns the path of the index.html written. bench_iters=0 skips the timing."""
+
 def identify(model: Model, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, tau: ArrayLike, method: Literal["ols", "wls", "damped", "consistent"] = "ols", lambda_: Union[float, str, None] = None, rigid: bool = False, min_velocity: float = ...) -> dict[str, Any]:
     """q, qd, qdd, tau (N, n): the fields of `arkad identify --json`."""
 

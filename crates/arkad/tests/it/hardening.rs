@@ -499,7 +499,7 @@ fn delta_fk_answers_pass_the_inverse_check() {
         }
     }
     assert!(assembled > 20, "{assembled}");
-    assert!(DELTA_FK_CHECK_TOLERANCE <= 1e-9);
+    const { assert!(DELTA_FK_CHECK_TOLERANCE <= 1e-9) };
 }
 
 /// Prismatic joints near the top of the double range (the Stanford arm's at 1e200 m) gave
