@@ -12,6 +12,7 @@
 
 pub mod analysis;
 pub mod calibration;
+pub mod collision;
 pub mod dynamics;
 pub(crate) mod error;
 pub mod identification;

@@ -16,6 +16,7 @@
 
 mod analytic_jacobian;
 mod calibration;
+mod collision;
 mod dynamics_identities;
 mod dynamics_reference;
 mod dynamics_simulation;

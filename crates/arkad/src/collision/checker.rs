@@ -1,0 +1,408 @@
+//! The checker: shapes and pairs fixed once per model, queries that only place and test them.
+
+use std::ops::Range;
+
+use nalgebra::{DVector, Matrix6xX, Point3};
+use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
+use parry3d_f64::math::Pose;
+use parry3d_f64::query::{ClosestPoints, DefaultQueryDispatcher, QueryDispatcher};
+use parry3d_f64::shape::SharedShape;
+
+use super::scene::Scene;
+use super::shapes::{element_shape, to_point, to_pose, MeshMode};
+use crate::error::{Error, Result};
+use crate::kinematics::{forward_kinematics, update_frames};
+use crate::model::{Data, Model, PackageResolver};
+
+/// What to build a [`CollisionChecker`] with. The default: exact meshes, no pair disabled,
+/// no obstacles.
+#[derive(Debug, Clone, Default)]
+#[non_exhaustive]
+pub struct CollisionOptions {
+    /// How meshes are represented.
+    pub mesh_mode: MeshMode,
+    /// Link pairs never to test (an SRDF's `<disable_collisions>`), in either order.
+    pub disabled: Vec<(String, String)>,
+    /// When set, exactly these link pairs are tested (a reference's list), instead of the
+    /// rule of the [module documentation](super).
+    pub pairs: Option<Vec<(String, String)>>,
+    /// Obstacles fixed in the world.
+    pub scene: Scene,
+    /// Resolves the mesh URIs the model left unresolved (its `Mesh::path` is `None`):
+    /// typically `PackageResolver::from_env()?.with_description_file(urdf)`.
+    pub resolver: Option<PackageResolver>,
+}
+
+impl CollisionOptions {
+    /// The default options.
+    pub fn new() -> Self {
+        Self::default()
+    }
+}
+
+/// One link (or obstacle) that has collision shapes.
+#[derive(Debug, Clone)]
+struct Body {
+    /// The link's URDF name, or the obstacle's.
+    name: String,
+    /// The frame the shapes are placed in; `None` for an obstacle (placed in the world).
+    frame: Option<usize>,
+    /// The joint that moves it (`None`: fixed in the world).
+    joint: Option<usize>,
+    /// Its shapes, indices into [`CollisionChecker::shapes`].
+    shapes: Range<usize>,
+}
+
+/// One shape and its pose in its body's frame (the world for an obstacle).
+#[derive(Clone)]
+struct PlacedShape {
+    shape: SharedShape,
+    frame_from_shape: Pose,
+}
+
+/// One link pair to test: the bodies and the shape pairs between them.
+#[derive(Debug, Clone)]
+struct Pair {
+    a: usize,
+    b: usize,
+}
+
+/// The answer for one pair of [`CollisionChecker::distances`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct PairDistance {
+    /// Whether the two links' shapes intersect.
+    pub collision: bool,
+    /// The distance between them (m); 0 when they intersect.
+    pub distance: f64,
+    /// The witness point on link a, world frame (m).
+    pub point_a: Point3<f64>,
+    /// The witness point on link b, world frame (m).
+    pub point_b: Point3<f64>,
+}
+
+impl Default for PairDistance {
+    fn default() -> Self {
+        Self {
+            collision: false,
+            distance: f64::INFINITY,
+            point_a: Point3::origin(),
+            point_b: Point3::origin(),
+        }
+    }
+}
+
+/// Every buffer the queries of one [`CollisionChecker`] write, made by
+/// [`CollisionChecker::data`]; one per thread.
+#[derive(Debug, Clone)]
+pub struct CollisionData {
+    /// The kinematics workspace of the checker's model.
+    pub kinematics: Data,
+    /// World pose of every shape, after the last query.
+    world: Vec<Pose>,
+    /// World bounding box of every shape, after the last query.
+    aabbs: Vec<Aabb>,
+    /// The answer per pair of the last [`CollisionChecker::distances`].
+    pub(crate) pairs: Vec<PairDistance>,
+    /// The pairs found colliding by the last [`CollisionChecker::colliding_pairs`].
+    colliding: Vec<usize>,
+    /// Point Jacobians of the two witness points.
+    pub(crate) jacobian_a: Matrix6xX<f64>,
+    pub(crate) jacobian_b: Matrix6xX<f64>,
+    /// ∂(min distance)/∂q of the last [`CollisionChecker::min_distance`].
+    pub(crate) gradient: DVector<f64>,
+}
+
+impl std::fmt::Debug for PlacedShape {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PlacedShape")
+            .field("shape", &self.shape.shape_type())
+            .finish()
+    }
+}
+
+/// The model's collision geometry and the pairs to test, built once per model.
+#[derive(Debug, Clone)]
+pub struct CollisionChecker {
+    model: Model,
+    bodies: Vec<Body>,
+    shapes: Vec<PlacedShape>,
+    pairs: Vec<Pair>,
+    mesh_mode: MeshMode,
+}
+
+impl CollisionChecker {
+    /// A checker of `model`'s collision elements and `options.scene`'s obstacles. Errors: a
+    /// mesh that cannot be used (not resolved or read, no triangles), a disabled or listed pair
+    /// naming a link that does not exist.
+    pub fn new(model: &Model, options: &CollisionOptions) -> Result<Self> {
+        let mut bodies = Vec::new();
+        let mut shapes = Vec::new();
+        for g in model.geometry().iter().filter(|g| !g.collisions.is_empty()) {
+            let start = shapes.len();
+            for (k, e) in g.collisions.iter().enumerate() {
+                let (shape, frame_from_shape) =
+                    element_shape(e, options.mesh_mode, options.resolver.as_ref()).map_err(|why| Error::InvalidArgument {
+                        what: format!("collision element {k} of link '{}'", g.link),
+                        why,
+                    })?;
+                shapes.push(PlacedShape {
+                    shape,
+                    frame_from_shape,
+                });
+            }
+            bodies.push(Body {
+                name: g.link.clone(),
+                frame: Some(g.frame),
+                joint: model.frames()[g.frame].parent,
+                shapes: start..shapes.len(),
+            });
+        }
+        let n_links = bodies.len();
+        for o in &options.scene.obstacles {
+            let (shape, world_from_shape) = element_shape(&o.geometry, options.mesh_mode, None)
+                .map_err(|why| Error::InvalidArgument {
+                    what: format!("obstacle '{}'", o.name),
+                    why,
+                })?;
+            if bodies.iter().any(|b| b.name == o.name) {
+                return Err(Error::InvalidArgument {
+                    what: format!("obstacle '{}'", o.name),
+                    why: "a link of the robot has that name".into(),
+                });
+            }
+            shapes.push(PlacedShape {
+                shape,
+                frame_from_shape: world_from_shape,
+            });
+            bodies.push(Body {
+                name: o.name.clone(),
+                frame: None,
+                joint: None,
+                shapes: shapes.len() - 1..shapes.len(),
+            });
+        }
+        let pairs = select_pairs(model, &bodies, n_links, options)?;
+        Ok(Self {
+            model: model.clone(),
+            bodies,
+            shapes,
+            pairs,
+            mesh_mode: options.mesh_mode,
+        })
+    }
+
+    /// The buffers for queries of this checker.
+    pub fn data(&self) -> CollisionData {
+        let nq = self.model.nq();
+        let mut kinematics = self.model.data();
+        kinematics.reserve_all();
+        CollisionData {
+            kinematics,
+            world: vec![Pose::IDENTITY; self.shapes.len()],
+            aabbs: vec![Aabb::new_invalid(); self.shapes.len()],
+            pairs: vec![PairDistance::default(); self.pairs.len()],
+            colliding: Vec::with_capacity(self.pairs.len()),
+            jacobian_a: Matrix6xX::zeros(nq),
+            jacobian_b: Matrix6xX::zeros(nq),
+            gradient: DVector::zeros(nq),
+        }
+    }
+
+    /// The model the checker was built for.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// How meshes are represented.
+    pub fn mesh_mode(&self) -> MeshMode {
+        self.mesh_mode
+    }
+
+    /// The number of pairs tested.
+    pub fn pair_count(&self) -> usize {
+        self.pairs.len()
+    }
+
+    /// The link (or obstacle) names of pair `k`, as in the URDF (a link merged into another
+    /// body keeps its own name).
+    pub fn pair_names(&self, k: usize) -> (&str, &str) {
+        let p = &self.pairs[k];
+        (&self.bodies[p.a].name, &self.bodies[p.b].name)
+    }
+
+    /// The joint moving each link of pair `k` (`None`: fixed in the world).
+    pub(crate) fn pair_joints(&self, k: usize) -> (Option<usize>, Option<usize>) {
+        let p = &self.pairs[k];
+        (self.bodies[p.a].joint, self.bodies[p.b].joint)
+    }
+
+    /// Places every shape at configuration `q`.
+    fn place(&self, d: &mut CollisionData, q: &[f64]) -> Result<()> {
+        forward_kinematics(&self.model, &mut d.kinematics, q)?;
+        update_frames(&self.model, &mut d.kinematics);
+        for body in &self.bodies {
+            let world_from_frame = body
+                .frame
+                .map_or(Pose::IDENTITY, |f| to_pose(&d.kinematics.world_from_frame[f]));
+            for s in body.shapes.clone() {
+                let pose = world_from_frame * self.shapes[s].frame_from_shape;
+                d.world[s] = pose;
+                d.aabbs[s] = self.shapes[s].shape.compute_aabb(&pose);
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether pair `k` intersects, with the shapes placed.
+    fn pair_intersects(&self, d: &CollisionData, k: usize) -> bool {
+        let p = &self.pairs[k];
+        for i in self.bodies[p.a].shapes.clone() {
+            for j in self.bodies[p.b].shapes.clone() {
+                if !d.aabbs[i].intersects(&d.aabbs[j]) {
+                    continue;
+                }
+                let pos12 = d.world[i].inv_mul(&d.world[j]);
+                let hit = DefaultQueryDispatcher.intersection_test(
+                    &pos12,
+                    self.shapes[i].shape.as_ref(),
+                    self.shapes[j].shape.as_ref(),
+                );
+                if hit.map(|h| h.intersecting).unwrap_or(false) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// Whether any pair intersects at `q`; stops at the first that does. Allocates nothing.
+    pub fn in_collision(&self, d: &mut CollisionData, q: &[f64]) -> Result<bool> {
+        self.place(d, q)?;
+        Ok((0..self.pairs.len()).any(|k| self.pair_intersects(d, k)))
+    }
+
+    /// The indices of the pairs that intersect at `q` (see [`pair_names`](Self::pair_names)).
+    /// Allocates nothing.
+    pub fn colliding_pairs<'a>(&self, d: &'a mut CollisionData, q: &[f64]) -> Result<&'a [usize]> {
+        self.place(d, q)?;
+        d.colliding.clear();
+        for k in 0..self.pairs.len() {
+            if self.pair_intersects(d, k) {
+                d.colliding.push(k);
+            }
+        }
+        Ok(&d.colliding)
+    }
+
+    /// Distance and world witness points of every pair at `q`, in pair order. Allocates
+    /// nothing.
+    pub fn distances<'a>(&self, d: &'a mut CollisionData, q: &[f64]) -> Result<&'a [PairDistance]> {
+        self.place(d, q)?;
+        for k in 0..self.pairs.len() {
+            d.pairs[k] = self.pair_distance(d, k);
+        }
+        Ok(&d.pairs)
+    }
+
+    /// The closest shapes of pair `k`, with the shapes placed.
+    fn pair_distance(&self, d: &CollisionData, k: usize) -> PairDistance {
+        let p = &self.pairs[k];
+        let mut best = PairDistance::default();
+        for i in self.bodies[p.a].shapes.clone() {
+            for j in self.bodies[p.b].shapes.clone() {
+                let pos12 = d.world[i].inv_mul(&d.world[j]);
+                let points = DefaultQueryDispatcher.closest_points(
+                    &pos12,
+                    self.shapes[i].shape.as_ref(),
+                    self.shapes[j].shape.as_ref(),
+                    f64::MAX,
+                );
+                match points {
+                    Ok(ClosestPoints::WithinMargin(pa, pb)) => {
+                        let (pa, pb) = (d.world[i] * pa, d.world[j] * pb);
+                        let distance = pa.distance(pb);
+                        if distance < best.distance && !best.collision {
+                            best = PairDistance {
+                                collision: false,
+                                distance,
+                                point_a: to_point(pa),
+                                point_b: to_point(pb),
+                            };
+                        }
+                    }
+                    Ok(ClosestPoints::Intersecting) => {
+                        let c = to_point(d.aabbs[i].intersection(&d.aabbs[j]).map_or_else(
+                            || d.aabbs[i].center(),
+                            |o| o.center(),
+                        ));
+                        return PairDistance {
+                            collision: true,
+                            distance: 0.0,
+                            point_a: c,
+                            point_b: c,
+                        };
+                    }
+                    // Neither happens with an unbounded margin and the shapes built here.
+                    Ok(ClosestPoints::Disjoint) | Err(_) => {}
+                }
+            }
+        }
+        best
+    }
+}
+
+/// The pairs to test: `options.pairs` when given, else every two bodies on different joints
+/// minus the disabled pairs; obstacles against every moving link.
+fn select_pairs(
+    model: &Model,
+    bodies: &[Body],
+    n_links: usize,
+    options: &CollisionOptions,
+) -> Result<Vec<Pair>> {
+    let index = |name: &str, what: &str| {
+        bodies
+            .iter()
+            .position(|b| b.name == name)
+            .or_else(|| {
+                // A link without collision shapes is a valid name with nothing to test.
+                model.frame_index(name).ok().map(|_| usize::MAX)
+            })
+            .ok_or_else(|| Error::InvalidArgument {
+                what: what.to_string(),
+                why: format!("'{name}' is not a link of the model"),
+            })
+    };
+    if let Some(list) = &options.pairs {
+        let mut pairs = Vec::with_capacity(list.len());
+        for (a, b) in list {
+            let (a, b) = (index(a, "pair list")?, index(b, "pair list")?);
+            if a != usize::MAX && b != usize::MAX && a != b {
+                pairs.push(Pair { a, b });
+            }
+        }
+        return Ok(pairs);
+    }
+    let mut disabled = Vec::with_capacity(options.disabled.len());
+    for (a, b) in &options.disabled {
+        disabled.push((index(a, "disabled pairs")?, index(b, "disabled pairs")?));
+    }
+    let mut pairs = Vec::new();
+    for a in 0..bodies.len() {
+        for b in a + 1..bodies.len() {
+            let (ja, jb) = (bodies[a].joint, bodies[b].joint);
+            let is_obstacle = |k: usize| k >= n_links;
+            let skip = if is_obstacle(a) || is_obstacle(b) {
+                // Obstacle against obstacle, or against a link fixed in the world.
+                (is_obstacle(a) && is_obstacle(b)) || ja.is_none() && jb.is_none()
+            } else {
+                ja == jb
+            };
+            let off = disabled.contains(&(a, b)) || disabled.contains(&(b, a));
+            if !skip && !off {
+                pairs.push(Pair { a, b });
+            }
+        }
+    }
+    Ok(pairs)
+}

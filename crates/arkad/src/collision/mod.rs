@@ -1,0 +1,42 @@
+//! Collision checking: the model's collision geometry placed by direct kinematics, tested
+//! pair by pair with [parry](https://parry.rs) (`parry3d-f64`), plus obstacles of a scene.
+//!
+//! A [`CollisionChecker`] is built once per model: it converts every `<collision>` element
+//! (primitives as they are; meshes as exact triangle meshes in a bounding-volume hierarchy,
+//! or their convex hulls, [`MeshMode`]) and fixes the list of pairs to test. A
+//! [`CollisionData`] holds every buffer a query writes, so that queries allocate nothing.
+//!
+//! # Which pairs
+//!
+//! Pinocchio's rule (`GeometryModel::addAllCollisionPairs` then `removeCollisionPairs` with
+//! the SRDF): every pair of links that do not ride on the same body — links merged into one
+//! body by locking the joints between them share it, and links fixed in the world share the
+//! world — minus the SRDF's `<disable_collisions>` ([`srdf_disabled_pairs`]). Scene obstacles
+//! are tested against every link that moves (a link fixed in the world cannot move away from
+//! the table it stands on).
+//!
+//! # What a distance means
+//!
+//! For a separated pair, the distance between the closest points of the two shapes, and the
+//! witness points `point_a`, `point_b` in the world frame. For an intersecting pair the
+//! distance is 0 and both witness points are the centre of the overlap of the two world
+//! bounding boxes (coal, the reference, gives no depth for meshes either).
+//!
+//! Meshes in [`MeshMode::Exact`] are surfaces, as coal treats them: a part wholly inside
+//! another mesh, no triangles crossing, is reported free at the distance between the
+//! surfaces. This is arkad's convention for the reference file's `contained` pairs. The
+//! convex hulls of [`MeshMode::ConvexHull`] are solids: there a contained part collides.
+
+pub(crate) mod checker;
+pub(crate) mod gradient;
+pub(crate) mod scene;
+pub(crate) mod shapes;
+#[cfg(feature = "urdf")]
+pub(crate) mod srdf;
+
+pub use checker::{CollisionChecker, CollisionData, CollisionOptions, PairDistance};
+pub use gradient::MinDistance;
+pub use scene::{Obstacle, Scene};
+pub use shapes::MeshMode;
+#[cfg(feature = "urdf")]
+pub use srdf::{read_srdf_disabled_pairs, srdf_disabled_pairs};

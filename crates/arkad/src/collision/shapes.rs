@@ -1,0 +1,202 @@
+//! The model's collision elements as parry shapes, and the conversions at the boundary
+//! between arkad's nalgebra poses and parry's glam ones.
+//!
+//! parry's cylinder lies along its local y axis, URDF's along z: a cylinder's shape pose is
+//! the element's origin followed by a quarter turn about x, which carries y onto z.
+
+use std::path::Path;
+
+use nalgebra::{Point3, UnitQuaternion};
+use parry3d_f64::math::{Pose, Rot3, Vector};
+use parry3d_f64::shape::SharedShape;
+
+use crate::model::{Geometry, PackageResolver, Shape};
+use crate::spatial::Transform;
+
+/// How the checker represents a mesh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum MeshMode {
+    /// The mesh's own triangles in a bounding-volume hierarchy, tested as a surface (coal's
+    /// representation, the reference's).
+    #[default]
+    Exact,
+    /// The convex hull of the mesh's vertices: a solid containing the mesh, so it never
+    /// reports more distance and never misses a collision, at the cost of false alarms where
+    /// the mesh is concave.
+    ConvexHull,
+}
+
+impl MeshMode {
+    /// The name used on the command line and in JSON: `"exact"` or `"hull"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            MeshMode::Exact => "exact",
+            MeshMode::ConvexHull => "hull",
+        }
+    }
+}
+
+/// `pose` (nalgebra) as a parry pose.
+pub(crate) fn to_pose(pose: &Transform) -> Pose {
+    let q = UnitQuaternion::from_rotation_matrix(&pose.rotation);
+    let t = pose.translation.vector;
+    Pose::from_parts(
+        Vector::new(t.x, t.y, t.z),
+        Rot3::from_xyzw(q.i, q.j, q.k, q.w).normalize(),
+    )
+}
+
+/// A parry point as nalgebra's.
+pub(crate) fn to_point(v: Vector) -> Point3<f64> {
+    Point3::new(v.x, v.y, v.z)
+}
+
+/// The parry shape of one collision element and its pose in the link frame; `Err` says why
+/// the element cannot be used (a mesh that was not read, a degenerate hull).
+pub(crate) fn element_shape(
+    e: &Geometry,
+    mode: MeshMode,
+    resolver: Option<&PackageResolver>,
+) -> Result<(SharedShape, Pose), String> {
+    let origin = to_pose(&e.origin);
+    let shape = match &e.shape {
+        Shape::Box { size } => box_shape(size)?,
+        Shape::Sphere { radius } => SharedShape::ball(*radius),
+        Shape::Cylinder { radius, length } => {
+            let y_to_z = Pose::from_rotation(Rot3::from_rotation_x(std::f64::consts::FRAC_PI_2));
+            return Ok((SharedShape::cylinder(length / 2.0, *radius), origin * y_to_z));
+        }
+        Shape::Mesh(m) => {
+            let (vertices, triangles) = mesh_triangles(m, resolver)?;
+            mesh_shape(vertices, triangles, mode)?
+        }
+    };
+    Ok((shape, origin))
+}
+
+/// A box as the convex polyhedron of its corners rather than parry's `Cuboid`: parry's
+/// cuboid–triangle closest points come from separating axes, which are exact for face
+/// contacts only (1.7e-5 m off on a panda finger against its base mesh), whereas a polyhedron
+/// goes through GJK, exact to its 1e-15 tolerance.
+fn box_shape(size: &[f64; 3]) -> Result<SharedShape, String> {
+    let h = size.map(|s| s / 2.0);
+    let corners: Vec<Vector> = (0..8)
+        .map(|k| {
+            let sign = |bit: usize| if k & bit == 0 { -1.0 } else { 1.0 };
+            Vector::new(sign(1) * h[0], sign(2) * h[1], sign(4) * h[2])
+        })
+        .collect();
+    SharedShape::convex_hull(&corners).ok_or_else(|| format!("box {size:?} is flat"))
+}
+
+/// A parry shape from vertices (already scaled) and triangles.
+pub(crate) fn mesh_shape(
+    vertices: Vec<Vector>,
+    triangles: Vec<[u32; 3]>,
+    mode: MeshMode,
+) -> Result<SharedShape, String> {
+    if triangles.is_empty() {
+        return Err("mesh has no triangles".into());
+    }
+    match mode {
+        MeshMode::Exact => SharedShape::trimesh(vertices, triangles).map_err(|e| format!("{e}")),
+        MeshMode::ConvexHull => SharedShape::convex_hull(&vertices)
+            .ok_or_else(|| "mesh has no 3-D convex hull (flat or degenerate)".into()),
+    }
+}
+
+/// The mesh's scaled vertices and triangles: the model's triangles when they were read, else
+/// the STL file its URI resolved to (when the model did not resolve it, by `resolver`).
+fn mesh_triangles(
+    m: &crate::model::Mesh,
+    resolver: Option<&PackageResolver>,
+) -> Result<(Vec<Vector>, Vec<[u32; 3]>), String> {
+    let s = m.scale;
+    let scaled = |v: [f64; 3]| Vector::new(v[0] * s[0], v[1] * s[1], v[2] * s[2]);
+    if let Some(data) = &m.data {
+        let mut vertices = Vec::new();
+        let mut triangles = Vec::new();
+        for part in &data.parts {
+            let base = vertices.len() as u32;
+            vertices.extend(part.vertices.iter().map(|v| scaled(*v)));
+            triangles.extend(part.triangles.iter().map(|t| t.map(|i| i + base)));
+        }
+        return Ok((vertices, triangles));
+    }
+    let path = match (&m.path, resolver) {
+        (Some(p), _) => p.clone(),
+        (None, Some(r)) => r.resolve(&m.uri).map_err(|u| {
+            let tried: Vec<String> = u.tried.iter().map(|p| p.display().to_string()).collect();
+            format!("mesh '{}' not found (tried: {})", m.uri, tried.join(", "))
+        })?,
+        (None, None) => return Err(format!("mesh '{}' did not resolve to a file", m.uri)),
+    };
+    let (vertices, triangles) = read_stl(&path)?;
+    Ok((vertices.into_iter().map(scaled).collect(), triangles))
+}
+
+/// The triangles of an STL file (binary or ASCII), one vertex per corner, in the file's units.
+/// A minimal reader for the collision meshes of URDFs, used where the model carries no
+/// triangles of its own.
+pub(crate) fn read_stl(path: &Path) -> Result<(Vec<[f64; 3]>, Vec<[u32; 3]>), String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let corners = if is_binary_stl(&bytes) {
+        binary_stl_corners(&bytes)
+    } else {
+        ascii_stl_corners(&bytes).map_err(|m| format!("{}: {m}", path.display()))?
+    };
+    let n = corners.len() / 3;
+    let triangles = (0..n as u32).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+    Ok((corners, triangles))
+}
+
+/// A binary STL: an 80-byte header, a triangle count, 50 bytes per triangle — the size must
+/// match exactly (some ASCII files start with "solid" and some binary ones do too).
+fn is_binary_stl(bytes: &[u8]) -> bool {
+    if bytes.len() < 84 {
+        return false;
+    }
+    let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
+    n.checked_mul(50).and_then(|b| b.checked_add(84)) == Some(bytes.len())
+}
+
+/// The corners of a binary STL, checked by [`is_binary_stl`] to hold every triangle.
+fn binary_stl_corners(bytes: &[u8]) -> Vec<[f64; 3]> {
+    let f = |b: &[u8], o: usize| f32::from_le_bytes([b[o], b[o + 1], b[o + 2], b[o + 3]]) as f64;
+    bytes[84..]
+        .chunks_exact(50)
+        .flat_map(|tri| {
+            // 12 bytes of normal, then three corners of three f32 each.
+            (0..3).map(move |k| {
+                let o = 12 + 12 * k;
+                [f(tri, o), f(tri, o + 4), f(tri, o + 8)]
+            })
+        })
+        .collect()
+}
+
+/// The corners of an ASCII STL: every `vertex x y z` line.
+fn ascii_stl_corners(bytes: &[u8]) -> Result<Vec<[f64; 3]>, String> {
+    let text = std::str::from_utf8(bytes).map_err(|_| "neither binary STL nor ASCII text")?;
+    let mut corners = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        if words.next() != Some("vertex") {
+            continue;
+        }
+        let mut v = [0.0; 3];
+        for c in &mut v {
+            *c = words
+                .next()
+                .and_then(|w| w.parse::<f64>().ok())
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| format!("line {}: vertex needs three finite numbers", i + 1))?;
+        }
+        corners.push(v);
+    }
+    if corners.len() % 3 != 0 {
+        return Err(format!("{} vertices is not a whole number of triangles", corners.len()));
+    }
+    Ok(corners)
+}
