@@ -74,6 +74,7 @@ fn hot_paths_do_not_allocate() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     COUNTED.with(|c| c.set(true));
     parallel_hot_paths_do_not_allocate();
+    collision_queries_do_not_allocate();
     for b in BUILTINS {
         let model = builtin(b.name).unwrap();
         let mut data = model.data();
@@ -379,4 +380,38 @@ fn parallel_hot_paths_do_not_allocate() {
     }
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert_eq!(after - before, 0, "a parallel-robot hot path allocated");
+}
+
+/// The collision queries on the panda's exact meshes, free and colliding configurations:
+/// nothing after the checker and its data are built (parry's BVH traversals keep their
+/// stacks inline).
+fn collision_queries_do_not_allocate() {
+    use arkad::collision::{read_srdf_disabled_pairs, CollisionChecker, CollisionOptions};
+    use arkad::model::PackageResolver;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/data/robots/example-robot-data/robots/panda_description");
+    let urdf = dir.join("urdf/panda.urdf");
+    let model = arkad::Model::from_urdf(&urdf)
+        .unwrap()
+        .reduced_to_chain("panda_hand_tcp", None)
+        .unwrap();
+    let mut options = CollisionOptions::new();
+    options.disabled = read_srdf_disabled_pairs(dir.join("srdf/panda.srdf")).unwrap();
+    options.resolver = Some(PackageResolver::new().with_description_file(&urdf));
+    let checker = CollisionChecker::new(&model, &options).unwrap();
+    let mut d = checker.data();
+    // Free (the SRDF's default state) and colliding (the hand folded onto the base).
+    let free = [0.0, -0.785398, 0.0, -2.35619, 0.0, 1.5707, 0.785398];
+    let folded = [0.0, 1.7, 0.0, -3.0, 0.0, 0.0, 0.0];
+    for q in [free, folded] {
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        for _ in 0..3 {
+            checker.in_collision(&mut d, &q).unwrap();
+            checker.colliding_pairs(&mut d, &q).unwrap();
+            checker.distances(&mut d, &q).unwrap();
+            checker.min_distance(&mut d, &q).unwrap();
+        }
+        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        assert_eq!(after - before, 0, "collision queries allocated at {q:?}");
+    }
 }
