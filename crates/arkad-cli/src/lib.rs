@@ -25,6 +25,7 @@ pub mod entry_points {
     /// of `arkad eval`, `arkad ik --batch` and `arkad otg --batch`, and the stream driver
     /// they share.
     pub mod streams {
+        pub use crate::commands::collision::answer_line as collision_line;
         pub use crate::commands::eval::answer_line as eval_line;
         pub use crate::commands::ik::answer_line as ik_line;
         pub use crate::commands::otg::answer_line as otg_line;
@@ -93,6 +94,8 @@ enum Command {
     Ik(commands::ik::Args),
     /// Batch interface: JSON lines in on standard input, one JSON line out per line.
     Eval(commands::eval::Args),
+    /// Self-collision and obstacle check: colliding pairs, distances, witness points.
+    Collision(commands::collision::Args),
     /// Time the library's hot paths on this machine (ns per call).
     Bench(commands::bench::Args),
     /// The end-effector Jacobian: geometric (aligned, local or world frame) or analytical.
@@ -160,6 +163,7 @@ pub fn run() -> ExitCode {
         Command::Fk(a) => commands::kinematics::fk::run(a),
         Command::Ik(a) => commands::ik::run(a),
         Command::Eval(a) => commands::eval::run(a),
+        Command::Collision(a) => commands::collision::run(a),
         Command::Bench(a) => commands::bench::run(a),
         Command::Jacobian(a) => commands::kinematics::jacobian::run(a),
         Command::Singularity(a) => commands::kinematics::singularity::run(a),

@@ -8,6 +8,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+pub mod collision;
 pub mod dynamics;
 pub mod ik;
 pub mod parallel;

@@ -64,9 +64,22 @@ pub fn run(args: Args) -> CliResult {
     }
     let model = args.robot.load(false)?.model;
     let Timings {
-        results,
+        mut results,
         has_dynamics,
     } = measure(&model, args.iters, args.reps)?;
+    // The collision entries, for a robot whose description has collision geometry.
+    if model.geometry().iter().any(|g| !g.collisions.is_empty()) {
+        let checker = super::collision::build_checker(
+            &model,
+            &args.robot.robot,
+            None,
+            None,
+            arkad::collision::MeshMode::Exact,
+        )?;
+        results.extend(crate::bench::collision::measure(
+            &checker, args.iters, args.reps,
+        ));
+    }
     let mut ik_stats = Vec::new();
     if args.ik_targets > 0 {
         let configurations = ik::configurations(&model, args.ik_targets, 3);

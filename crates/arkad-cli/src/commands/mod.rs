@@ -4,6 +4,7 @@
 
 pub mod bench;
 pub mod calibrate;
+pub mod collision;
 pub mod dynamics;
 pub mod eval;
 pub mod identification;

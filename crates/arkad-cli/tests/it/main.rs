@@ -11,6 +11,7 @@
 
 mod cli;
 mod cli_calibrate;
+mod cli_collision;
 mod cli_hardening;
 mod cli_ik_algebraic;
 mod cli_topp;

@@ -142,10 +142,12 @@ impl CollisionChecker {
             let start = shapes.len();
             for (k, e) in g.collisions.iter().enumerate() {
                 let (shape, frame_from_shape) =
-                    element_shape(e, options.mesh_mode, options.resolver.as_ref()).map_err(|why| Error::InvalidArgument {
-                        what: format!("collision element {k} of link '{}'", g.link),
-                        why,
-                    })?;
+                    element_shape(e, options.mesh_mode, options.resolver.as_ref()).map_err(
+                        |why| Error::InvalidArgument {
+                            what: format!("collision element {k} of link '{}'", g.link),
+                            why,
+                        },
+                    )?;
                 shapes.push(PlacedShape {
                     shape,
                     frame_from_shape,
@@ -242,9 +244,9 @@ impl CollisionChecker {
         forward_kinematics(&self.model, &mut d.kinematics, q)?;
         update_frames(&self.model, &mut d.kinematics);
         for body in &self.bodies {
-            let world_from_frame = body
-                .frame
-                .map_or(Pose::IDENTITY, |f| to_pose(&d.kinematics.world_from_frame[f]));
+            let world_from_frame = body.frame.map_or(Pose::IDENTITY, |f| {
+                to_pose(&d.kinematics.world_from_frame[f])
+            });
             for s in body.shapes.clone() {
                 let pose = world_from_frame * self.shapes[s].frame_from_shape;
                 d.world[s] = pose;
@@ -332,10 +334,11 @@ impl CollisionChecker {
                         }
                     }
                     Ok(ClosestPoints::Intersecting) => {
-                        let c = to_point(d.aabbs[i].intersection(&d.aabbs[j]).map_or_else(
-                            || d.aabbs[i].center(),
-                            |o| o.center(),
-                        ));
+                        let c = to_point(
+                            d.aabbs[i]
+                                .intersection(&d.aabbs[j])
+                                .map_or_else(|| d.aabbs[i].center(), |o| o.center()),
+                        );
                         return PairDistance {
                             collision: true,
                             distance: 0.0,
@@ -394,7 +397,7 @@ fn select_pairs(
             let is_obstacle = |k: usize| k >= n_links;
             let skip = if is_obstacle(a) || is_obstacle(b) {
                 // Obstacle against obstacle, or against a link fixed in the world.
-                (is_obstacle(a) && is_obstacle(b)) || ja.is_none() && jb.is_none()
+                (is_obstacle(a) && is_obstacle(b)) || (ja.is_none() && jb.is_none())
             } else {
                 ja == jb
             };

@@ -33,7 +33,8 @@ impl CollisionChecker {
     /// what [`distances`](Self::distances) does. Allocates nothing.
     pub fn min_distance<'a>(&self, d: &'a mut CollisionData, q: &[f64]) -> Result<MinDistance<'a>> {
         self.distances(d, q)?;
-        let pair = (0..d.pairs.len()).min_by(|&i, &j| d.pairs[i].distance.total_cmp(&d.pairs[j].distance));
+        let pair =
+            (0..d.pairs.len()).min_by(|&i, &j| d.pairs[i].distance.total_cmp(&d.pairs[j].distance));
         d.gradient.fill(0.0);
         let distance = pair.map_or(f64::INFINITY, |k| d.pairs[k].distance);
         if let Some(k) = pair.filter(|&k| !d.pairs[k].collision && d.pairs[k].distance > 0.0) {
@@ -45,10 +46,22 @@ impl CollisionChecker {
             d.jacobian_a.fill(0.0);
             d.jacobian_b.fill(0.0);
             if let Some(j) = ja {
-                point_jacobian(model, &d.kinematics, j, &p.point_a.coords, &mut d.jacobian_a);
+                point_jacobian(
+                    model,
+                    &d.kinematics,
+                    j,
+                    &p.point_a.coords,
+                    &mut d.jacobian_a,
+                );
             }
             if let Some(j) = jb {
-                point_jacobian(model, &d.kinematics, j, &p.point_b.coords, &mut d.jacobian_b);
+                point_jacobian(
+                    model,
+                    &d.kinematics,
+                    j,
+                    &p.point_b.coords,
+                    &mut d.jacobian_b,
+                );
             }
             for c in 0..d.gradient.len() {
                 let vb = d.jacobian_b.fixed_view::<3, 1>(0, c);

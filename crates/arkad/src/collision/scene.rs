@@ -186,7 +186,8 @@ impl ObstacleEntry {
             "mesh" => {
                 let file = self.file.as_ref().ok_or("mesh needs 'file'")?;
                 let path = dir.map_or_else(|| file.clone(), |d| d.join(file));
-                let mut mesh = Mesh::new(file.display().to_string(), self.scale.unwrap_or([1.0; 3]));
+                let mut mesh =
+                    Mesh::new(file.display().to_string(), self.scale.unwrap_or([1.0; 3]));
                 mesh.path = Some(path);
                 Shape::Mesh(mesh)
             }

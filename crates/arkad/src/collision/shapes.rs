@@ -65,7 +65,10 @@ pub(crate) fn element_shape(
         Shape::Sphere { radius } => SharedShape::ball(*radius),
         Shape::Cylinder { radius, length } => {
             let y_to_z = Pose::from_rotation(Rot3::from_rotation_x(std::f64::consts::FRAC_PI_2));
-            return Ok((SharedShape::cylinder(length / 2.0, *radius), origin * y_to_z));
+            return Ok((
+                SharedShape::cylinder(length / 2.0, *radius),
+                origin * y_to_z,
+            ));
         }
         Shape::Mesh(m) => {
             let (vertices, triangles) = mesh_triangles(m, resolver)?;
@@ -147,7 +150,9 @@ pub(crate) fn read_stl(path: &Path) -> Result<(Vec<[f64; 3]>, Vec<[u32; 3]>), St
         ascii_stl_corners(&bytes).map_err(|m| format!("{}: {m}", path.display()))?
     };
     let n = corners.len() / 3;
-    let triangles = (0..n as u32).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+    let triangles = (0..n as u32)
+        .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
+        .collect();
     Ok((corners, triangles))
 }
 
@@ -196,7 +201,10 @@ fn ascii_stl_corners(bytes: &[u8]) -> Result<Vec<[f64; 3]>, String> {
         corners.push(v);
     }
     if corners.len() % 3 != 0 {
-        return Err(format!("{} vertices is not a whole number of triangles", corners.len()));
+        return Err(format!(
+            "{} vertices is not a whole number of triangles",
+            corners.len()
+        ));
     }
     Ok(corners)
 }

@@ -20,7 +20,10 @@ pub fn srdf_disabled_pairs(xml: &str, source_name: &str) -> Result<Vec<(String, 
         parse_error(Some(pos.row as usize), e.to_string())
     })?;
     let mut pairs = Vec::new();
-    for node in doc.descendants().filter(|n| n.has_tag_name("disable_collisions")) {
+    for node in doc
+        .descendants()
+        .filter(|n| n.has_tag_name("disable_collisions"))
+    {
         let line = doc.text_pos_at(node.range().start).row as usize;
         let link = |attr: &str| {
             node.attribute(attr)

@@ -58,7 +58,11 @@ fn reference() -> Value {
 }
 
 fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
 }
 
 fn key(a: &str, b: &str) -> (String, String) {
@@ -100,7 +104,12 @@ fn matches_coal_on_decided_pairs() {
         })
         .collect();
     let (mut decided_free, mut decided_colliding, mut worst) = (0, 0, 0.0f64);
-    for (s, sample) in reference()["samples"].as_array().unwrap().iter().enumerate() {
+    for (s, sample) in reference()["samples"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+    {
         let q = floats(&sample["q"]);
         let ours = checker.distances(&mut d, &q).unwrap().to_vec();
         for p in sample["pairs"].as_array().unwrap() {
@@ -108,21 +117,37 @@ fn matches_coal_on_decided_pairs() {
                 .iter()
                 .position(|n| *n == key(p["a"].as_str().unwrap(), p["b"].as_str().unwrap()))
                 .unwrap();
-            let (collision, distance) = (p["collision"].as_bool().unwrap(), p["distance"].as_f64().unwrap());
+            let (collision, distance) = (
+                p["collision"].as_bool().unwrap(),
+                p["distance"].as_f64().unwrap(),
+            );
             let contained = p.get("contained").and_then(Value::as_bool).unwrap_or(false);
             let depth = p["depth"].as_f64().unwrap();
             if !collision && !contained && distance >= 1e-3 {
                 decided_free += 1;
-                assert!(!ours[k].collision, "sample {s} pair {:?}: free in coal", names[k]);
+                assert!(
+                    !ours[k].collision,
+                    "sample {s} pair {:?}: free in coal",
+                    names[k]
+                );
                 let err = (ours[k].distance - distance).abs();
                 worst = worst.max(err);
-                assert!(err <= 1e-6, "sample {s} pair {:?}: {} vs {distance}", names[k], ours[k].distance);
+                assert!(
+                    err <= 1e-6,
+                    "sample {s} pair {:?}: {} vs {distance}",
+                    names[k],
+                    ours[k].distance
+                );
                 let gap = (ours[k].point_b - ours[k].point_a).norm();
                 assert!((gap - ours[k].distance).abs() <= 1e-12);
             }
             if collision && depth >= 1e-3 {
                 decided_colliding += 1;
-                assert!(ours[k].collision, "sample {s} pair {:?}: colliding in coal", names[k]);
+                assert!(
+                    ours[k].collision,
+                    "sample {s} pair {:?}: colliding in coal",
+                    names[k]
+                );
                 assert!(ours[k].distance <= 0.0);
             }
         }
@@ -148,8 +173,16 @@ fn convex_hulls_are_conservative() {
         let h = hull.distances(&mut dh, &q).unwrap();
         for (k, (e, h)) in e.iter().zip(h).enumerate() {
             // GJK on the hull converges to 1e-10 or so; the mesh distance is exact.
-            assert!(h.distance <= e.distance + 1e-9, "pair {k}: hull {} > exact {}", h.distance, e.distance);
-            assert!(!e.collision || h.collision, "pair {k}: hull misses a collision");
+            assert!(
+                h.distance <= e.distance + 1e-9,
+                "pair {k}: hull {} > exact {}",
+                h.distance,
+                e.distance
+            );
+            assert!(
+                !e.collision || h.collision,
+                "pair {k}: hull misses a collision"
+            );
         }
     }
 }
@@ -162,10 +195,20 @@ fn distances_are_symmetric_and_rigid_invariant() {
     let model = panda();
     let obstacle = |yaw: f64| {
         let origin = Transform::from_parts(
-            Translation3::from(Rotation3::from_axis_angle(&Vector3::z_axis(), yaw) * Vector3::new(0.45, 0.1, 0.5)),
+            Translation3::from(
+                Rotation3::from_axis_angle(&Vector3::z_axis(), yaw) * Vector3::new(0.45, 0.1, 0.5),
+            ),
             Rotation3::from_euler_angles(0.3, -0.2, yaw + 0.5),
         );
-        Scene::new().with_obstacle("box", Geometry::new(origin, Shape::Box { size: [0.1, 0.2, 0.15] }))
+        Scene::new().with_obstacle(
+            "box",
+            Geometry::new(
+                origin,
+                Shape::Box {
+                    size: [0.1, 0.2, 0.15],
+                },
+            ),
+        )
     };
     let checker = |yaw: f64, swap: bool| {
         let mut o = panda_options();
@@ -174,7 +217,11 @@ fn distances_are_symmetric_and_rigid_invariant() {
         let mut pairs: Vec<(String, String)> = (0..base.pair_count())
             .map(|k| {
                 let (a, b) = base.pair_names(k);
-                if swap { (b.into(), a.into()) } else { (a.into(), b.into()) }
+                if swap {
+                    (b.into(), a.into())
+                } else {
+                    (a.into(), b.into())
+                }
             })
             .collect();
         pairs.retain(|(a, b)| a != "panda_link0" && b != "panda_link0");
@@ -190,7 +237,12 @@ fn distances_are_symmetric_and_rigid_invariant() {
         for (x, y) in a.iter().zip(b) {
             assert_eq!(x.collision, y.collision);
             // The same two shapes queried the other way round: rounding only.
-            assert!((x.distance - y.distance).abs() <= 1e-9, "{} vs {}", x.distance, y.distance);
+            assert!(
+                (x.distance - y.distance).abs() <= 1e-9,
+                "{} vs {}",
+                x.distance,
+                y.distance
+            );
         }
         let yaw = 0.7;
         let turned = checker(yaw, false);
@@ -203,7 +255,12 @@ fn distances_are_symmetric_and_rigid_invariant() {
         let t = turned.distances(&mut dt, &qt).unwrap();
         for (x, y) in a.iter().zip(t) {
             assert_eq!(x.collision, y.collision);
-            assert!((x.distance - y.distance).abs() <= 1e-9, "{} vs {}", x.distance, y.distance);
+            assert!(
+                (x.distance - y.distance).abs() <= 1e-9,
+                "{} vs {}",
+                x.distance,
+                y.distance
+            );
         }
     }
 }
@@ -271,11 +328,18 @@ xyz = [-0.5, 0.5, 0.5]
     // Arm stretched forward and down into the table top at z = 0.2.
     let down = [0.0, 1.2, 0.0, -0.5, 0.0, 1.8, 0.0];
     let hits = checker.colliding_pairs(&mut d, &down).unwrap().to_vec();
-    assert!(hits.iter().any(|&k| checker.pair_names(k).1 == "table"), "{hits:?}");
+    assert!(
+        hits.iter().any(|&k| checker.pair_names(k).1 == "table"),
+        "{hits:?}"
+    );
     let bad = "[[obstacle]]\nname = \"x\"\nshape = \"box\"\nsize = [1, -1, 1]\n";
-    let e = Scene::from_toml_str(bad, "s.toml", None).unwrap_err().to_string();
+    let e = Scene::from_toml_str(bad, "s.toml", None)
+        .unwrap_err()
+        .to_string();
     assert!(e.starts_with("s.toml:1: obstacle 'x'"), "{e}");
     let unknown = "[[obstacle]]\nname = \"x\"\nshape = \"box\"\nsize = [1, 1, 1]\ncolour = 3\n";
-    let e = Scene::from_toml_str(unknown, "s.toml", None).unwrap_err().to_string();
+    let e = Scene::from_toml_str(unknown, "s.toml", None)
+        .unwrap_err()
+        .to_string();
     assert!(e.starts_with("s.toml:5:"), "{e}");
 }

@@ -1,0 +1,201 @@
+//! `arkad collision`: self-collision and obstacle checks of a robot with collision geometry.
+//!
+//! One configuration (`--q`), or with `--batch` JSON lines `{"q": […]}` on standard input,
+//! one answer per line as `arkad eval` does (a bad line gets `{"error": "…"}`). The answer:
+//! `{"in_collision", "min_distance", "pairs": [{"a", "b", "collision", "distance",
+//! "point_a", "point_b"}]}`, one entry per active pair, links named as in the URDF, points
+//! in the world frame, distance 0 for intersecting pairs.
+//!
+//! The SRDF's `<disable_collisions>` come from `--srdf`, or else from the file
+//! `../srdf/NAME.srdf` beside a `…/urdf/NAME.urdf` robot (the ROS description layout).
+
+use std::path::{Path, PathBuf};
+
+use arkad::collision::{
+    read_srdf_disabled_pairs, CollisionChecker, CollisionData, CollisionOptions, MeshMode, Scene,
+};
+use arkad::model::PackageResolver;
+use serde_json::{json, Map, Value};
+
+use crate::args::{parse_q, OutputFormat, RobotArgs};
+use crate::output::print_json;
+use crate::stream::{answer_lines, error_record, line_text};
+use crate::{CliError, CliResult};
+
+/// Options of `arkad collision`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Joint values, comma separated, root to tip (rad or m); not with --batch.
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "batch")]
+    q: Option<String>,
+    /// Obstacles fixed in the world: a TOML scene file (`arkad::collision::Scene`).
+    #[arg(long)]
+    scene: Option<PathBuf>,
+    /// An SRDF whose <disable_collisions> pairs are not tested (default: ../srdf/NAME.srdf
+    /// beside a …/urdf/NAME.urdf robot, when it exists).
+    #[arg(long)]
+    srdf: Option<PathBuf>,
+    /// Test the convex hulls of the meshes (faster, conservative) instead of their triangles.
+    #[arg(long)]
+    hull: bool,
+    /// JSON lines {"q": [...]} on standard input, one answer per line.
+    #[arg(long, conflicts_with = "q")]
+    batch: bool,
+    #[command(flatten)]
+    output: OutputFormat,
+}
+
+/// Builds the checker and answers.
+pub fn run(args: Args) -> CliResult {
+    let model = args.robot.load(false)?.model;
+    let mode = if args.hull {
+        MeshMode::ConvexHull
+    } else {
+        MeshMode::Exact
+    };
+    let checker = build_checker(
+        &model,
+        &args.robot.robot,
+        args.srdf.as_deref(),
+        args.scene.as_deref(),
+        mode,
+    )?;
+    let mut data = checker.data();
+    if args.batch {
+        return answer_lines(std::io::stdin().lock(), std::io::stdout().lock(), |line| {
+            answer_line(&checker, &mut data, line)
+        });
+    }
+    let text = args.q.as_deref().unwrap_or_default();
+    let q = parse_q(&model, "--q", text, false)?;
+    let answer = check(&checker, &mut data, &q)?;
+    if args.output.json {
+        return print_json(&answer);
+    }
+    print_text(&answer)
+}
+
+/// The checker of `model` loaded from `robot` (the robot argument as given): the SRDF of
+/// `srdf` or beside the URDF, the scene of `scene`, mesh URIs resolved from the URDF's place
+/// and the environment. A model without collision geometry is an error.
+pub fn build_checker(
+    model: &arkad::Model,
+    robot: &str,
+    srdf: Option<&Path>,
+    scene: Option<&Path>,
+    mode: MeshMode,
+) -> Result<CollisionChecker, CliError> {
+    let mut options = CollisionOptions::new();
+    options.mesh_mode = mode;
+    let robot_path = Path::new(robot);
+    if let Some(path) = srdf {
+        options.disabled =
+            read_srdf_disabled_pairs(path).map_err(|e| CliError::Input(format!("--srdf: {e}")))?;
+    } else if let Some(path) = default_srdf(robot_path) {
+        options.disabled = read_srdf_disabled_pairs(path)?;
+    }
+    if let Some(path) = scene {
+        options.scene =
+            Scene::from_file(path).map_err(|e| CliError::Input(format!("--scene: {e}")))?;
+    }
+    let mut resolver = PackageResolver::from_env()?;
+    if robot_path.is_file() {
+        resolver = resolver.with_description_file(robot_path);
+    }
+    options.resolver = Some(resolver);
+    if model.geometry().iter().all(|g| g.collisions.is_empty()) {
+        return Err(CliError::Input(format!(
+            "{robot}: the model has no collision geometry"
+        )));
+    }
+    Ok(CollisionChecker::new(model, &options)?)
+}
+
+/// `../srdf/NAME.srdf` beside `…/urdf/NAME.urdf`, when it exists.
+fn default_srdf(robot: &Path) -> Option<PathBuf> {
+    let stem = robot.file_stem()?;
+    let dir = robot.parent()?;
+    (dir.file_name()? == "urdf").then_some(())?;
+    let path = dir.parent()?.join("srdf").join(stem).with_extension("srdf");
+    path.is_file().then_some(path)
+}
+
+/// The answer for one configuration.
+pub fn check(checker: &CollisionChecker, d: &mut CollisionData, q: &[f64]) -> arkad::Result<Value> {
+    let pairs = checker.distances(d, q)?;
+    let mut list = Vec::with_capacity(pairs.len());
+    let mut min_distance = f64::INFINITY;
+    for (k, p) in pairs.iter().enumerate() {
+        let (a, b) = checker.pair_names(k);
+        min_distance = min_distance.min(p.distance);
+        list.push(json!({
+            "a": a,
+            "b": b,
+            "collision": p.collision,
+            "distance": p.distance,
+            "point_a": [p.point_a.x, p.point_a.y, p.point_a.z],
+            "point_b": [p.point_b.x, p.point_b.y, p.point_b.z],
+        }));
+    }
+    let in_collision = pairs.iter().any(|p| p.collision);
+    Ok(json!({
+        "in_collision": in_collision,
+        // No pair (JSON has no infinity): null.
+        "min_distance": min_distance.is_finite().then_some(min_distance),
+        "pairs": list,
+    }))
+}
+
+/// The answer to one line of `--batch`: `{"q": […]}` in, [`check`]'s object or an error
+/// record out.
+pub fn answer_line(checker: &CollisionChecker, d: &mut CollisionData, line: &[u8]) -> Value {
+    let answer = line_text(line).and_then(|text| {
+        let req: Value =
+            serde_json::from_str(text).map_err(|e| format!("not a JSON object: {e}"))?;
+        let req: &Map<String, Value> = req.as_object().ok_or("not a JSON object")?;
+        if let Some(key) = req.keys().find(|k| k.as_str() != "q") {
+            return Err(format!("unknown key {key:?} (the key is \"q\")"));
+        }
+        let q = req.get("q").ok_or("missing \"q\"")?;
+        let q: Option<Vec<f64>> = q
+            .as_array()
+            .and_then(|a| a.iter().map(Value::as_f64).collect());
+        let q = q.ok_or("\"q\" must be a list of numbers")?;
+        check(checker, d, &q).map_err(|e| e.to_string())
+    });
+    answer.unwrap_or_else(error_record)
+}
+
+/// One line per pair, colliding ones first, then the summary.
+fn print_text(answer: &Value) -> CliResult {
+    let pairs = answer["pairs"].as_array().map(Vec::as_slice).unwrap_or(&[]);
+    let mut order: Vec<&Value> = pairs.iter().collect();
+    order.sort_by(|x, y| {
+        let d = |v: &Value| v["distance"].as_f64().unwrap_or(f64::INFINITY);
+        d(x).total_cmp(&d(y))
+    });
+    for p in order {
+        let flag = if p["collision"].as_bool() == Some(true) {
+            "COLLISION"
+        } else {
+            "free"
+        };
+        outln!(
+            "{:<24} {:<24} {flag:<9} {:.6} m",
+            p["a"].as_str().unwrap_or(""),
+            p["b"].as_str().unwrap_or(""),
+            p["distance"].as_f64().unwrap_or(f64::NAN)
+        )?;
+    }
+    outln!(
+        "in collision: {}; minimum distance {} m over {} pairs",
+        answer["in_collision"],
+        answer["min_distance"]
+            .as_f64()
+            .map_or("-".into(), |d| format!("{d:.6}")),
+        pairs.len()
+    )?;
+    Ok(())
+}
