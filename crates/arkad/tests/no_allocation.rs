@@ -401,7 +401,16 @@ fn collision_queries_do_not_allocate() {
     let checker = CollisionChecker::new(&model, &options).unwrap();
     let mut d = checker.data();
     // Free (the SRDF's default state) and colliding (the hand folded onto the base).
-    let free = [0.0, -0.785398, 0.0, -2.35619, 0.0, 1.5707, 0.785398];
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+    let free = [
+        0.0,
+        -FRAC_PI_4,
+        0.0,
+        -3.0 * FRAC_PI_4,
+        0.0,
+        FRAC_PI_2,
+        FRAC_PI_4,
+    ];
     let folded = [0.0, 1.7, 0.0, -3.0, 0.0, 0.0, 0.0];
     for q in [free, folded] {
         let before = ALLOCATIONS.load(Ordering::SeqCst);

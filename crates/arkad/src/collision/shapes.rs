@@ -139,10 +139,13 @@ fn mesh_triangles(
     Ok((vertices.into_iter().map(scaled).collect(), triangles))
 }
 
+/// Vertices and triangles (three vertex indices each).
+pub(crate) type Triangles = (Vec<[f64; 3]>, Vec<[u32; 3]>);
+
 /// The triangles of an STL file (binary or ASCII), one vertex per corner, in the file's units.
 /// A minimal reader for the collision meshes of URDFs, used where the model carries no
 /// triangles of its own.
-pub(crate) fn read_stl(path: &Path) -> Result<(Vec<[f64; 3]>, Vec<[u32; 3]>), String> {
+pub(crate) fn read_stl(path: &Path) -> Result<Triangles, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let corners = if is_binary_stl(&bytes) {
         binary_stl_corners(&bytes)
