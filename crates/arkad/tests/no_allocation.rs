@@ -74,6 +74,7 @@ fn hot_paths_do_not_allocate() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     COUNTED.with(|c| c.set(true));
     parallel_hot_paths_do_not_allocate();
+    collision_queries_do_not_allocate();
     for b in BUILTINS {
         let model = builtin(b.name).unwrap();
         let mut data = model.data();
@@ -379,4 +380,45 @@ fn parallel_hot_paths_do_not_allocate() {
     }
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert_eq!(after - before, 0, "a parallel-robot hot path allocated");
+}
+
+/// The collision queries on the panda's exact meshes, free and colliding configurations:
+/// nothing after the checker and its data are built (parry's BVH traversals keep their
+/// stacks inline).
+fn collision_queries_do_not_allocate() {
+    use arkad::collision::{CollisionChecker, CollisionOptions};
+    use arkad::model::robots::{load_with, LoadOptions};
+    let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(
+        "../../tests/data/robots/example-robot-data/robots/panda_description/urdf/panda.urdf",
+    );
+    let mut load = LoadOptions::default();
+    load.ee = Some("panda_hand_tcp".into());
+    load.read_meshes = true;
+    let model = load_with(urdf.to_str().unwrap(), &load).unwrap().model;
+    let options = CollisionOptions::new();
+    let checker = CollisionChecker::new(&model, &options).unwrap();
+    let mut d = checker.data();
+    // Free (the SRDF's default state) and colliding (the hand folded onto the base).
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+    let free = [
+        0.0,
+        -FRAC_PI_4,
+        0.0,
+        -3.0 * FRAC_PI_4,
+        0.0,
+        FRAC_PI_2,
+        FRAC_PI_4,
+    ];
+    let folded = [0.0, 1.7, 0.0, -3.0, 0.0, 0.0, 0.0];
+    for q in [free, folded] {
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        for _ in 0..3 {
+            checker.in_collision(&mut d, &q).unwrap();
+            checker.colliding_pairs(&mut d, &q).unwrap();
+            checker.distances(&mut d, &q).unwrap();
+            checker.min_distance(&mut d, &q).unwrap();
+        }
+        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        assert_eq!(after - before, 0, "collision queries allocated at {q:?}");
+    }
 }

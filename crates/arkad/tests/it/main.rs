@@ -17,6 +17,7 @@
 mod aba_precision;
 mod analytic_jacobian;
 mod calibration;
+mod collision;
 mod dynamics_identities;
 mod dynamics_reference;
 mod dynamics_simulation;
