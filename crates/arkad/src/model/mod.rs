@@ -519,6 +519,7 @@ impl Model {
     }
 
     /// The same model with its geometry changed by `f` (the frames stay those of the model).
+    #[cfg(feature = "meshes")]
     pub(crate) fn map_geometry(mut self, f: impl FnMut(&mut Geometry, &str)) -> Self {
         let mut f = f;
         for g in &mut self.geometry {

@@ -107,6 +107,7 @@ impl Model {
         }
         // Frames keep their indices and are re-attached above, so each link's geometry,
         // expressed in its own frame, rides on the body that frame is now fixed to.
+        #[cfg_attr(not(feature = "urdf"), allow(unused_mut))]
         let mut model = model.with_geometry(self.geometry().to_vec())?;
         #[cfg(feature = "urdf")]
         model.semantics.clone_from(&self.semantics);

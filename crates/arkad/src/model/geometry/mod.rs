@@ -299,6 +299,7 @@ impl LinkGeometry {
     }
 
     /// Every element, visuals first, mutably.
+    #[cfg(feature = "meshes")]
     pub(crate) fn all_mut(&mut self) -> impl Iterator<Item = &mut Geometry> {
         self.visuals.iter_mut().chain(self.collisions.iter_mut())
     }
