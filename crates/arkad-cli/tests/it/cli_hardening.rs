@@ -187,3 +187,36 @@ fn kinematic_overflow_is_bad_input() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr_line(&out).contains("invalid tool:"));
 }
+
+/// `ik --pose 1e308,…` printed `residual_pos: null` (exit 3) and `parallel stewart ik --pose
+/// 1e308,…` a leg length of inf: a target whose squared distance overflows is bad input.
+#[test]
+fn targets_beyond_the_double_range_are_bad_input() {
+    let out = arkad(&["ik", "panda", "--pose", "1e308,0,0,0,0,0", "--json"]);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    assert!(stderr_line(&out).contains("target translation"));
+    let out = arkad(&[
+        "parallel",
+        "stewart",
+        "ik",
+        "--pose",
+        "1e308,0,0,0,0,0",
+        "--json",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    assert!(stderr_line(&out).contains("pose"));
+    // Far but representable: a finite answer (unreachable, exit 3), no null.
+    let out = arkad(&["ik", "panda", "--pose", "1e100,0,0,0,0,0", "--json"]);
+    assert_eq!(out.status.code(), Some(3));
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("null"));
+}

@@ -233,6 +233,12 @@ fn ruckig_duration_n1(inp: &OtgInput) -> Option<f64> {
 /// joint): the failures against Ruckig's duration (1e-8 relative) and the target (1e-8
 /// relative to the displacement's scale, velocity and acceleration to their limits').
 fn edge_failures(limits: &[(f64, f64, f64)], distance: f64) -> Vec<String> {
+    edge_check(limits, distance, false)
+}
+
+/// The failures of [`edge_failures`]; with `allow_failed`, an `OtgStatus::Failed` answer is
+/// not one (the solver said it could not), only a `Solved` answer that is wrong.
+fn edge_check(limits: &[(f64, f64, f64)], distance: f64, allow_failed: bool) -> Vec<String> {
     let mut inp = OtgInput::default();
     for k in 0..DOF {
         let (v, a, j) = limits[k % limits.len()];
@@ -251,6 +257,7 @@ fn edge_failures(limits: &[(f64, f64, f64)], distance: f64) -> Vec<String> {
     let label = format!("limits {limits:?}, distance {distance}");
     match otg.calculate(&inp, &mut traj) {
         Ok(OtgStatus::Solved) => {}
+        Ok(OtgStatus::Failed { .. }) if allow_failed => return Vec::new(),
         other => return vec![format!("{label}: {other:?}")],
     }
     let mut failures = Vec::new();
@@ -263,12 +270,25 @@ fn edge_failures(limits: &[(f64, f64, f64)], distance: f64) -> Vec<String> {
             ));
         }
     }
+    // Sampling at a double time: the duration is known to one ulp, so the state read at it
+    // can be off by the limits times that ulp (jerk 1e6 m/s³ over an ulp of 1000 s is 1e-7
+    // m/s²). The strict check ignores this; `allow_failed` (what a user can rely on) adds it.
+    let dt = if allow_failed {
+        4.0 * f64::EPSILON * traj.duration
+    } else {
+        0.0
+    };
     for k in 0..DOF {
         let [q, v, a, _] = traj.profiles[k].eval(traj.duration);
         let want = inp.target.position[k];
-        if !((q - want).abs() <= FINAL_TOL * want.abs().max(1.0)
-            && v.abs() <= FINAL_TOL * inp.max_velocity[k].max(1.0)
-            && a.abs() <= FINAL_TOL * inp.max_acceleration[k].max(1.0))
+        let (vm, am, jm) = (
+            inp.max_velocity[k],
+            inp.max_acceleration[k],
+            inp.max_jerk[k],
+        );
+        if !((q - want).abs() <= FINAL_TOL * want.abs().max(1.0) + vm * dt
+            && v.abs() <= FINAL_TOL * vm.max(1.0) + am * dt
+            && a.abs() <= FINAL_TOL * am.max(1.0) + jm * dt)
         {
             failures.push(format!(
                 "{label}: joint {k} ({:?}) ends at q {q} (target {want}), v {v}, a {a}",
@@ -291,6 +311,26 @@ fn limits_at_the_edges_of_the_range_keep_their_accuracy() {
             assert!(f.is_empty(), "{f:#?}");
         }
     }
+}
+
+/// The limits mixed across the range (v at 1e-6 with j at 1e6, …): where the profile loses
+/// its digits the answer is `Failed`, never a `Solved` trajectory that misses its target or
+/// differs from Ruckig's duration (the final-state check of `Otg::calculate`).
+#[test]
+fn mixed_limits_across_the_range_never_give_a_wrong_solved_answer() {
+    let [lo, hi] = arkad::trajectory::otg::OTG_LIMIT_RANGE;
+    let scales = [lo, 1.0, hi];
+    let mut failures = Vec::new();
+    for v in scales {
+        for a in scales {
+            for j in scales {
+                for distance in [1e-3, 1.0, 1e3] {
+                    failures.extend(edge_check(&[(v, a, j)], distance, true));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
 }
 
 /// The limits mixed across the range (v at 1e-6 with j at 1e6, …): a known accuracy loss,

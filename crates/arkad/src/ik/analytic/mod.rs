@@ -34,7 +34,7 @@ pub mod ur;
 use std::f64::consts::TAU;
 use std::fmt;
 
-use crate::error::{check_finite, check_len, Result};
+use crate::error::{check_finite, check_len, Error, Result};
 use crate::kinematics::forward::forward_pass;
 use crate::kinematics::update_frames;
 use crate::model::{Data, JointKind, Model};
@@ -424,7 +424,20 @@ pub(crate) fn wrap_near(v: f64, seed: f64, lo: f64, hi: f64) -> f64 {
 /// Checks that a target pose is finite.
 pub(crate) fn check_target(target: &Transform) -> Result<()> {
     check_finite("target translation", target.translation.vector.as_slice())?;
-    check_finite("target rotation", target.rotation.matrix().as_slice())
+    check_finite("target rotation", target.rotation.matrix().as_slice())?;
+    // The residuals and costs square the position error: a target beyond ~1e154 m would
+    // make them infinite (printed as null), so it is bad input, as other overflows are.
+    let p = &target.translation.vector;
+    if !p.norm_squared().is_finite() {
+        return Err(Error::invalid(
+            "target translation",
+            format!(
+                "|({:e}, {:e}, {:e})| squared overflows the double range: give a target within 1e150 m",
+                p.x, p.y, p.z
+            ),
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -65,6 +65,14 @@ pub fn stewart_ik(platform: &StewartPlatform, pose: &Transform) -> Result<Stewar
     }
     let legs = leg_vectors(platform, pose);
     let lengths = legs.map(|l| l.norm());
+    // A platform 1e154 m away has finite legs whose squared lengths overflow: bad input, not
+    // an infinite length.
+    if let Some(l) = lengths.iter().find(|l| !l.is_finite()) {
+        return Err(Error::invalid(
+            "pose",
+            format!("a leg length overflows the double range ({l}): give a pose within 1e150 m"),
+        ));
+    }
     let status = match platform
         .length_violation(&lengths)
         .or_else(|| platform.joint_violation(pose, &legs))

@@ -255,6 +255,35 @@ pub enum OtgStatus {
     },
 }
 
+/// How far a solved profile may end from its target, relative to the scale of the move: the
+/// position within `FINAL_STATE_TOLERANCE · max(1, |p₀|, |p_f|)`, the velocity within
+/// `FINAL_STATE_TOLERANCE · max(1, v_max)`, the acceleration within
+/// `FINAL_STATE_TOLERANCE · max(1, a_max)`. The tests ask 1e-8 of every solved case, so the
+/// check only turns answers that lost their digits into [`OtgStatus::Failed`].
+pub const FINAL_STATE_TOLERANCE: f64 = 1e-8;
+
+/// The first enabled joint whose profile does not end in its target state within
+/// [`FINAL_STATE_TOLERANCE`] (its position is free under the velocity interface).
+fn final_state_error(input: &OtgInput, out: &OtgTrajectory) -> Option<usize> {
+    let tol = FINAL_STATE_TOLERANCE;
+    let position_free = input.control_interface == ControlInterface::Velocity;
+    (0..out.profiles.len()).find(|&k| {
+        if !input.is_enabled(k) {
+            return false;
+        }
+        // The profile's own end: without synchronisation a joint may finish before the
+        // trajectory does (and then moves on with its final acceleration).
+        let [p, v, a] = out.profiles[k].end_state();
+        let (p0, pf) = (input.current.position[k], input.target.position[k]);
+        let position_ok = position_free || (p - pf).abs() <= tol * 1f64.max(p0.abs()).max(pf.abs());
+        let velocity_ok =
+            (v - input.target.velocity[k]).abs() <= tol * input.max_velocity[k].max(1.0);
+        let acceleration_ok =
+            (a - input.target.acceleration[k]).abs() <= tol * input.max_acceleration[k].max(1.0);
+        !(position_ok && velocity_ok && acceleration_ok)
+    })
+}
+
 /// The most gaps one joint's feasible durations can show here.
 pub const MAX_GAPS: usize = extremal::MAX_INTERVALS - 1;
 
@@ -379,7 +408,24 @@ impl Otg {
 
     /// Solves `input` into `out` (sized by [`OtgTrajectory::new`] for the same joint count).
     /// Bad input is an `Err`; `Ok(OtgStatus::Failed)` reports a numerical failure.
+    ///
+    /// Every solved trajectory is checked before it is returned: each enabled joint's profile
+    /// must end in its target state (see [`FINAL_STATE_TOLERANCE`]), so that a profile whose
+    /// digits were lost (limits far apart within [`OTG_LIMIT_RANGE`]) is `Failed`, never a
+    /// wrong answer.
     pub fn calculate(&mut self, input: &OtgInput, out: &mut OtgTrajectory) -> Result<OtgStatus> {
+        let status = self.solve(input, out)?;
+        if status != OtgStatus::Solved {
+            return Ok(status);
+        }
+        Ok(match final_state_error(input, out) {
+            Some(joint) => OtgStatus::Failed { joint },
+            None => OtgStatus::Solved,
+        })
+    }
+
+    /// [`calculate`](Self::calculate) before the check of the final state.
+    fn solve(&mut self, input: &OtgInput, out: &mut OtgTrajectory) -> Result<OtgStatus> {
         let n = self.joints.len();
         check_len("current.position", input.dofs(), n)?;
         check_len("trajectory joints", out.profiles.len(), n)?;
