@@ -1,6 +1,6 @@
 //! The command line's own per-line and per-request functions (`arkad_cli::entry_points`):
-//! the answers of the `eval`, `ik --batch` and `otg --batch` streams and the viewer's HTTP
-//! exchange, from bytes to bytes, exactly as the commands run them.
+//! the answers of the `eval`, `ik --batch`, `otg --batch` and `collision --batch` streams and
+//! the viewer's HTTP exchange, from bytes to bytes, exactly as the commands run them.
 
 use std::sync::{Mutex, OnceLock};
 
@@ -67,6 +67,42 @@ pub fn cli_otg(data: &[u8]) {
     if let Some(d) = answer.get("duration") {
         let d = d.as_f64().unwrap_or(f64::NAN);
         assert!(d.is_finite() && d >= 0.0, "otg: duration {d}");
+    }
+}
+
+/// A three-link arm whose collision geometry is one of each primitive (box, cylinder,
+/// sphere), so that every pair kind of the checker is exercised at fuzzing speed.
+const COLLISION_ARM: &str = r#"<robot name="fuzz_arm">
+  <link name="base"><collision><geometry><box size="0.2 0.2 0.1"/></geometry></collision></link>
+  <link name="upper"><collision><origin xyz="0 0 0.2"/><geometry><cylinder radius="0.04" length="0.4"/></geometry></collision></link>
+  <link name="fore"><collision><origin xyz="0 0 0.15"/><geometry><sphere radius="0.06"/></geometry></collision></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="upper"/><origin xyz="0 0 0.05"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0 0 0.4"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>"#;
+
+/// Target `collision_batch`: one line through `arkad collision --batch`'s answer for
+/// [`COLLISION_ARM`]; no `null` outside an error record, and a distance is never negative.
+pub fn collision_batch(data: &[u8]) {
+    use arkad::collision::{CollisionChecker, CollisionData, CollisionOptions};
+    static CHECKER: OnceLock<(CollisionChecker, Mutex<CollisionData>)> = OnceLock::new();
+    let (checker, d) = CHECKER.get_or_init(|| {
+        let model = match arkad::model::urdf::from_urdf_str(COLLISION_ARM, "fuzz_arm.urdf") {
+            Ok(m) => m,
+            Err(e) => panic!("the fuzz arm does not load: {e}"),
+        };
+        match CollisionChecker::new(&model, &CollisionOptions::new()) {
+            Ok(c) => {
+                let d = Mutex::new(c.data());
+                (c, d)
+            }
+            Err(e) => panic!("the fuzz arm's checker is refused: {e}"),
+        }
+    });
+    let mut d = d.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let answer = streams::collision_line(checker, &mut d, data);
+    assert_no_null(&answer, "collision");
+    if let Some(m) = answer.get("min_distance").and_then(Value::as_f64) {
+        assert!(m >= 0.0, "collision: min_distance {m}");
     }
 }
 

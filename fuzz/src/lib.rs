@@ -22,7 +22,7 @@ pub mod parallel;
 pub mod streams;
 pub mod xacro;
 
-pub use cli::{cli_eval, cli_ik, cli_otg, view_http};
+pub use cli::{cli_eval, cli_ik, cli_otg, collision_batch, view_http};
 pub use csv::csv;
 pub use mesh::mesh;
 pub use model::{toml_robot, urdf};

@@ -24,7 +24,10 @@ pub fn mesh(data: &[u8]) {
     for part in &mesh.parts {
         let n = part.vertices.len();
         for t in &part.triangles {
-            assert!(t.iter().all(|&i| (i as usize) < n), "index beyond {n} vertices: {t:?}");
+            assert!(
+                t.iter().all(|&i| (i as usize) < n),
+                "index beyond {n} vertices: {t:?}"
+            );
         }
         for v in &part.vertices {
             crate::assert_finite("mesh vertex", v);

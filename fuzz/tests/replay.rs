@@ -22,6 +22,7 @@ const TARGETS: &[(&str, Target)] = &[
     ("cli_eval", arkad_fuzz::cli_eval),
     ("cli_ik", arkad_fuzz::cli_ik),
     ("cli_otg", arkad_fuzz::cli_otg),
+    ("collision_batch", arkad_fuzz::collision_batch),
     ("view_http", arkad_fuzz::view_http),
     ("mesh", arkad_fuzz::mesh),
     ("xacro", arkad_fuzz::xacro),

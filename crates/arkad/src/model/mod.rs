@@ -476,7 +476,7 @@ impl Model {
     }
 
     /// The visual and collision elements of the links that have any, in frame order (see
-    /// [`geometry`](crate::model::geometry) for the frames their poses are in).
+    /// [`Geometry::origin`] for the frames their poses are in).
     pub fn geometry(&self) -> &[LinkGeometry] {
         &self.geometry
     }

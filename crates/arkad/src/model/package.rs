@@ -1,21 +1,6 @@
 //! Where the files a robot description names are: `package://NAME/rest`, `file://` and
-//! relative URIs, resolved the way ROS tools do, with arkad's own search path first.
-//!
-//! [`PackageResolver::find_package`] looks for a package `NAME`, in this order:
-//!
-//! 1. the directories given explicitly ([`PackageResolver::with_package`]: the CLI's
-//!    `--package-path NAME=DIR`, repeatable), then those of the `ARKAD_PACKAGE_PATH`
-//!    variable (`NAME=DIR` pairs separated by `:`);
-//! 2. each directory of `ROS_PACKAGE_PATH` (ROS 1, `:`-separated) and each prefix of
-//!    `AMENT_PREFIX_PATH` (ROS 2): the directory itself or one below it (`DIR/*`, searched
-//!    one level deep as `rospack` does for a package's own folder) whose `package.xml` has
-//!    `<name>NAME</name>`, or `PREFIX/share/NAME` (the ament layout);
-//! 3. a directory called `NAME` among the ancestors of the description file, or beside one
-//!    of them (a package checked out next to the one being read).
-//!
-//! `file://PATH` is `PATH` (absolute, or relative to the description file's directory, as is a
-//! URI without a scheme). A file that does not exist is not resolved: the caller gets every
-//! path tried, to name in its warning.
+//! relative URIs, resolved the way ROS tools do, with arkad's own search path first
+//! ([`PackageResolver`]).
 
 use std::path::{Path, PathBuf};
 
@@ -24,8 +9,23 @@ use crate::error::{Error, Result};
 /// The environment variable of arkad's own package path: `NAME=DIR` pairs separated by `:`.
 pub const ARKAD_PACKAGE_PATH: &str = "ARKAD_PACKAGE_PATH";
 
-/// Resolves `package://` and file URIs of one robot description (see the [module
-/// documentation](self) for the search order).
+/// Resolves `package://` and file URIs of one robot description.
+///
+/// [`PackageResolver::find_package`] looks for a package `NAME`, in this order:
+///
+/// 1. the directories given explicitly ([`PackageResolver::with_package`]: the CLI's
+///    `--package-path NAME=DIR`, repeatable), then those of the `ARKAD_PACKAGE_PATH`
+///    variable (`NAME=DIR` pairs separated by `:`);
+/// 2. each directory of `ROS_PACKAGE_PATH` (ROS 1, `:`-separated) and each prefix of
+///    `AMENT_PREFIX_PATH` (ROS 2): the directory itself or one below it (`DIR/*`, searched
+///    one level deep as `rospack` does for a package's own folder) whose `package.xml` has
+///    `<name>NAME</name>`, or `PREFIX/share/NAME` (the ament layout);
+/// 3. a directory called `NAME` among the ancestors of the description file, or beside one
+///    of them (a package checked out next to the one being read).
+///
+/// `file://PATH` is `PATH` (absolute, or relative to the description file's directory, as is a
+/// URI without a scheme). A file that does not exist is not resolved: the caller gets every
+/// path tried, to name in its warning.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PackageResolver {
     /// Explicit `NAME → DIR` mappings, first given first.
@@ -120,8 +120,8 @@ impl PackageResolver {
         self.description_file.as_deref()
     }
 
-    /// The directory of package `name`, searched in the order of the [module
-    /// documentation](self); `None` when no candidate exists.
+    /// The directory of package `name`, searched in the order of the [type
+    /// documentation](PackageResolver); `None` when no candidate exists.
     pub fn find_package(&self, name: &str) -> Option<PathBuf> {
         self.package_candidates(name)
             .into_iter()

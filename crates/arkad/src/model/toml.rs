@@ -40,7 +40,7 @@
 //! `xyz`/`rpy` in its parent frame. `ee` names the end-effector frame, `tool` its tool.
 //!
 //! **Geometry** (either form): one `[[geometry]]` table per visual or collision element of a
-//! link (see [`Geometry`](super::Geometry)), its pose `xyz`/`rpy` in the frame called `link`:
+//! link (see [`super::Geometry`]), its pose `xyz`/`rpy` in the frame called `link`:
 //!
 //! ```toml
 //! [[geometry]]
