@@ -146,6 +146,7 @@ enum Command {
 
 /// Parses the command line, runs the command and maps its outcome to the exit code.
 pub fn run() -> ExitCode {
+    quiet_mesh_reader_panics();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {
@@ -210,4 +211,19 @@ pub fn run() -> ExitCode {
             ExitCode::from(1)
         }
     }
+}
+
+/// mesh-loader can panic on a malformed mesh file; the library catches the panic and reports
+/// the file as a one-line warning, so the panic message is not printed as well (the CLI prints
+/// one line per fault). Every other panic keeps the default report.
+fn quiet_mesh_reader_panics() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let in_mesh_reader = info
+            .location()
+            .is_some_and(|l| l.file().contains("mesh-loader"));
+        if !in_mesh_reader {
+            default(info);
+        }
+    }));
 }

@@ -220,3 +220,35 @@ fn targets_beyond_the_double_range_are_bad_input() {
     assert_eq!(out.status.code(), Some(3));
     assert!(!String::from_utf8_lossy(&out.stdout).contains("null"));
 }
+
+/// A COLLADA file that makes mesh-loader panic (the fuzz regression
+/// `collada-undefined-source`): one warning line naming the link and the file, no panic
+/// message, and the model still loads.
+#[test]
+fn a_mesh_that_panics_its_reader_is_one_warning_line() {
+    let fuzz_input = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fuzz/regressions/mesh/collada-undefined-source"
+    ))
+    .unwrap();
+    // The fuzz input's first byte selects the format; the rest is the file.
+    let dae = tmp(
+        "panicking.dae",
+        std::str::from_utf8(&fuzz_input[1..]).unwrap(),
+    );
+    let urdf = tmp(
+        "panicking-mesh.urdf",
+        &format!(
+            r#"<robot name="r"><link name="a"><visual><geometry><mesh filename="{}"/></geometry></visual></link><link name="b"/><joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#,
+            dae.display()
+        ),
+    );
+    let out = arkad(&["info", urdf.to_str().unwrap(), "--geometry"]);
+    assert_eq!(out.status.code(), Some(0));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("link 'a'") && !stderr.contains("panicked"),
+        "{stderr}"
+    );
+}
