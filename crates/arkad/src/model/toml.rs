@@ -645,6 +645,26 @@ fn finite_scalar(what: &str, field: &str, v: f64) -> std::result::Result<(), Str
     }
 }
 
+/// `e` as a parse error of `source_name` at the line of the key its
+/// [`Error::InvalidArgument`] names (`span_of` finds that key's span in `text`): how the
+/// parallel-robot files name file:line for a bad number.
+pub(crate) fn at_line_of_key(
+    e: Error,
+    text: &str,
+    source_name: &str,
+    span_of: impl Fn(&str) -> Option<std::ops::Range<usize>>,
+) -> Error {
+    let line = match &e {
+        Error::InvalidArgument { what, .. } => span_of(what).and_then(|span| line_at(text, span)),
+        _ => None,
+    };
+    Error::Parse {
+        source_name: source_name.to_string(),
+        line,
+        message: e.to_string(),
+    }
+}
+
 /// The 1-based line where an entry starts (`span` from [`toml::Spanned`]), so that its
 /// errors name file:line.
 pub(crate) fn line_at(text: &str, span: std::ops::Range<usize>) -> Option<usize> {

@@ -9,6 +9,7 @@
 //! run `ARKAD_OTG_CASES=100000 cargo test --release -p arkad --test it trajectory_otg::` before a
 //! release).
 
+use super::trajectory_otg_modes::ruckig_input;
 use arkad::trajectory::otg::{KinematicState, Otg, OtgInput, OtgStatus, OtgTrajectory};
 use rand::{Rng, SeedableRng};
 use rsruckig::prelude::*;
@@ -49,23 +50,6 @@ fn random_input(rng: &mut impl Rng, rest: bool) -> OtgInput {
         }
     }
     inp
-}
-
-fn ruckig_input(inp: &OtgInput) -> InputParameter<DOF> {
-    let mut r = InputParameter::new(None);
-    for k in 0..DOF {
-        r.current_position[k] = inp.current.position[k];
-        r.current_velocity[k] = inp.current.velocity[k];
-        r.current_acceleration[k] = inp.current.acceleration[k];
-        r.target_position[k] = inp.target.position[k];
-        r.target_velocity[k] = inp.target.velocity[k];
-        r.target_acceleration[k] = inp.target.acceleration[k];
-        r.max_velocity[k] = inp.max_velocity[k];
-        r.max_acceleration[k] = inp.max_acceleration[k];
-        r.max_jerk[k] = inp.max_jerk[k];
-    }
-    r.minimum_duration = inp.minimum_duration;
-    r
 }
 
 /// Ruckig's duration, or `None` when its validation rejects the input.

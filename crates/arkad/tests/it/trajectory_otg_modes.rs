@@ -47,7 +47,9 @@ fn random_input(rng: &mut impl Rng) -> OtgInput {
     inp
 }
 
-fn ruckig_input(inp: &OtgInput) -> InputParameter<DOF> {
+/// The same problem as Ruckig's input (its defaults are arkad's: time synchronisation, the
+/// position interface, every joint enabled).
+pub(crate) fn ruckig_input(inp: &OtgInput) -> InputParameter<DOF> {
     let mut r = InputParameter::new(None);
     for k in 0..DOF {
         r.current_position[k] = inp.current.position[k];

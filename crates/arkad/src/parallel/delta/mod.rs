@@ -297,17 +297,7 @@ impl DeltaRobot {
         };
         // A bad number names file:line of its key.
         let at_key = |e: Error| {
-            let line = match &e {
-                Error::InvalidArgument { what, .. } => file
-                    .span_of(what)
-                    .and_then(|span| crate::model::toml::line_at(text, span)),
-                _ => None,
-            };
-            Error::Parse {
-                source_name: source_name.to_string(),
-                line,
-                message: e.to_string(),
-            }
+            crate::model::toml::at_line_of_key(e, text, source_name, |w| file.span_of(w))
         };
         if let Some(kind) = &file.kind {
             if kind != "delta" {

@@ -651,17 +651,7 @@ impl StewartPlatform {
         }
         // A bad number names file:line of its value.
         let at_value = |e: Error| {
-            let line = match &e {
-                Error::InvalidArgument { what, .. } => file
-                    .span_of(what)
-                    .and_then(|span| crate::model::toml::line_at(text, span)),
-                _ => None,
-            };
-            Error::Parse {
-                source_name: source_name.to_string(),
-                line,
-                message: e.to_string(),
-            }
+            crate::model::toml::at_line_of_key(e, text, source_name, |w| file.span_of(w))
         };
         let points = |what: &str, v: &[toml::Spanned<[f64; 3]>]| -> Result<[Vector3<f64>; 6]> {
             if v.len() != 6 {
