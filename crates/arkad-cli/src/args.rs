@@ -9,7 +9,6 @@ use std::io::Read;
 use std::path::Path;
 
 use arkad::model::robots::{self, LoadOptions, Loaded};
-use arkad::model::xacro::{self, XacroOptions};
 use arkad::model::{JointKind, PackageResolver};
 use arkad::spatial::{Inertia, Transform, TransformExt};
 use arkad::Model;
@@ -322,40 +321,8 @@ impl RobotArgs {
         if text.trim().is_empty() {
             return Err(CliError::Input("ROBOT '-': standard input is empty".into()));
         }
-        const SOURCE: &str = "<stdin>";
         let dir = std::env::current_dir().unwrap_or_default();
-        let anchor = dir.join(SOURCE);
-        let is_xml = text
-            .trim_start_matches('\u{feff}')
-            .trim_start()
-            .starts_with('<');
-        let is_xacro = is_xml && xacro::looks_like_xacro(&text);
-        if !is_xacro && !options.xacro_args.is_empty() {
-            let kind = if is_xml { "URDF" } else { "TOML" };
-            return Err(CliError::Input(format!(
-                "--xacro-arg: standard input holds {kind}, not xacro"
-            )));
-        }
-        let (full, expansion) = if !is_xml {
-            (arkad::model::toml::from_toml_str(&text, SOURCE)?, None)
-        } else if is_xacro {
-            let packages = options.packages.clone().with_description_file(&anchor);
-            let find = |name: &str| packages.find_package(name);
-            let xacro_options = options.xacro_args.iter().fold(
-                XacroOptions::new()
-                    .with_find_package(&find)
-                    .with_base_dir(dir.clone()),
-                |o, (n, v)| o.with_arg(n.clone(), v.clone()),
-            );
-            let urdf = xacro::expand_xacro_str(&text, SOURCE, &xacro_options)?;
-            let full = Model::from_urdf_str(&urdf, "<stdin> (expanded)")?;
-            (full, Some(urdf))
-        } else {
-            (Model::from_urdf_str(&text, SOURCE)?, None)
-        };
-        let mut loaded = robots::load_described(full, None, Some(&anchor), options)?;
-        loaded.expansion = expansion;
-        Ok(loaded)
+        Ok(robots::load_str(&text, "<stdin>", &dir, options)?)
     }
 
     /// The `--xacro-arg NAME=VALUE` pairs.

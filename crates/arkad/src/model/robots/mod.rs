@@ -223,49 +223,132 @@ pub struct LoadOptions {
 /// [`LoadOptions`]). The SRDF's names are checked against the full model; the reduced model
 /// carries it too.
 pub fn load_with(robot: &str, options: &LoadOptions) -> Result<Loaded> {
+    let described = describe(robot, options)?;
+    let file = described.is_file.then(|| Path::new(robot));
+    let mut loaded = load_described(described.full, described.default_ee, file, options)?;
+    loaded.expansion = described.expansion;
+    Ok(loaded)
+}
+
+/// A robot argument read, before its SRDF, meshes and chain.
+struct Described {
+    /// The whole model of the description.
+    full: Model,
+    /// The built-in's end effector when none is asked for.
+    default_ee: Option<&'static str>,
+    /// Whether the argument is a file (the place its SRDF, meshes and packages are found from).
+    is_file: bool,
+    /// The URDF text of a xacro description.
+    expansion: Option<String>,
+}
+
+/// Reads what a user typed as a robot, by its extension: `.urdf`/`.xml`, `.toml`, `.xacro`
+/// (expanded with `options`' arguments, `$(find)` by its package resolver), else a built-in
+/// name. `--xacro-arg` for anything but a xacro file is an error.
+fn describe(robot: &str, options: &LoadOptions) -> Result<Described> {
     let path = Path::new(robot);
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    let mut expansion = None;
-    let (full, default_ee, file) = match ext.as_deref() {
-        Some("urdf") | Some("xml") => (super::urdf::from_urdf_file(path)?, None, Some(path)),
-        Some("toml") => (super::toml::from_toml_file(path)?, None, Some(path)),
-        Some("xacro") => {
-            let packages = options.packages.clone().with_description_file(path);
-            let find = |name: &str| packages.find_package(name);
-            let xacro = options.xacro_args.iter().fold(
-                super::xacro::XacroOptions::new().with_find_package(&find),
-                |o, (n, v)| o.with_arg(n.clone(), v.clone()),
-            );
-            let urdf = super::xacro::expand_xacro_file(path, &xacro)?;
-            let full =
-                super::urdf::from_urdf_str(&urdf, &format!("{} (expanded)", path.display()))?;
-            expansion = Some(urdf);
-            (full, None, Some(path))
-        }
-        _ => {
-            let b = find(robot).ok_or_else(|| unknown_robot(robot))?;
-            (b.full_model()?, b.default_ee(), None)
-        }
+    let file = |full| Described {
+        full,
+        default_ee: None,
+        is_file: true,
+        expansion: None,
     };
-    if expansion.is_none() && !options.xacro_args.is_empty() {
+    if ext.as_deref() != Some("xacro") && !options.xacro_args.is_empty() {
         return Err(Error::invalid(
             "--xacro-arg",
             format!("'{robot}' is not a xacro description (.xacro)"),
         ));
     }
-    let mut loaded = load_described(full, default_ee, file, options)?;
+    Ok(match ext.as_deref() {
+        Some("urdf") | Some("xml") => file(super::urdf::from_urdf_file(path)?),
+        Some("toml") => file(super::toml::from_toml_file(path)?),
+        Some("xacro") => {
+            let urdf = expand_xacro(options, path, None)?;
+            let full =
+                super::urdf::from_urdf_str(&urdf, &format!("{} (expanded)", path.display()))?;
+            Described {
+                expansion: Some(urdf),
+                ..file(full)
+            }
+        }
+        _ => {
+            let b = find(robot).ok_or_else(|| unknown_robot(robot))?;
+            Described {
+                full: b.full_model()?,
+                default_ee: b.default_ee(),
+                is_file: false,
+                expansion: None,
+            }
+        }
+    })
+}
+
+/// Expands the xacro description at `file` with `options`' arguments, `$(find)` by its
+/// package resolver; with `text`, that text as if it were the file (its name only places
+/// relative includes and the search for packages; errors name `source_name` instead).
+fn expand_xacro(options: &LoadOptions, file: &Path, text: Option<(&str, &str)>) -> Result<String> {
+    let packages = options.packages.clone().with_description_file(file);
+    let find = |name: &str| packages.find_package(name);
+    let mut xacro = super::xacro::XacroOptions::new().with_find_package(&find);
+    for (n, v) in &options.xacro_args {
+        xacro = xacro.with_arg(n.clone(), v.clone());
+    }
+    match text {
+        None => super::xacro::expand_xacro_file(file, &xacro),
+        Some((text, source_name)) => {
+            if let Some(dir) = file.parent() {
+                xacro = xacro.with_base_dir(dir);
+            }
+            super::xacro::expand_xacro_str(text, source_name, &xacro)
+        }
+    }
+}
+
+/// [`load_with`] for a description given as text (standard input): TOML when it does not
+/// start with `<`, else xacro when it binds or uses the `xacro:` prefix, else URDF.
+/// `source_name` names it in errors; relative paths, `$(find)` and meshes resolve as for a
+/// file of that name in `dir`.
+pub fn load_str(
+    text: &str,
+    source_name: &str,
+    dir: &Path,
+    options: &LoadOptions,
+) -> Result<Loaded> {
+    let anchor = dir.join(source_name);
+    let is_xml = text
+        .trim_start_matches('\u{feff}')
+        .trim_start()
+        .starts_with('<');
+    let is_xacro = is_xml && super::xacro::looks_like_xacro(text);
+    if !is_xacro && !options.xacro_args.is_empty() {
+        let kind = if is_xml { "URDF" } else { "TOML" };
+        return Err(Error::invalid(
+            "--xacro-arg",
+            format!("{source_name} holds {kind}, not xacro"),
+        ));
+    }
+    let (full, expansion) = if !is_xml {
+        (super::toml::from_toml_str(text, source_name)?, None)
+    } else if is_xacro {
+        let urdf = expand_xacro(options, &anchor, Some((text, source_name)))?;
+        let full = super::urdf::from_urdf_str(&urdf, &format!("{source_name} (expanded)"))?;
+        (full, Some(urdf))
+    } else {
+        (super::urdf::from_urdf_str(text, source_name)?, None)
+    };
+    let mut loaded = load_described(full, None, Some(&anchor), options)?;
     loaded.expansion = expansion;
     Ok(loaded)
 }
 
-/// The steps of [`load_with`] after the description is read, for a description the caller
-/// read itself (standard input): the SRDF, the meshes (resolved against `file`, the
-/// description's path, when there is one), and the chain to the end effector (`default_ee`
-/// when `options` names none).
-pub fn load_described(
+/// The steps of [`load_with`] and [`load_str`] after the description is read: the SRDF,
+/// the meshes (resolved against `file`, the description's path, when there is one), and the
+/// chain to the end effector (`default_ee` when `options` names none).
+fn load_described(
     mut full: Model,
     default_ee: Option<&str>,
     file: Option<&Path>,
@@ -313,28 +396,17 @@ pub fn load_described(
     Ok(loaded)
 }
 
-/// Resolves what a user typed as a robot: a built-in name, a path to a `.urdf`, or a path to a
-/// `.toml`; then picks the end effector.
+/// Resolves what a user typed as a robot: a built-in name, a path to a `.urdf`, a `.toml` or a
+/// `.xacro` (its `$(find)` by the environment and the folders above it); then picks the end
+/// effector.
 ///
 /// For tree models (URDF) the result is reduced to the chain from the root to `ee` (or to the
 /// built-in's default end effector, or to the last link when the links form one chain; a
 /// branching URDF without `ee` is an error listing the leaf links). DH models have their tool
 /// frame as end effector and reject `ee`.
 pub fn load(robot: &str, ee: Option<&str>) -> Result<Loaded> {
-    let path = Path::new(robot);
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    let (full, default_ee) = match ext.as_deref() {
-        Some("urdf") | Some("xml") => (super::urdf::from_urdf_file(path)?, None),
-        Some("toml") => (super::toml::from_toml_file(path)?, None),
-        _ => {
-            let b = find(robot).ok_or_else(|| unknown_robot(robot))?;
-            (b.full_model()?, b.default_ee())
-        }
-    };
-    chain(full, ee, default_ee)
+    let described = describe(robot, &LoadOptions::default())?;
+    chain(described.full, ee, described.default_ee)
 }
 
 /// Picks the end effector of a loaded model, as [`load`] does: a DH model keeps its tool frame
