@@ -12,7 +12,7 @@ use super::scene::Scene;
 use super::shapes::{element_shape, to_point, to_pose, MeshMode};
 use crate::error::{Error, Result};
 use crate::kinematics::{forward_kinematics, update_frames};
-use crate::model::{Data, Model, PackageResolver};
+use crate::model::{Data, Model};
 
 /// What to build a [`CollisionChecker`] with. The default: exact meshes, no pair disabled,
 /// no obstacles.
@@ -29,9 +29,6 @@ pub struct CollisionOptions {
     pub pairs: Option<Vec<(String, String)>>,
     /// Obstacles fixed in the world.
     pub scene: Scene,
-    /// Resolves the mesh URIs the model left unresolved (its `Mesh::path` is `None`):
-    /// typically `PackageResolver::from_env()?.with_description_file(urdf)`.
-    pub resolver: Option<PackageResolver>,
 }
 
 impl CollisionOptions {
@@ -143,12 +140,10 @@ impl CollisionChecker {
             let start = shapes.len();
             for (k, e) in g.collisions.iter().enumerate() {
                 let (shape, frame_from_shape) =
-                    element_shape(e, options.mesh_mode, options.resolver.as_ref()).map_err(
-                        |why| Error::InvalidArgument {
-                            what: format!("collision element {k} of link '{}'", g.link),
-                            why,
-                        },
-                    )?;
+                    element_shape(e, options.mesh_mode).map_err(|why| Error::InvalidArgument {
+                        what: format!("collision element {k} of link '{}'", g.link),
+                        why,
+                    })?;
                 shapes.push(PlacedShape {
                     shape,
                     frame_from_shape,
@@ -163,10 +158,12 @@ impl CollisionChecker {
         }
         let n_links = bodies.len();
         for o in &options.scene.obstacles {
-            let (shape, world_from_shape) = element_shape(&o.geometry, options.mesh_mode, None)
-                .map_err(|why| Error::InvalidArgument {
-                    what: format!("obstacle '{}'", o.name),
-                    why,
+            let (shape, world_from_shape) =
+                element_shape(&o.geometry, options.mesh_mode).map_err(|why| {
+                    Error::InvalidArgument {
+                        what: format!("obstacle '{}'", o.name),
+                        why,
+                    }
                 })?;
             if bodies.iter().any(|b| b.name == o.name) {
                 return Err(Error::InvalidArgument {

@@ -188,6 +188,7 @@ impl ObstacleEntry {
                 let path = dir.map_or_else(|| file.clone(), |d| d.join(file));
                 let mut mesh =
                     Mesh::new(file.display().to_string(), self.scale.unwrap_or([1.0; 3]));
+                mesh.data = Some(std::sync::Arc::new(read_mesh(&path)?));
                 mesh.path = Some(path);
                 Shape::Mesh(mesh)
             }
@@ -203,4 +204,19 @@ impl ObstacleEntry {
         );
         Ok(Geometry::new(origin, shape))
     }
+}
+
+/// The triangles of an obstacle's mesh file, by the model's reader (STL, COLLADA, OBJ).
+#[cfg(all(feature = "toml", feature = "meshes"))]
+fn read_mesh(path: &Path) -> std::result::Result<crate::model::MeshData, String> {
+    crate::model::mesh::read_mesh_file(path).map_err(|e| format!("mesh {}: {e}", path.display()))
+}
+
+/// Without the `meshes` feature no mesh file is read.
+#[cfg(all(feature = "toml", not(feature = "meshes")))]
+fn read_mesh(path: &Path) -> std::result::Result<crate::model::MeshData, String> {
+    Err(format!(
+        "mesh {}: mesh files are read only with the `meshes` feature",
+        path.display()
+    ))
 }

@@ -8,7 +8,7 @@ use nalgebra::{Point3, UnitQuaternion};
 use parry3d_f64::math::{Pose, Rot3, Vector};
 use parry3d_f64::shape::SharedShape;
 
-use crate::model::{Geometry, PackageResolver, Shape};
+use crate::model::{Geometry, Shape};
 use crate::spatial::Transform;
 
 /// How the checker represents a mesh.
@@ -52,11 +52,7 @@ pub(crate) fn to_point(v: Vector) -> Point3<f64> {
 
 /// The parry shape of one collision element and its pose in the link frame; `Err` says why
 /// the element cannot be used (a mesh that was not read, a degenerate hull).
-pub(crate) fn element_shape(
-    e: &Geometry,
-    mode: MeshMode,
-    resolver: Option<&PackageResolver>,
-) -> Result<(SharedShape, Pose), String> {
+pub(crate) fn element_shape(e: &Geometry, mode: MeshMode) -> Result<(SharedShape, Pose), String> {
     let origin = to_pose(&e.origin);
     let shape = match &e.shape {
         Shape::Box { size } => box_shape(size)?,
@@ -69,7 +65,7 @@ pub(crate) fn element_shape(
             ));
         }
         Shape::Mesh(m) => {
-            let (vertices, triangles) = mesh_triangles(m, resolver)?;
+            let (vertices, triangles) = mesh_triangles(m)?;
             mesh_shape(vertices, triangles, mode)?
         }
     };
@@ -107,50 +103,26 @@ pub(crate) fn mesh_shape(
     }
 }
 
-/// The mesh's scaled vertices and triangles: the model's triangles when they were read
-/// ([`Model::with_meshes`](crate::Model::with_meshes)), else the file its URI resolves to
-/// (the model's path, or `resolver`), read by the model's mesh reader.
-fn mesh_triangles(
-    m: &crate::model::Mesh,
-    resolver: Option<&PackageResolver>,
-) -> Result<(Vec<Vector>, Vec<[u32; 3]>), String> {
+/// The mesh's scaled vertices and triangles, from the triangles the model read
+/// ([`Model::with_meshes`](crate::Model::with_meshes); a scene reads its own).
+fn mesh_triangles(m: &crate::model::Mesh) -> Result<(Vec<Vector>, Vec<[u32; 3]>), String> {
+    let data = m.data.as_ref().ok_or_else(|| {
+        format!(
+            "mesh '{}' was not read (load the model with its meshes)",
+            m.uri
+        )
+    })?;
     let s = m.scale;
-    let scaled = |v: [f64; 3]| Vector::new(v[0] * s[0], v[1] * s[1], v[2] * s[2]);
-    let flatten = |data: &crate::model::MeshData| {
-        let mut vertices = Vec::new();
-        let mut triangles = Vec::new();
-        for part in &data.parts {
-            let base = vertices.len() as u32;
-            vertices.extend(part.vertices.iter().map(|v| scaled(*v)));
-            triangles.extend(part.triangles.iter().map(|t| t.map(|i| i + base)));
-        }
-        (vertices, triangles)
-    };
-    if let Some(data) = &m.data {
-        return Ok(flatten(data));
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::new();
+    for part in &data.parts {
+        let base = vertices.len() as u32;
+        vertices.extend(
+            part.vertices
+                .iter()
+                .map(|v| Vector::new(v[0] * s[0], v[1] * s[1], v[2] * s[2])),
+        );
+        triangles.extend(part.triangles.iter().map(|t| t.map(|i| i + base)));
     }
-    let path = match (&m.path, resolver) {
-        (Some(p), _) => p.clone(),
-        (None, Some(r)) => r.resolve(&m.uri).map_err(|u| {
-            let tried: Vec<String> = u.tried.iter().map(|p| p.display().to_string()).collect();
-            format!("mesh '{}' not found (tried: {})", m.uri, tried.join(", "))
-        })?,
-        (None, None) => return Err(format!("mesh '{}' did not resolve to a file", m.uri)),
-    };
-    read_mesh(&path).map(|data| flatten(&data))
-}
-
-/// The triangles of a mesh file, by the model's reader (STL, COLLADA, OBJ).
-#[cfg(feature = "meshes")]
-fn read_mesh(path: &std::path::Path) -> Result<crate::model::MeshData, String> {
-    crate::model::mesh::read_mesh_file(path).map_err(|e| format!("{}: {e}", path.display()))
-}
-
-/// Without the `meshes` feature no mesh file is read.
-#[cfg(not(feature = "meshes"))]
-fn read_mesh(path: &std::path::Path) -> Result<crate::model::MeshData, String> {
-    Err(format!(
-        "{}: mesh files are read only with the `meshes` feature",
-        path.display()
-    ))
+    Ok((vertices, triangles))
 }
