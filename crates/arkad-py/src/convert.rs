@@ -2,29 +2,27 @@
 //! checked, and every result is a new float64 array the caller owns.
 
 use nalgebra::{DMatrix, Matrix4, Matrix6xX};
-use numpy::ndarray::{Array2, Array3};
+use numpy::ndarray::{Array2, Dimension, IntoDimension};
 use numpy::{
-    IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn,
-    PyUntypedArrayMethods,
+    dtype, IntoPyArray, PyArray, PyArray1, PyArray2, PyArray3, PyArrayDyn, PyArrayMethods,
+    PyReadonlyArrayDyn, PyUntypedArrayMethods,
 };
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::PyDict;
 
 use arkad::spatial::{Transform, TransformExt};
 
 /// `numpy.ascontiguousarray`, looked up once.
 static ASCONTIGUOUS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 
-/// Arrays up to this many values are copied out of NumPy rather than borrowed: for the small
-/// vectors of the single calls a copy costs less than NumPy's borrow tracking.
-const COPY_MAX_LEN: usize = 256;
-
-/// An argument's float64 values, borrowed from a C-contiguous array or copied out of it.
+/// An argument's float64 values, in a C-contiguous array.
 enum Values<'py> {
+    /// The array, read in place: for arguments that are only read while the GIL is held.
+    Held(Bound<'py, PyArrayDyn<f64>>),
+    /// A read-only borrow registered with NumPy's borrow tracking: for arguments read with
+    /// the GIL released (the batch calls).
     Borrowed(PyReadonlyArrayDyn<'py, f64>),
-    Copied { values: Vec<f64>, shape: Vec<usize> },
 }
 
 /// A float64, C-contiguous array holding an argument's values.
@@ -35,60 +33,74 @@ pub(crate) struct Arg<'py> {
 
 impl<'py> Arg<'py> {
     /// Converts `obj` (a NumPy array of any dtype and layout, a list, a tuple…) to float64.
-    /// An array that already is float64 and C-contiguous is used without conversion.
+    /// An array that already is float64 and C-contiguous is used without conversion or copy.
+    /// Its values are read in place, so they must only be read while the GIL is held (the
+    /// single calls); [`Arg::shared`] is for reading them with the GIL released.
     pub(crate) fn new(obj: &Bound<'py, PyAny>, name: &'static str) -> PyResult<Self> {
+        let values = Values::Held(Self::contiguous(obj, name)?);
+        Ok(Self { values, name })
+    }
+
+    /// [`Arg::new`] for arguments read with the GIL released: the values are borrowed through
+    /// NumPy's borrow tracking (which costs more than the single calls can afford).
+    pub(crate) fn shared(obj: &Bound<'py, PyAny>, name: &'static str) -> PyResult<Self> {
+        let array = Self::contiguous(obj, name)?;
+        let borrowed = array
+            .try_readonly()
+            .map_err(|_| PyValueError::new_err(format!("{name}: the array is being written")))?;
+        Ok(Self {
+            values: Values::Borrowed(borrowed),
+            name,
+        })
+    }
+
+    /// `obj` itself if it is a C-contiguous float64 array, else `numpy.ascontiguousarray`'s
+    /// float64 conversion of it.
+    fn contiguous(
+        obj: &Bound<'py, PyAny>,
+        name: &'static str,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
             if a.is_c_contiguous() {
-                if let Some(values) = Self::take(a) {
-                    return Ok(Self { values, name });
-                }
+                return Ok(a.clone());
             }
         }
         let py = obj.py();
         let convert = ASCONTIGUOUS.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
             Ok(py.import("numpy")?.getattr("ascontiguousarray")?.unbind())
         })?;
-        let kwargs = PyDict::new(py);
-        kwargs.set_item("dtype", "float64")?;
-        let converted = convert.bind(py).call((obj,), Some(&kwargs)).map_err(|e| {
-            PyValueError::new_err(format!("{name}: expected an array of numbers ({e})"))
-        })?;
-        let array = converted
-            .cast::<PyArrayDyn<f64>>()
-            .map_err(|_| PyValueError::new_err(format!("{name}: expected an array of numbers")))?;
-        let values = Self::take(array)
-            .ok_or_else(|| PyValueError::new_err(format!("{name}: the array is being written")))?;
-        Ok(Self { values, name })
-    }
-
-    /// Copies a small array, borrows a large one; `None` when it cannot be read.
-    fn take(a: &Bound<'py, PyArrayDyn<f64>>) -> Option<Values<'py>> {
-        if a.len() <= COPY_MAX_LEN {
-            let values = a.to_vec().ok()?;
-            return Some(Values::Copied {
-                values,
-                shape: a.shape().to_vec(),
-            });
-        }
-        a.try_readonly().ok().map(Values::Borrowed)
+        // `ascontiguousarray(a, dtype)`: the dtype positionally, so that no keyword dict is built.
+        let converted = convert
+            .bind(py)
+            .call1((obj, dtype::<f64>(py)))
+            .map_err(|e| {
+                PyValueError::new_err(format!("{name}: expected an array of numbers ({e})"))
+            })?;
+        converted
+            .cast_into::<PyArrayDyn<f64>>()
+            .map_err(|_| PyValueError::new_err(format!("{name}: expected an array of numbers")))
     }
 
     /// The shape of the array.
     pub(crate) fn shape(&self) -> &[usize] {
         match &self.values {
+            Values::Held(a) => a.shape(),
             Values::Borrowed(a) => a.shape(),
-            Values::Copied { shape, .. } => shape,
         }
     }
 
     /// The values, row-major.
     fn all(&self) -> PyResult<&[f64]> {
-        match &self.values {
-            Values::Borrowed(a) => a
-                .as_slice()
-                .map_err(|e| PyValueError::new_err(format!("{}: {e}", self.name))),
-            Values::Copied { values, .. } => Ok(values),
-        }
+        let values = match &self.values {
+            // SAFETY: the array is C-contiguous (checked or made so by `contiguous`); the
+            // reference held here keeps its buffer alive and in place (NumPy refuses to resize
+            // an array other references point to); `Arg::new` is only used for arguments read
+            // while the GIL is held, and nothing in this crate writes into an argument — the
+            // assumptions of NumPy's own `to_vec`.
+            Values::Held(a) => unsafe { a.as_slice() },
+            Values::Borrowed(a) => a.as_slice(),
+        };
+        values.map_err(|e| PyValueError::new_err(format!("{}: {e}", self.name)))
     }
 
     /// The values, row-major, after checking that the shape is `expected` (`None` = any
@@ -157,10 +169,33 @@ pub(crate) fn write_pose(t: &Transform, out: &mut [f64]) {
     }
 }
 
+/// A new C-ordered float64 array of shape `dims` whose values (row-major) `fill` writes; what
+/// `fill` returns is returned beside the array. The values are written straight into the
+/// array's own buffer (no intermediate `Vec`, no base object); they start as zeros.
+pub(crate) fn new_array<'py, D, R>(
+    py: Python<'py>,
+    dims: impl IntoDimension<Dim = D>,
+    fill: impl FnOnce(&mut [f64]) -> R,
+) -> (Bound<'py, PyArray<f64, D>>, R)
+where
+    D: Dimension,
+{
+    let array = PyArray::<f64, D>::zeros(py, dims, false);
+    let len = array.len();
+    let result = if len == 0 {
+        fill(&mut [])
+    } else {
+        // SAFETY: the array was just created C-contiguous with `len` float64 values and no
+        // other reference to it exists yet, so this slice is the only access to its buffer
+        // while it lives.
+        fill(unsafe { std::slice::from_raw_parts_mut(array.data(), len) })
+    };
+    (array, result)
+}
+
 /// A pose as a (4, 4) array.
 pub(crate) fn pose<'py>(py: Python<'py>, t: &Transform) -> Bound<'py, PyArray2<f64>> {
-    let m = t.to_matrix4();
-    Array2::from_shape_fn((4, 4), |(i, j)| m[(i, j)]).into_pyarray(py)
+    new_array(py, [4, 4], |out| write_pose(t, out)).0
 }
 
 /// Poses as a (k, 4, 4) array.
@@ -169,11 +204,12 @@ pub(crate) fn poses<'py, 'a>(
     ts: impl ExactSizeIterator<Item = &'a Transform>,
 ) -> PyResult<Bound<'py, PyArray3<f64>>> {
     let k = ts.len();
-    let mut v = vec![0.0; 16 * k];
-    for (t, out) in ts.zip(v.chunks_exact_mut(16)) {
-        write_pose(t, out);
-    }
-    array3(py, v, (k, 4, 4))
+    let (array, ()) = new_array(py, [k, 4, 4], |out| {
+        for (t, out) in ts.zip(out.chunks_exact_mut(16)) {
+            write_pose(t, out);
+        }
+    });
+    Ok(array)
 }
 
 /// A vector as a (n,) array.
@@ -183,12 +219,12 @@ pub(crate) fn vector<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64
 
 /// A matrix as a (rows, cols) array.
 pub(crate) fn matrix<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyArray2<f64>> {
-    Array2::from_shape_fn(m.shape(), |(i, j)| m[(i, j)]).into_pyarray(py)
+    new_array(py, [m.nrows(), m.ncols()], |out| write_rows(m, out)).0
 }
 
 /// A 6 × n Jacobian as a (6, n) array.
 pub(crate) fn jacobian<'py>(py: Python<'py>, m: &Matrix6xX<f64>) -> Bound<'py, PyArray2<f64>> {
-    Array2::from_shape_fn(m.shape(), |(i, j)| m[(i, j)]).into_pyarray(py)
+    new_array(py, [6, m.ncols()], |out| write_rows(m, out)).0
 }
 
 /// Writes a column-major matrix row-major into `out`.
@@ -213,17 +249,6 @@ pub(crate) fn array2<'py>(
     shape: (usize, usize),
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     Array2::from_shape_vec(shape, v)
-        .map(|a| a.into_pyarray(py))
-        .map_err(|e| PyRuntimeError::new_err(format!("internal: result buffer {e}")))
-}
-
-/// A row-major buffer as a 3-D array.
-pub(crate) fn array3<'py>(
-    py: Python<'py>,
-    v: Vec<f64>,
-    shape: (usize, usize, usize),
-) -> PyResult<Bound<'py, PyArray3<f64>>> {
-    Array3::from_shape_vec(shape, v)
         .map(|a| a.into_pyarray(py))
         .map_err(|e| PyRuntimeError::new_err(format!("internal: result buffer {e}")))
 }

@@ -180,7 +180,7 @@ pub(crate) fn solve_batch(
         .chunks_exact(16)
         .map(|v| convert::transform_from_rows(v, "Ts"))
         .collect::<PyResult<Vec<_>>>()?;
-    let seed_arg = q0.map(|q| Arg::new(q, "q0")).transpose()?;
+    let seed_arg = q0.map(|q| Arg::shared(q, "q0")).transpose()?;
     // One seed for every target, or one per target.
     let seeds: Option<(&[f64], usize)> = match &seed_arg {
         None => None,

@@ -1,7 +1,8 @@
 //! `arkad.Model`: an immutable robot model with one `Data` workspace for the single calls.
 
+use std::ops::{Deref, DerefMut};
 use std::path::Path;
-use std::sync::{Mutex, MutexGuard, PoisonError};
+use std::sync::{Mutex, MutexGuard, TryLockError};
 
 use arkad::dynamics::{self, DynamicsOptions};
 use arkad::kinematics::{
@@ -25,6 +26,32 @@ use crate::{batch, OrPy};
 pub struct PyModel {
     pub(crate) model: Model,
     data: Mutex<Data>,
+}
+
+/// The workspace of one single call: the model's own, or a fresh one while another thread
+/// holds that.
+enum DataGuard<'a> {
+    Shared(MutexGuard<'a, Data>),
+    Own(Box<Data>),
+}
+
+impl Deref for DataGuard<'_> {
+    type Target = Data;
+    fn deref(&self) -> &Data {
+        match self {
+            Self::Shared(d) => d,
+            Self::Own(d) => d,
+        }
+    }
+}
+
+impl DerefMut for DataGuard<'_> {
+    fn deref_mut(&mut self) -> &mut Data {
+        match self {
+            Self::Shared(d) => d,
+            Self::Own(d) => d,
+        }
+    }
 }
 
 /// The drive terms selected by `rigid`.
@@ -65,10 +92,16 @@ impl PyModel {
         Self { model, data }
     }
 
-    /// The workspace; a panic in an earlier call cannot leave it unusable (every algorithm
-    /// overwrites what it reads).
-    fn data(&self) -> MutexGuard<'_, Data> {
-        self.data.lock().unwrap_or_else(PoisonError::into_inner)
+    /// The workspace: the preallocated one, so that a single call allocates no `Data`; a fresh
+    /// one when another thread is using it (never waiting for it, with or without the GIL). A
+    /// panic in an earlier call cannot leave it unusable (every algorithm overwrites what it
+    /// reads).
+    fn data(&self) -> DataGuard<'_> {
+        match self.data.try_lock() {
+            Ok(d) => DataGuard::Shared(d),
+            Err(TryLockError::Poisoned(p)) => DataGuard::Shared(p.into_inner()),
+            Err(TryLockError::WouldBlock) => DataGuard::Own(Box::new(self.model.data())),
+        }
     }
 
     /// An (nq,) argument.
