@@ -180,15 +180,20 @@ pub(crate) fn new_array<'py, D, R>(
 where
     D: Dimension,
 {
-    let array = PyArray::<f64, D>::zeros(py, dims, false);
+    // SAFETY: `PyArray::new` leaves the buffer uninitialised; it is zeroed below before any
+    // reference to it exists (cheaper than `PyArray::zeros`, NumPy's generic zero fill).
+    let array = unsafe { PyArray::<f64, D>::new(py, dims, false) };
     let len = array.len();
     let result = if len == 0 {
         fill(&mut [])
     } else {
         // SAFETY: the array was just created C-contiguous with `len` float64 values and no
         // other reference to it exists yet, so this slice is the only access to its buffer
-        // while it lives.
-        fill(unsafe { std::slice::from_raw_parts_mut(array.data(), len) })
+        // while it lives; the values are zeroed before the slice is made.
+        unsafe {
+            std::ptr::write_bytes(array.data(), 0, len);
+            fill(std::slice::from_raw_parts_mut(array.data(), len))
+        }
     };
     (array, result)
 }

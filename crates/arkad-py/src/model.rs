@@ -65,6 +65,11 @@ pub(crate) fn options(rigid: bool) -> DynamicsOptions {
 
 /// Parses a Jacobian frame argument.
 pub(crate) fn reference_frame(frame: &str) -> PyResult<ReferenceFrame> {
+    // The default, as the signatures spell it, without the library's normalising parse (two
+    // allocations, as much as the Jacobian's own output array).
+    if frame == "aligned" {
+        return Ok(ReferenceFrame::LocalWorldAligned);
+    }
     frame
         .parse()
         .map_err(|e| PyValueError::new_err(format!("frame: {e}")))
