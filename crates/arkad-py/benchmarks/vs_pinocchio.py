@@ -1,7 +1,7 @@
 """arkad's Python bindings against Pinocchio's, per call from Python with NumPy in and out.
 
     python3 crates/arkad-py/benchmarks/vs_pinocchio.py [--robots panda,ur5,iiwa] [--calls 20000]
-        [--batch 100000] [--rounds 3]
+        [--batch 100000] [--rounds 7] [--pin-cpu 1]
 
 Run with any python3: the script makes its own venv under target/python/bench, installs
 pin==4.1.0, numpy and this package (pip install ./crates/arkad-py) into it, and re-runs itself
@@ -9,14 +9,19 @@ there. Rigid-body dynamics on both sides (rigid=True; Pinocchio models no drives
 m.fk vs forwardKinematics + updateFramePlacement + .homogeneous, m.jacobian vs
 computeFrameJacobian(LOCAL_WORLD_ALIGNED), m.rnea vs rnea, m.aba vs aba. Batches: fk_batch,
 jacobian_batch, rnea_batch, aba_batch over N configurations vs a Python loop over the same
-Pinocchio calls. Each measurement alternates arkad and Pinocchio in rounds and keeps each
-one's best round (this VM drifts 20-40 %); ratios are arkad time / Pinocchio time.
+Pinocchio calls. Each measurement alternates arkad and Pinocchio in rounds (this VM drifts
+20-40 % and is shared): the table gives each side's best round, the ratio of those bests and
+the median of the rounds' own ratios, arkad time / Pinocchio time, and the speed-up that
+median means. The single calls run pinned to one core (--pin-cpu, -1 for none); the batches
+use every core (rayon's pool starts before the pinning). The load average is printed before
+and after.
 """
 
 import argparse
 import json
 import os
 import pathlib
+import statistics
 import subprocess
 import sys
 import time
@@ -41,15 +46,23 @@ def ensure_venv():
     os.execv(str(python), [str(python), __file__] + sys.argv[1:])
 
 
-def best_of(rounds, fns):
-    """Alternates the functions `rounds` times; each one's best time (s)."""
-    best = [float("inf")] * len(fns)
+def rounds_of(rounds, fns):
+    """Alternates the functions `rounds` times; the times (s) of each round, one per function."""
+    times = []
     for _ in range(rounds):
-        for k, f in enumerate(fns):
+        row = []
+        for f in fns:
             t0 = time.perf_counter()
             f()
-            best[k] = min(best[k], time.perf_counter() - t0)
-    return best
+            row.append(time.perf_counter() - t0)
+        times.append(row)
+    return times
+
+
+def summary(times, count):
+    """Best time per call of each side, the ratio of the bests and the median round ratio."""
+    ours, theirs = min(t[0] for t in times) / count, min(t[1] for t in times) / count
+    return ours, theirs, ours / theirs, statistics.median(t[0] / t[1] for t in times)
 
 
 def models(robot):
@@ -70,7 +83,7 @@ def models(robot):
     return m, model, model.createData(), fid, np
 
 
-def run(robot, calls, batch, rounds):
+def run(robot, calls, batch, rounds, pin_cpu):
     import pinocchio as pin
 
     m, model, data, fid, np = models(robot)
@@ -106,9 +119,13 @@ def run(robot, calls, batch, rounds):
         ("aba", loop(lambda: m.aba(q, v, tau, rigid=True)), loop(lambda: pin.aba(model, data, q, v, tau))),
     ]
     rows = []
+    everywhere = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else None
+    if pin_cpu >= 0 and everywhere is not None:
+        os.sched_setaffinity(0, {pin_cpu})
     for name, ours, theirs in single:
-        t = best_of(rounds, [ours, theirs])
-        rows.append((robot, name, t[0] / calls, t[1] / calls))
+        rows.append((robot, name) + summary(rounds_of(rounds, [ours, theirs]), calls))
+    if everywhere is not None:
+        os.sched_setaffinity(0, everywhere)
     batches = [
         ("fk_batch", lambda: m.fk_batch(Q), lambda: [pin_fk(Q[i]) for i in range(batch)]),
         ("jacobian_batch", lambda: m.jacobian_batch(Q), lambda: [pin_jac(Q[i]) for i in range(batch)]),
@@ -118,8 +135,7 @@ def run(robot, calls, batch, rounds):
          lambda: [pin.aba(model, data, Q[i], V[i], TAU[i]) for i in range(batch)]),
     ]
     for name, ours, theirs in batches:
-        t = best_of(rounds, [ours, theirs])
-        rows.append((robot, name, t[0] / batch, t[1] / batch))
+        rows.append((robot, name) + summary(rounds_of(rounds, [ours, theirs]), batch))
     return rows
 
 
@@ -128,20 +144,30 @@ def main():
     p.add_argument("--robots", default="panda,ur5,iiwa")
     p.add_argument("--calls", type=int, default=20000)
     p.add_argument("--batch", type=int, default=100000)
-    p.add_argument("--rounds", type=int, default=3)
+    p.add_argument("--rounds", type=int, default=7)
+    p.add_argument("--pin-cpu", type=int, default=1 if (os.cpu_count() or 1) > 1 else -1)
     args = p.parse_args()
     ensure_venv()
     import pinocchio as pin
 
     import arkad
 
-    print(f"arkad {arkad.__version__}, Pinocchio {pin.__version__}, {os.cpu_count()} cores; "
-          f"single calls x{args.calls}, batches of {args.batch}, best of {args.rounds} alternating rounds")
-    print(f"{'robot':<8} {'call':<15} {'arkad ns':>10} {'pin ns':>10} {'ratio':>7} {'speed-up':>9}")
+    print(f"arkad {arkad.__version__}, Pinocchio {pin.__version__}, {os.cpu_count()} cores, "
+          f"load {load()}; single calls x{args.calls} (pinned to cpu {args.pin_cpu}), "
+          f"batches of {args.batch}, {args.rounds} alternating rounds")
+    print(f"{'robot':<8} {'call':<15} {'arkad ns':>10} {'pin ns':>10} {'best':>6} {'median':>7} "
+          f"{'speed-up':>9}")
     for robot in args.robots.split(","):
-        for r, name, ours, theirs in run(robot, args.calls, args.batch, args.rounds):
-            print(f"{r:<8} {name:<15} {ours * 1e9:>10.0f} {theirs * 1e9:>10.0f} "
-                  f"{ours / theirs:>7.2f} {theirs / ours:>8.1f}x")
+        for r, name, ours, theirs, best, median in run(robot, args.calls, args.batch, args.rounds,
+                                                       args.pin_cpu):
+            print(f"{r:<8} {name:<15} {ours * 1e9:>10.0f} {theirs * 1e9:>10.0f} {best:>6.2f} "
+                  f"{median:>7.2f} {1 / median:>8.1f}x", flush=True)
+    print(f"load {load()}")
+
+
+def load():
+    """The 1, 5 and 15 minute load averages."""
+    return " ".join(f"{x:.1f}" for x in os.getloadavg()) if hasattr(os, "getloadavg") else "?"
 
 
 if __name__ == "__main__":
