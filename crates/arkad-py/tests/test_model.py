@@ -1,6 +1,7 @@
 """The Model API: properties, input conversion, identities between the calls, IK, pickling
 and the description round trips."""
 
+import concurrent.futures
 import pickle
 
 import numpy as np
@@ -57,6 +58,36 @@ def test_inputs_are_converted(panda):
     a, b = panda.fk(Q), panda.fk(Q)
     a[0, 0] = 42.0
     assert b[0, 0] != 42.0 and a.flags.writeable
+
+
+def test_arguments_read_in_place_and_results_owned(panda):
+    """A float64 argument is read where it lies, at each call (nothing keeps an old copy), and
+    is never written; every result is a fresh C-ordered array owning its buffer."""
+    q = np.array(Q)
+    before = panda.fk(q)
+    q[3] = -1.0
+    after = panda.fk(q)
+    np.testing.assert_array_equal(after, panda.fk(np.array(q)))
+    assert not np.array_equal(before, after)
+    np.testing.assert_array_equal(q, [0.1, -0.2, 0.3, -1.0, 0.2, 1.2, 0.5])
+    rows = [np.stack([v, v]) for v in (q, QD, QDD)]
+    results = [panda.fk(q), panda.jacobian(q), panda.rnea(q, QD, QDD), panda.mass_matrix(q),
+               panda.fk_batch(rows[0]), panda.rnea_batch(*rows)]
+    for r in results:
+        assert r.dtype == np.float64 and r.flags.c_contiguous
+        assert r.flags.owndata and r.base is None
+
+
+def test_single_calls_from_threads(panda):
+    """Threads sharing one Model get the answers of sequential calls (each call has a whole
+    workspace to itself)."""
+    rng = np.random.default_rng(7)
+    qs = rng.uniform(panda.lower, panda.upper, size=(64, 7))
+    expected = [panda.rnea(q, QD, QDD) for q in qs]
+    with concurrent.futures.ThreadPoolExecutor(4) as pool:
+        got = list(pool.map(lambda q: panda.rnea(q, QD, QDD), qs))
+    for e, g in zip(expected, got):
+        np.testing.assert_array_equal(g, e)
 
 
 def test_dynamics_identities(panda):
