@@ -4,9 +4,9 @@ use std::ops::Range;
 
 use nalgebra::{DVector, Matrix6xX, Point3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
-use parry3d_f64::math::Pose;
-use parry3d_f64::query::{ClosestPoints, DefaultQueryDispatcher, QueryDispatcher};
-use parry3d_f64::shape::SharedShape;
+use parry3d_f64::math::{Pose, Vector};
+use parry3d_f64::query::{ClosestPoints, DefaultQueryDispatcher, PointQuery, QueryDispatcher};
+use parry3d_f64::shape::{Shape, SharedShape};
 
 use super::scene::Scene;
 use super::shapes::{element_shape, to_point, to_pose, MeshMode};
@@ -55,8 +55,44 @@ struct Body {
 #[derive(Clone)]
 struct PlacedShape {
     shape: SharedShape,
+    /// For an exact mesh, the convex hull of its vertices: a convex solid that contains the
+    /// mesh, tested first (module documentation, "How a query runs"). `None` for a convex
+    /// shape, which is its own bound.
+    hull: Option<SharedShape>,
     frame_from_shape: Pose,
 }
+
+impl PlacedShape {
+    fn new(shape: SharedShape, frame_from_shape: Pose) -> Self {
+        let hull = shape.as_trimesh().and_then(|m| SharedShape::convex_hull(m.vertices()));
+        Self {
+            shape,
+            hull,
+            frame_from_shape,
+        }
+    }
+
+    /// The convex shape that bounds this one: its hull, or itself.
+    fn bound(&self) -> &dyn Shape {
+        self.hull.as_ref().unwrap_or(&self.shape).as_ref()
+    }
+
+    /// `p` (shape frame, on the bound's surface) if it lies on this shape's surface too, to
+    /// [`ON_SURFACE`]: then its projection onto the mesh; a convex shape's bound is the
+    /// shape itself, so `p` is.
+    fn on_surface(&self, p: Vector) -> Option<Vector> {
+        match self.shape.as_trimesh() {
+            Some(mesh) if self.hull.is_some() => mesh
+                .project_local_point_with_max_dist(p, false, ON_SURFACE)
+                .map(|proj| proj.point),
+            _ => Some(p),
+        }
+    }
+}
+
+/// How far (m) a witness point on a mesh's hull may be from the mesh for the hulls' closest
+/// points to be taken as the meshes': the distance is then exact to twice this.
+const ON_SURFACE: f64 = 1e-10;
 
 /// One link pair to test: the bodies and the shape pairs between them.
 #[derive(Debug, Clone)]
@@ -144,10 +180,7 @@ impl CollisionChecker {
                         what: format!("collision element {k} of link '{}'", g.link),
                         why,
                     })?;
-                shapes.push(PlacedShape {
-                    shape,
-                    frame_from_shape,
-                });
+                shapes.push(PlacedShape::new(shape, frame_from_shape));
             }
             bodies.push(Body {
                 name: g.link.clone(),
@@ -171,10 +204,7 @@ impl CollisionChecker {
                     why: "a link of the robot has that name".into(),
                 });
             }
-            shapes.push(PlacedShape {
-                shape,
-                frame_from_shape: world_from_shape,
-            });
+            shapes.push(PlacedShape::new(shape, world_from_shape));
             bodies.push(Body {
                 name: o.name.clone(),
                 frame: None,
@@ -231,8 +261,9 @@ impl CollisionChecker {
         (&self.bodies[p.a].name, &self.bodies[p.b].name)
     }
 
-    /// The joint moving each link of pair `k` (`None`: fixed in the world).
-    pub(crate) fn pair_joints(&self, k: usize) -> (Option<usize>, Option<usize>) {
+    /// The joint moving each link of pair `k`, an index into
+    /// [`Model::joints`](crate::Model::joints) (`None`: fixed in the world, or an obstacle).
+    pub fn pair_joints(&self, k: usize) -> (Option<usize>, Option<usize>) {
         let p = &self.pairs[k];
         (self.bodies[p.a].joint, self.bodies[p.b].joint)
     }
@@ -254,7 +285,8 @@ impl CollisionChecker {
         Ok(())
     }
 
-    /// Whether pair `k` intersects, with the shapes placed.
+    /// Whether pair `k` intersects, with the shapes placed: world boxes first, then the
+    /// convex bounds, then the meshes themselves only where the bounds meet.
     fn pair_intersects(&self, d: &CollisionData, k: usize) -> bool {
         let p = &self.pairs[k];
         for i in self.bodies[p.a].shapes.clone() {
@@ -262,13 +294,18 @@ impl CollisionChecker {
                 if !d.aabbs[i].intersects(&d.aabbs[j]) {
                     continue;
                 }
+                let (si, sj) = (&self.shapes[i], &self.shapes[j]);
                 let pos12 = d.world[i].inv_mul(&d.world[j]);
-                let hit = DefaultQueryDispatcher.intersection_test(
-                    &pos12,
-                    self.shapes[i].shape.as_ref(),
-                    self.shapes[j].shape.as_ref(),
-                );
-                if hit.map(|h| h.intersecting).unwrap_or(false) {
+                let test = |a: &dyn Shape, b: &dyn Shape| {
+                    DefaultQueryDispatcher
+                        .intersection_test(&pos12, a, b)
+                        .is_ok_and(|h| h.intersecting)
+                };
+                let bounded = si.hull.is_some() || sj.hull.is_some();
+                if bounded && !test(si.bound(), sj.bound()) {
+                    continue;
+                }
+                if test(si.shape.as_ref(), sj.shape.as_ref()) {
                     return true;
                 }
             }
@@ -305,52 +342,111 @@ impl CollisionChecker {
         Ok(&d.pairs)
     }
 
-    /// The closest shapes of pair `k`, with the shapes placed.
+    /// The closest shapes of pair `k`, with the shapes placed. Shape pairs whose world boxes
+    /// are already farther apart than the best so far are skipped; each other one is
+    /// answered by its convex bounds where their witness points lie on the meshes, else by
+    /// the meshes themselves.
     fn pair_distance(&self, d: &CollisionData, k: usize) -> PairDistance {
         let p = &self.pairs[k];
         let mut best = PairDistance::default();
         for i in self.bodies[p.a].shapes.clone() {
             for j in self.bodies[p.b].shapes.clone() {
-                let pos12 = d.world[i].inv_mul(&d.world[j]);
-                let points = DefaultQueryDispatcher.closest_points(
-                    &pos12,
-                    self.shapes[i].shape.as_ref(),
-                    self.shapes[j].shape.as_ref(),
-                    f64::MAX,
-                );
-                match points {
-                    Ok(ClosestPoints::WithinMargin(pa, pb)) => {
-                        let (pa, pb) = (d.world[i] * pa, d.world[j] * pb);
-                        let distance = pa.distance(pb);
-                        if distance < best.distance && !best.collision {
-                            best = PairDistance {
-                                collision: false,
-                                distance,
-                                point_a: to_point(pa),
-                                point_b: to_point(pb),
-                            };
-                        }
-                    }
-                    Ok(ClosestPoints::Intersecting) => {
-                        let c = to_point(
-                            d.aabbs[i]
-                                .intersection(&d.aabbs[j])
-                                .map_or_else(|| d.aabbs[i].center(), |o| o.center()),
-                        );
-                        return PairDistance {
-                            collision: true,
-                            distance: 0.0,
-                            point_a: c,
-                            point_b: c,
-                        };
-                    }
-                    // Neither happens with an unbounded margin and the shapes built here.
-                    Ok(ClosestPoints::Disjoint) | Err(_) => {}
+                if aabb_distance(&d.aabbs[i], &d.aabbs[j]) >= best.distance {
+                    continue;
+                }
+                let found = self
+                    .bounded_distance(d, i, j)
+                    .or_else(|| self.exact_distance(d, i, j, best.distance));
+                match found {
+                    Some(found) if found.collision => return found,
+                    Some(found) if found.distance < best.distance => best = found,
+                    _ => {}
                 }
             }
         }
         best
     }
+
+    /// The distance of shapes `i` and `j` from their convex bounds, when that is theirs: the
+    /// bounds are apart and each witness point lies on its mesh. A mesh lies inside its hull,
+    /// so the hulls' distance is a lower bound of the meshes', and two points on the meshes
+    /// that far apart make it an upper bound too. `None` when the bounds meet or a witness
+    /// is off its mesh (a concave part) — and for two convex shapes, whose exact query is the
+    /// same one.
+    fn bounded_distance(&self, d: &CollisionData, i: usize, j: usize) -> Option<PairDistance> {
+        let (si, sj) = (&self.shapes[i], &self.shapes[j]);
+        if si.hull.is_none() && sj.hull.is_none() {
+            return None;
+        }
+        let pos12 = d.world[i].inv_mul(&d.world[j]);
+        let points =
+            DefaultQueryDispatcher.closest_points(&pos12, si.bound(), sj.bound(), f64::MAX);
+        let Ok(ClosestPoints::WithinMargin(pa, pb)) = points else {
+            return None;
+        };
+        // Each point comes in its own shape's frame.
+        let pa = si.on_surface(pa)?;
+        let pb = sj.on_surface(pb)?;
+        let (pa, pb) = (d.world[i] * pa, d.world[j] * pb);
+        Some(PairDistance {
+            collision: false,
+            distance: pa.distance(pb),
+            point_a: to_point(pa),
+            point_b: to_point(pb),
+        })
+    }
+
+    /// The distance of shapes `i` and `j` from the shapes themselves, when below `bound`
+    /// (`None` beyond it).
+    fn exact_distance(
+        &self,
+        d: &CollisionData,
+        i: usize,
+        j: usize,
+        bound: f64,
+    ) -> Option<PairDistance> {
+        let pos12 = d.world[i].inv_mul(&d.world[j]);
+        let points = DefaultQueryDispatcher.closest_points(
+            &pos12,
+            self.shapes[i].shape.as_ref(),
+            self.shapes[j].shape.as_ref(),
+            bound.min(f64::MAX),
+        );
+        match points {
+            Ok(ClosestPoints::WithinMargin(pa, pb)) => {
+                // Each point comes in its own shape's frame.
+                let (pa, pb) = (d.world[i] * pa, d.world[j] * pb);
+                Some(PairDistance {
+                    collision: false,
+                    distance: pa.distance(pb),
+                    point_a: to_point(pa),
+                    point_b: to_point(pb),
+                })
+            }
+            Ok(ClosestPoints::Intersecting) => {
+                let c = to_point(
+                    d.aabbs[i]
+                        .intersection(&d.aabbs[j])
+                        .map_or_else(|| d.aabbs[i].center(), |o| o.center()),
+                );
+                Some(PairDistance {
+                    collision: true,
+                    distance: 0.0,
+                    point_a: c,
+                    point_b: c,
+                })
+            }
+            // Farther than `bound`, or a pair of shapes parry cannot answer (none built here).
+            Ok(ClosestPoints::Disjoint) | Err(_) => None,
+        }
+    }
+}
+
+/// The distance between two boxes (0 when they overlap): a lower bound of the distance of
+/// anything inside them.
+fn aabb_distance(a: &Aabb, b: &Aabb) -> f64 {
+    let gap = (a.mins - b.maxs).max(b.mins - a.maxs).max(Vector::ZERO);
+    gap.length()
 }
 
 /// The pairs to test: `options.pairs` when given, else every two bodies on different joints

@@ -16,6 +16,23 @@
 //! are tested against every link that moves (a link fixed in the world cannot move away from
 //! the table it stands on).
 //!
+//! # How a query runs
+//!
+//! Forward kinematics places every link once per configuration, and with it every shape and
+//! its world bounding box. Each shape pair is then settled by the cheapest test that decides
+//! it, without changing the answer:
+//!
+//! 1. world boxes apart: no collision; for distances, boxes farther apart than the best
+//!    distance of the pair so far are skipped (a lower bound);
+//! 2. convex bounds (an exact mesh's convex hull, computed once; a convex shape is its own):
+//!    hulls apart means meshes apart. For a distance, the hulls' closest points (GJK) give
+//!    a lower bound of the meshes' distance — a mesh lies inside its hull — and where both
+//!    witness points lie on the meshes themselves (within 1e-10 m, checked by projecting
+//!    them) they are two points of the meshes that far apart, so the distance is the meshes'
+//!    and the projected points are its witnesses;
+//! 3. otherwise (hulls that meet, a witness in a concavity) the meshes' triangles in their
+//!    bounding-volume hierarchies, a distance pruned by the best one so far.
+//!
 //! # What a distance means
 //!
 //! For a separated pair, the distance between the closest points of the two shapes, and the
