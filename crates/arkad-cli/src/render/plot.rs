@@ -245,3 +245,74 @@ pub fn maps(panels: &[MapPanel]) -> Res<String> {
     }
     Ok(out)
 }
+
+/// A square map of a symmetric quantity over pairs of named items (960 × 820 px): cell
+/// `(i, j)` coloured by `values[i][j]` on [`colour`]'s scale from 0 to the largest value and
+/// labelled with it in per cent; `None` cells are left blank.
+pub fn joint_pair_map(title: &str, labels: &[String], values: &[Vec<Option<f64>>]) -> Res<String> {
+    let n = labels.len().max(1);
+    let top = values
+        .iter()
+        .flatten()
+        .flatten()
+        .fold(0.0f64, |m, &v| m.max(v));
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (960, 820)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let range = -0.5..(n as f64 - 0.5);
+        let label = |x: &f64| {
+            let k = x.round();
+            if (x - k).abs() < 1e-6 && k >= 0.0 {
+                labels.get(k as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        };
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(16)
+            .x_label_area_size(120)
+            .y_label_area_size(150)
+            .build_cartesian_2d(range.clone(), range)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_labels(n)
+            .y_labels(n)
+            .x_label_formatter(&label)
+            .y_label_formatter(&label)
+            .x_label_style(
+                ("sans-serif", 12)
+                    .into_font()
+                    .transform(FontTransform::Rotate90),
+            )
+            .draw()?;
+        let cells: Vec<(usize, usize, f64)> = values
+            .iter()
+            .enumerate()
+            .flat_map(|(i, r)| {
+                r.iter()
+                    .enumerate()
+                    .filter_map(move |(j, v)| v.map(|v| (i, j, v)))
+            })
+            .collect();
+        chart.draw_series(cells.iter().map(|&(i, j, v)| {
+            let (x, y) = (i as f64, j as f64);
+            Rectangle::new(
+                [(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)],
+                colour(v / top.max(f64::MIN_POSITIVE)).filled(),
+            )
+        }))?;
+        chart.draw_series(cells.iter().map(|&(i, j, v)| {
+            let ink = if v > 0.6 * top { BLACK } else { WHITE };
+            Text::new(
+                format!("{:.1}", 100.0 * v),
+                (i as f64 - 0.3, j as f64 + 0.1),
+                ("sans-serif", 12).into_font().color(&ink),
+            )
+        }))?;
+        root.present()?;
+    }
+    Ok(out)
+}

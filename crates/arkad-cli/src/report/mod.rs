@@ -8,6 +8,7 @@
 //! `--samples`.
 
 mod closed_loop;
+mod collision;
 mod html;
 mod model;
 mod parallel;
@@ -192,6 +193,7 @@ fn serial_report(model: &arkad::Model, args: &Settings) -> Result<(String, Summa
     } else {
         None
     };
+    let self_collision = collision::compute(model, args.samples, args.seed)?;
     let timings = if args.bench_iters > 0 {
         Some(crate::bench::serial::measure(
             model,
@@ -201,19 +203,22 @@ fn serial_report(model: &arkad::Model, args: &Settings) -> Result<(String, Summa
     } else {
         None
     };
-    let mut page = html::Page::new(
-        &format!("arkad report: {}", model.name()),
-        &[
-            ("model", "Model"),
-            ("workspace", "Workspace"),
-            ("trajectory", "Trajectory"),
-            ("topp", "Time-optimal"),
-            ("closed-loop", "Closed loop"),
-            ("timing", "Timing"),
-        ],
-    );
+    let mut contents = vec![("model", "Model"), ("workspace", "Workspace")];
+    if self_collision.is_some() {
+        contents.push(("self-collision", "Self-collision"));
+    }
+    contents.extend([
+        ("trajectory", "Trajectory"),
+        ("topp", "Time-optimal"),
+        ("closed-loop", "Closed loop"),
+        ("timing", "Timing"),
+    ]);
+    let mut page = html::Page::new(&format!("arkad report: {}", model.name()), &contents);
     model::section(&mut page, model, &home, has_dynamics)?;
     workspace::section(&mut page, model, &sampled)?;
+    if let Some(s) = &self_collision {
+        collision::section(&mut page, model, s)?;
+    }
     trajectory::section(&mut page, model, &demo, has_dynamics)?;
     topp::section(&mut page, model, &demo, topp_demo.as_ref())?;
     closed_loop::section(&mut page, model, tracking.as_ref())?;
@@ -262,6 +267,14 @@ fn serial_report(model: &arkad::Model, args: &Settings) -> Result<(String, Summa
             None => "time-optimal (TOPP-RA): none".to_string(),
         },
     ];
+    if let Some(s) = &self_collision {
+        lines.push(format!(
+            "self-collision: {} of {} samples collide ({} pairs tested)",
+            s.colliding_samples,
+            s.samples,
+            s.pairs.len()
+        ));
+    }
     lines.push(match &tracking {
         Some(t) => format!(
             "closed loop: computed torque, error {:.2e} at the end from a {} offset, at most {:.2e} from the reference start",

@@ -512,5 +512,34 @@ fn the_panda_with_its_meshes_is_drawn_in_a_page_under_five_megabytes() {
         assert!(colours.iter().any(|c| c.iter().all(|&v| v > 200)), "white");
         assert!(colours.iter().any(|c| c.iter().all(|&v| v < 60)), "black");
     }
+    // The self-collision section: one row per link pair the checker tests (20 for the panda
+    // with its SRDF), fractions of the samples, and the joint-pair map.
+    assert!(by_id(&doc, "self-collision").is_some());
+    assert!(by_id(&doc, "self-collision-map").is_some());
+    let pairs = rows(&doc, "self-collision-pairs");
+    assert_eq!(pairs.len(), 20);
+    let fractions: Vec<f64> = pairs.iter().map(|r| r[3].parse().unwrap()).collect();
+    assert!(fractions.iter().all(|f| (0.0..=100.0).contains(f)));
+    assert!(
+        fractions.windows(2).all(|w| w[0] >= w[1]),
+        "most frequent first"
+    );
+    // Uniform samples of the panda collide often (link0 against the hand, for one).
+    assert!(fractions[0] > 1.0, "{pairs:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_model_without_collision_geometry_has_no_self_collision_section() {
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/robots/urdf/mobile_arm.urdf"
+    );
+    let dir = scratch("no-collision");
+    let text = report(urdf, &dir, &["--ee", "tool_link"]);
+    let doc = parse(&text);
+    assert!(by_id(&doc, "workspace").is_some());
+    assert!(by_id(&doc, "self-collision").is_none());
+    assert!(!text.contains("Self-collision"));
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -789,6 +789,7 @@ fn browser_slider_moves_the_robot_and_the_pose_is_arkad_fk() {
     std::fs::write(&file, &shot).unwrap();
     println!("screenshot: {}", file.display());
 
+    check_collision_readout(&tab, &q);
     // Play the trajectory to its end: the page shows its last frame, which is q1.
     tab.evaluate("document.getElementById('traj-play').click()", false)
         .unwrap();
@@ -873,6 +874,74 @@ fn check_readouts(tab: &headless_chrome::Tab) -> Vec<f64> {
     let w = m["manipulability"].as_f64().unwrap();
     assert!(((text("manipulability") - w) / w).abs() < 1e-6);
     q
+}
+
+/// Checks the self-collision readout the page shows at `q` against `arkad collision --json`
+/// there: the state, the closest pair and its distance (6 decimals), the colliding links.
+/// Returns those links.
+fn check_collision_readout(tab: &headless_chrome::Tab, q: &[f64]) -> Vec<String> {
+    let shown = evaluate_json(
+        tab,
+        "JSON.stringify(Object.fromEntries(['collision-state', 'collision-pair', 'collision-distance', 'collision-links']
+           .map((id) => [id, document.getElementById(id).textContent])))",
+    );
+    let qs: Vec<String> = q.iter().map(f64::to_string).collect();
+    let mut args = vec!["collision"];
+    args.extend(PANDA_ARGS);
+    let q_arg = qs.join(",");
+    args.extend(["--q", &q_arg, "--json"]);
+    let expected = json(&arkad(&args));
+    let pairs = expected["pairs"].as_array().unwrap();
+    let min = expected["min_distance"].as_f64().unwrap();
+    let closest = pairs
+        .iter()
+        .find(|p| p["distance"].as_f64() == Some(min))
+        .unwrap();
+    let in_collision = expected["in_collision"].as_bool().unwrap();
+    assert_eq!(
+        shown["collision-state"],
+        if in_collision { "COLLISION" } else { "free" },
+        "{shown}"
+    );
+    let distance: f64 = shown["collision-distance"]
+        .as_str()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (distance - min).abs() <= 5e-7 + 1e-12,
+        "page {distance}, arkad {min}"
+    );
+    if !in_collision {
+        // Ties are possible only between colliding pairs (distance 0).
+        assert_eq!(
+            shown["collision-pair"],
+            format!(
+                "{} – {}",
+                closest["a"].as_str().unwrap(),
+                closest["b"].as_str().unwrap()
+            )
+        );
+    }
+    let mut links: Vec<String> = pairs
+        .iter()
+        .filter(|p| p["collision"] == json!(true))
+        .flat_map(|p| {
+            [
+                p["a"].as_str().unwrap().to_string(),
+                p["b"].as_str().unwrap().to_string(),
+            ]
+        })
+        .collect();
+    links.sort();
+    links.dedup();
+    let listed = if links.is_empty() {
+        "–".to_string()
+    } else {
+        links.join(", ")
+    };
+    assert_eq!(shown["collision-links"], listed.as_str());
+    links
 }
 
 /// Evaluates `expression` and parses the JSON string it returns.

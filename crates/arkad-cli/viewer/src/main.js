@@ -146,6 +146,9 @@ class Scene {
     this.collisionMaterial = new THREE.MeshStandardMaterial({
       color: 0xd8513b, transparent: true, opacity: 0.35, depthWrite: false, side: THREE.DoubleSide,
     });
+    // Links in collision: every shape of theirs is drawn with this material instead.
+    this.collidingMaterial = new THREE.MeshStandardMaterial({ color: 0xff0000, roughness: 0.6 });
+    this.linkNames = [];
     this.drawnVisuals = 0;
     this.userMoved = false;
     this.controls.addEventListener('start', () => { this.userMoved = true; });
@@ -268,6 +271,7 @@ class Scene {
   // Builds every link's visual and collision objects; resolves when every mesh is drawn.
   buildGeometry(geometry) {
     const pending = [];
+    this.linkNames = geometry.links.map((l) => l.link);
     for (const link of geometry.links) {
       const v = new THREE.Group();
       const c = new THREE.Group();
@@ -320,6 +324,7 @@ class Scene {
         if (group) group.matrix.copy(matrix(pose));
       }
     });
+    this.paintCollisions(state.collision ? state.collision.colliding_links : []);
     this.clear(this.fallback);
     for (const [a, b] of state.fallback_links) {
       this.fallback.add(this.bar(vec(a), vec(b), r, this.linkMaterial));
@@ -339,6 +344,30 @@ class Scene {
       this.framed = true;
     }
     this.requestRender();
+  }
+
+  // Draws the shapes of the links named in red, and every other link's in its own material.
+  paintCollisions(names) {
+    const red = new Set(names);
+    this.linkNames.forEach((name, k) => {
+      for (const group of [this.visuals.children[k], this.collisions.children[k]]) {
+        if (!group) continue;
+        group.traverse((o) => {
+          if (!o.isMesh) return;
+          if (o.userData.baseMaterial === undefined) o.userData.baseMaterial = o.material;
+          o.material = red.has(name) ? this.collidingMaterial : o.userData.baseMaterial;
+        });
+      }
+    });
+  }
+
+  // The colour (hex) a link's first visual shape is drawn with, for tests.
+  linkColour(name) {
+    const k = this.linkNames.indexOf(name);
+    const group = k < 0 ? null : this.visuals.children[k];
+    let found = null;
+    if (group) group.traverse((o) => { if (found === null && o.isMesh) found = o.material.color.getHexString(); });
+    return found;
   }
 
   // Points the camera at the robot from the front-right, above, at a distance that shows all
@@ -405,6 +434,14 @@ function render(state, { moveSliders = true } = {}) {
   $('condition').textContent = m.condition_number === null ? '∞' : scientific(m.condition_number);
   state.ellipsoid.radii.forEach((v, k) => { $(`ellipsoid-r${k + 1}`).textContent = fixed(v); });
   $('warnings').textContent = state.warnings.join('; ');
+  const c = state.collision;
+  $('collision-panel').hidden = !c;
+  if (c) {
+    $('collision-state').textContent = c.in_collision ? 'COLLISION' : 'free';
+    $('collision-pair').textContent = c.closest ? `${c.closest.a} – ${c.closest.b}` : '–';
+    $('collision-distance').textContent = c.closest ? fixed(c.closest.distance) : '–';
+    $('collision-links').textContent = c.colliding_links.join(', ') || '–';
+  }
   state.q.forEach((v, k) => {
     const j = page.model.joints[k];
     page.valueLabels[k].textContent = `${fixed(v, 4)} ${j.unit}`;
@@ -594,6 +631,7 @@ async function main() {
     meshesDrawn = page.scene.buildGeometry(geometry);
   }
   window.arkadCamera = () => (page.scene ? page.scene.cameraInfo() : null);
+  window.arkadLinkColour = (name) => (page.scene ? page.scene.linkColour(name) : null);
   for (const [id, key] of [['show-visual', 'visual'], ['show-collision', 'collision'], ['show-skeleton', 'skeleton'],
     ['show-axes', 'axes'], ['show-frames', 'frames'], ['show-ellipsoid', 'ellipsoid'], ['show-grid', 'grid']]) {
     $(id).addEventListener('change', () => {

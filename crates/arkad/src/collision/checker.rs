@@ -64,7 +64,9 @@ struct PlacedShape {
 
 impl PlacedShape {
     fn new(shape: SharedShape, frame_from_shape: Pose) -> Self {
-        let hull = shape.as_trimesh().and_then(|m| SharedShape::convex_hull(m.vertices()));
+        let hull = shape
+            .as_trimesh()
+            .and_then(|m| SharedShape::convex_hull(m.vertices()));
         Self {
             shape,
             hull,

@@ -4,6 +4,7 @@
 
 use std::f64::consts::PI;
 
+use arkad::collision::{CollisionChecker, CollisionData, CollisionOptions};
 use arkad::dynamics::JointTrajectory;
 use arkad::io::Table;
 use arkad::kinematics::{
@@ -75,6 +76,9 @@ pub struct Viewer {
     trajectory: Option<Value>,
     /// The links' shapes and the meshes the page may fetch.
     scene: Scene,
+    /// The self-collision checker and its buffers, when the model's collision geometry can be
+    /// checked (every collision mesh read).
+    collision: Option<(CollisionChecker, CollisionData)>,
 }
 
 /// The slider range of each configuration variable: its position limits, ±π for a
@@ -129,6 +133,13 @@ impl Viewer {
             ellipsoid_seconds: 1.0,
             trajectory: None,
             scene: Scene::new(&model),
+            collision: CollisionChecker::new(&model, &CollisionOptions::new())
+                .ok()
+                .filter(|c| c.pair_count() > 0)
+                .map(|c| {
+                    let d = c.data();
+                    (c, d)
+                }),
             model,
         };
         forward_kinematics(&viewer.model, &mut viewer.data, &viewer.q)?;
@@ -250,6 +261,45 @@ impl Viewer {
             "link_poses": self.scene.link_poses(data),
             "fallback_links": self.scene.fallback_sticks(data),
             "warnings": model.limit_violations(q),
+            "collision": self.collision_json(q).map_err(fail)?,
+        }))
+    }
+
+    /// The `collision` entry of a state: `null` without a checker, else the links of the
+    /// colliding pairs and the closest pair with its distance and witness points (as
+    /// `arkad collision --json` gives them).
+    fn collision_json(&mut self, q: &[f64]) -> arkad::Result<Value> {
+        let Some((checker, d)) = &mut self.collision else {
+            return Ok(Value::Null);
+        };
+        let pairs = checker.distances(d, q)?;
+        let mut links: Vec<&str> = Vec::new();
+        let mut colliding = Vec::new();
+        for (k, _) in pairs.iter().enumerate().filter(|(_, p)| p.collision) {
+            let (a, b) = checker.pair_names(k);
+            colliding.push(json!([a, b]));
+            links.extend([a, b]);
+        }
+        links.sort_unstable();
+        links.dedup();
+        let closest = (0..pairs.len())
+            .min_by(|&i, &j| pairs[i].distance.total_cmp(&pairs[j].distance))
+            .map(|k| {
+                let (a, b) = checker.pair_names(k);
+                let p = &pairs[k];
+                json!({
+                    "a": a,
+                    "b": b,
+                    "distance": p.distance,
+                    "point_a": [p.point_a.x, p.point_a.y, p.point_a.z],
+                    "point_b": [p.point_b.x, p.point_b.y, p.point_b.z],
+                })
+            });
+        Ok(json!({
+            "in_collision": !colliding.is_empty(),
+            "colliding_links": links,
+            "colliding_pairs": colliding,
+            "closest": closest,
         }))
     }
 

@@ -47,7 +47,12 @@
 //! (unit axes as lists, radii in m/s per rad/s of ‖q̇‖, descending) and the 4×4 placement of
 //! the unit sphere that draws it at the end effector; `link_poses` the `world_from_link` of
 //! each entry of `geometry.links`, `fallback_links` the sticks drawn for the unresolved links
-//! (from each to the links hanging from it).
+//! (from each to the links hanging from it); `collision` the self-collision check
+//! (`arkad::collision` on the exact meshes, the SRDF's pairs left out) as
+//! `{"in_collision", "colliding_links": [link names], "colliding_pairs": [[a, b]],
+//! "closest": {"a", "b", "distance", "point_a", "point_b"}}`, the numbers of
+//! `arkad collision --json`'s closest pair, or `null` for a model without collision geometry
+//! or with a collision mesh not read.
 //!
 //! A trajectory is a CSV written by `arkad traj --csv` or `arkad path --csv`: the columns `t`,
 //! `q1…qn`, `qd1…`, `qdd1…` are found by name and must name the robot's n joints. Its answer is
@@ -69,7 +74,8 @@
 //!
 //! The page draws each link's visual shapes in their colours (URDF material, else the mesh
 //! file's own, else grey), with toggles for visual, collision, skeleton, joint axes, frames,
-//! ellipsoid and grid, and fits the camera to the robot once its meshes are in. A mesh absent
+//! ellipsoid and grid, and fits the camera to the robot once its meshes are in. Links in
+//! collision are drawn red, and the closest pair and its distance are read out live. A mesh absent
 //! or unreadable only leaves its link drawn as a stick.
 
 mod api;
