@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod batch;
 pub mod calibration;
 pub mod collision;
 pub mod dynamics;

@@ -16,6 +16,7 @@
 
 mod aba_precision;
 mod analytic_jacobian;
+mod batch;
 mod calibration;
 mod collision;
 mod dynamics_identities;
