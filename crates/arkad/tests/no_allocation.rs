@@ -99,6 +99,50 @@ fn hot_paths_do_not_allocate() {
         // A fresh Data sizes its blocks on the first calls, and allocates nothing after.
         let mut fresh = model.data();
         dynamics_does_not_allocate(&model, &mut fresh, q, Warm::Up);
+        batch_kernels_do_not_allocate(&model, q);
+    }
+}
+
+/// The batched kernels, on every instruction set, after `BatchData::reserve_all`: groups of
+/// lanes and a padded remainder (11 configurations).
+fn batch_kernels_do_not_allocate(model: &arkad::Model, neutral: &[f64]) {
+    use arkad::batch::{self, BatchData, Isa};
+    use arkad::dynamics::DynamicsOptions;
+    use arkad::kinematics::ReferenceFrame;
+    if model.total_mass() <= 0.0 {
+        return;
+    }
+    const N: usize = 11;
+    let nq = model.nq();
+    let q: Vec<f64> = (0..N * nq)
+        .map(|k| {
+            let l = &model.dof_joint(k % nq).limits;
+            (neutral[k % nq] + 0.01 * (k / nq) as f64).clamp(l.lower, l.upper)
+        })
+        .collect();
+    let (qd, qdd) = (vec![0.4; N * nq], vec![-0.2; N * nq]);
+    let (mut poses, mut jac) = (vec![0.0; 16 * N], vec![0.0; 6 * nq * N]);
+    let (mut tau, mut m, mut qdd_out) =
+        (vec![0.0; nq * N], vec![0.0; nq * nq * N], vec![0.0; nq * N]);
+    for isa in Isa::supported() {
+        let mut b = BatchData::with_isa(model, isa).unwrap();
+        b.reserve_all();
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        for o in [DynamicsOptions::FULL, DynamicsOptions::RIGID] {
+            batch::fk(model, &mut b, &q, &mut poses).unwrap();
+            batch::jacobian(model, &mut b, &q, ReferenceFrame::Local, &mut jac).unwrap();
+            batch::rnea(model, &mut b, [&q, &qd, &qdd], &o, &mut tau).unwrap();
+            batch::crba(model, &mut b, &q, &o, &mut m).unwrap();
+            batch::aba(model, &mut b, [&q, &qd, &tau], &o, &mut qdd_out).unwrap();
+        }
+        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        assert_eq!(
+            after - before,
+            0,
+            "{}: batch kernels on {} allocated",
+            model.name(),
+            isa.name()
+        );
     }
 }
 

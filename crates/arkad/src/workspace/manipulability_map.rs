@@ -15,11 +15,12 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::Vector3;
 
-use super::reachable::{chunk_rng, CHUNK};
+use super::reachable::{sample_chunk, CHUNK};
+use crate::batch::BatchData;
 use crate::error::{Error, Result};
 use crate::kinematics::{
-    analyze_singularity, compute_ee_jacobian, isotropy, manipulability, update_frames,
-    SingularityReport, SingularitySettings, TaskSpace,
+    analyze_singularity, isotropy, manipulability, ReferenceFrame, SingularityReport,
+    SingularitySettings, TaskSpace,
 };
 use crate::model::Model;
 
@@ -190,18 +191,30 @@ pub fn manipulability_map(
     type Chunk = Vec<(Vec<f64>, Vector3<f64>, f64, f64)>;
     let parts: Vec<Chunk> = super::par::map_indices(chunks, |c| -> Result<Chunk> {
         let count = CHUNK.min(settings.samples - c * CHUNK);
-        let mut rng = chunk_rng(settings.seed, c);
+        let qs = sample_chunk(model, settings.seed, c, count)?;
+        // Poses and Jacobians of the chunk at once, in SIMD lanes (`crate::batch`); the SVDs
+        // one by one.
+        let nq = model.nq();
+        let mut batch = BatchData::new(model);
+        let (mut poses, mut jacobians) = (vec![0.0; 16 * count], vec![0.0; 6 * nq * count]);
+        crate::batch::fk(model, &mut batch, &qs, &mut poses)?;
+        let aligned = ReferenceFrame::LocalWorldAligned;
+        crate::batch::jacobian(model, &mut batch, &qs, aligned, &mut jacobians)?;
         let mut data = model.data();
-        let mut q = vec![0.0; model.nq()];
         let mut out = Vec::with_capacity(count);
-        for _ in 0..count {
-            model.sample_configuration(&mut rng, &mut q)?;
-            compute_ee_jacobian(model, &mut data, &q)?;
-            update_frames(model, &mut data);
-            let p = data.world_from_ee.translation.vector;
+        for k in 0..count {
+            let j = &jacobians[6 * nq * k..6 * nq * (k + 1)];
+            let ee = &mut data.jacobian.ee;
+            for (e, x) in ee.iter_mut().enumerate() {
+                // Column-major storage: entry e is (e % 6, e / 6).
+                *x = j[(e % 6) * nq + e / 6];
+            }
             data.jacobian.svd.compute(&data.jacobian.ee, task)?;
             let svd = &data.jacobian.svd;
-            out.push((q.clone(), p, manipulability(svd), isotropy(svd)));
+            let p = &poses[16 * k..16 * (k + 1)];
+            let position = Vector3::new(p[3], p[7], p[11]);
+            let q = qs[nq * k..nq * (k + 1)].to_vec();
+            out.push((q, position, manipulability(svd), isotropy(svd)));
         }
         progress(done.fetch_add(count, Ordering::Relaxed) + count);
         Ok(out)

@@ -8,8 +8,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::VoxelGrid;
+use crate::batch::BatchData;
 use crate::error::{Error, Result};
-use crate::kinematics::ee_pose;
 use crate::model::Model;
 
 /// Configurations drawn per parallel chunk (each chunk has its own seed).
@@ -18,6 +18,18 @@ pub(crate) const CHUNK: usize = 4096;
 /// The generator of chunk `c`: its own stream, so results do not depend on the thread count.
 pub(crate) fn chunk_rng(seed: u64, c: usize) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(seed ^ (c as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
+}
+
+/// The `count` configurations of chunk `c` (row-major, `count × nq`), drawn from its own
+/// stream ([`chunk_rng`]).
+pub(crate) fn sample_chunk(model: &Model, seed: u64, c: usize, count: usize) -> Result<Vec<f64>> {
+    let mut rng = chunk_rng(seed, c);
+    let nq = model.nq();
+    let mut qs = vec![0.0; count * nq];
+    for q in qs.chunks_exact_mut(nq.max(1)) {
+        model.sample_configuration(&mut rng, q)?;
+    }
+    Ok(qs)
 }
 
 /// Settings of [`reachable_workspace`].
@@ -124,14 +136,14 @@ pub fn reachable_workspace(
     let points: Vec<Vec<Vector3<f64>>> =
         super::par::map_indices(chunks, |c| -> Result<Vec<Vector3<f64>>> {
             let count = CHUNK.min(settings.samples - c * CHUNK);
-            let mut rng = chunk_rng(settings.seed, c);
-            let mut data = model.data();
-            let mut q = vec![0.0; model.nq()];
-            let mut out = Vec::with_capacity(count);
-            for _ in 0..count {
-                model.sample_configuration(&mut rng, &mut q)?;
-                out.push(ee_pose(model, &mut data, &q)?.translation.vector);
-            }
+            let qs = sample_chunk(model, settings.seed, c, count)?;
+            // The end-effector poses of the chunk at once, in SIMD lanes (`crate::batch`).
+            let mut poses = vec![0.0; 16 * count];
+            crate::batch::fk(model, &mut BatchData::new(model), &qs, &mut poses)?;
+            let out = poses
+                .chunks_exact(16)
+                .map(|p| Vector3::new(p[3], p[7], p[11]))
+                .collect();
             progress(done.fetch_add(count, Ordering::Relaxed) + count);
             Ok(out)
         })
