@@ -8,6 +8,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+pub mod batch;
 pub mod collision;
 pub mod dynamics;
 pub mod ik;

@@ -101,6 +101,14 @@ pub fn measure(model: &Model, iters: usize, reps: usize) -> Result<Timings, CliE
             ));
         }
     }
+    let batch_states: &[Vec<f64>] = if has_dynamics { &states } else { &[] };
+    results.extend(super::batch::measure(
+        model,
+        &pool,
+        batch_states,
+        iters,
+        reps,
+    ));
     let ik_targets = super::ik::targets(model, &pool)?;
     if let Some(analytic) = AnalyticSolver::detect(model) {
         let seed: Vec<f64> = model.neutral().iter().copied().collect();

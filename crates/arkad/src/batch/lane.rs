@@ -68,27 +68,26 @@ impl<const L: usize, const F: bool> V<L, F> {
 
 macro_rules! lane_op {
     ($tr:ident, $f:ident, $tra:ident, $fa:ident, $op:tt) => {
-        impl<const L: usize, const F: bool> $tr for V<L, F> {
-            type Output = Self;
-            #[inline(always)]
-            fn $f(self, o: Self) -> Self {
-                let mut r = self.0;
-                for k in 0..L {
-                    r[k] = r[k] $op o.0[k];
-                }
-                Self(r)
-            }
-        }
         impl<const L: usize, const F: bool> $tra for V<L, F> {
             #[inline(always)]
             fn $fa(&mut self, o: Self) {
-                *self = *self $op o;
+                for k in 0..L {
+                    self.0[k] $op o.0[k];
+                }
+            }
+        }
+        impl<const L: usize, const F: bool> $tr for V<L, F> {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(mut self, o: Self) -> Self {
+                self $op o;
+                self
             }
         }
     };
 }
-lane_op!(Add, add, AddAssign, add_assign, +);
-lane_op!(Sub, sub, SubAssign, sub_assign, -);
+lane_op!(Add, add, AddAssign, add_assign, +=);
+lane_op!(Sub, sub, SubAssign, sub_assign, -=);
 
 impl<const L: usize, const F: bool> Mul for V<L, F> {
     type Output = Self;
