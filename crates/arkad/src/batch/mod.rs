@@ -3,7 +3,7 @@
 //!
 //! Each kernel takes `N` configurations as one row-major `N × nq` slice and writes `N` rows of
 //! results into a caller slice. Inside, `L` configurations at a time sit in the lanes of
-//! `[f64; L]` (structure of arrays, [`lane`]): every number of the single-call algorithm
+//! `[f64; L]` (structure of arrays, `lane.rs`): every number of the single-call algorithm
 //! becomes `L` numbers computed by one vector instruction. The width and instruction set are
 //! chosen at run time ([`Isa::detect`], `is_x86_feature_detected!`): 8 lanes with AVX-512F,
 //! 4 with AVX2 and FMA, and a portable path of 4 plain lanes on any other machine or target.
@@ -11,15 +11,15 @@
 //!
 //! | file | computes | per configuration, like |
 //! |---|---|---|
-//! | [`fk`](mod@fk) | the end-effector pose | [`ee_pose`](crate::kinematics::ee_pose) |
-//! | [`jacobian`](mod@jacobian) | the end-effector Jacobian in a [`ReferenceFrame`] | [`ee_jacobian`](crate::kinematics::ee_jacobian) |
-//! | [`rnea`](mod@rnea) | inverse dynamics τ | [`rnea`](crate::dynamics::rnea) |
-//! | [`crba`](mod@crba) | the joint-space inertia M | [`crba`](crate::dynamics::crba) |
-//! | [`aba`](mod@aba) | forward dynamics q̈ | [`aba`](crate::dynamics::aba) |
+//! | `fk.rs`, [`fk()`](fk) | the end-effector pose | [`ee_pose`](crate::kinematics::ee_pose) |
+//! | `jacobian.rs`, [`jacobian()`](jacobian) | the end-effector Jacobian in a [`ReferenceFrame`] | [`ee_jacobian`](crate::kinematics::ee_jacobian) |
+//! | `rnea.rs`, [`rnea()`](rnea) | inverse dynamics τ | [`rnea`](crate::dynamics::rnea) |
+//! | `crba.rs`, [`crba()`](crba) | the joint-space inertia M | [`crba`](crate::dynamics::crba) |
+//! | `aba.rs`, [`aba()`](aba) | forward dynamics q̈ | [`aba`](crate::dynamics::aba) |
 //!
 //! Each follows the single call's algorithm and formulas (the same source, cited there) on
 //! lanes, so the results agree with it to round-off: the sines and cosines are the single
-//! call's own ([`numeric::sincos`](crate::numeric), fdlibm's Cody-Waite reduction and minimax
+//! call's own (`numeric/sincos.rs`, fdlibm's Cody-Waite reduction and minimax
 //! kernels) taken over the lanes, and the AVX paths fuse multiply-adds. The tests hold every
 //! kernel to `‖Δ‖∞ ≤ 1e-13·max(1, ‖x‖∞)` per configuration against the single call.
 //!
