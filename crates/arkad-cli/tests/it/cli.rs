@@ -307,7 +307,9 @@ fn bench_leaves_out_dynamics_of_a_model_without_inertia() {
         "--json",
     ]));
     assert!(v["ns_per_call"]["fk"].as_f64().unwrap() > 0.0);
+    assert!(v["ns_per_call"]["fk_batch"].as_f64().unwrap() > 0.0);
     assert!(v["ns_per_call"].get("rnea").is_none());
+    assert!(v["ns_per_call"].get("rnea_batch").is_none());
 }
 
 #[test]
@@ -326,6 +328,15 @@ fn bench_json_has_the_project_keys() {
     assert_eq!(v["robot"], "planar2r");
     assert!(v["ns_per_call"]["fk"].as_f64().unwrap() > 0.0);
     assert!(v["ns_per_call"]["ik_analytic"].as_f64().unwrap() > 0.0);
+    for key in [
+        "fk_batch",
+        "jacobian_batch",
+        "rnea_batch",
+        "crba_batch",
+        "aba_batch",
+    ] {
+        assert!(v["ns_per_call"][key].as_f64().unwrap() > 0.0, "{key}");
+    }
     let ik = v["ik"].as_array().unwrap();
     assert_eq!(ik[0]["method"], "dls");
     assert_eq!(ik[1]["method"], "analytic");
