@@ -1,11 +1,14 @@
 //! The batch calls: one row of the inputs per configuration, the GIL released while rayon's
 //! workers compute. The rows are cut into chunks of [`CHUNK_ROWS`]; each worker keeps its
 //! own workspace (`try_for_each_init`) across the chunks it takes and runs one per-chunk
-//! kernel (`*_rows` below) on each, writing straight into the output array's buffer, so that
-//! the rows come out exactly as the single calls compute them.
+//! kernel (`*_rows` below) on each, writing straight into the output array's buffer. The
+//! kernels are `arkad::batch`'s (the configurations of a chunk in SIMD lanes), equal to the
+//! single calls to round-off (‖Δ‖∞ ≤ 1e-13·max(1, ‖x‖∞)); a chunk the batched kernel refuses
+//! is run again row by row through the single call, so that the error is the single call's.
 
+use arkad::batch::{self, BatchData};
 use arkad::dynamics::{self, DynamicsOptions};
-use arkad::kinematics::{self, compute_ee_jacobian, ee_jacobian, ReferenceFrame};
+use arkad::kinematics::{self, ee_jacobian, ReferenceFrame};
 use arkad::{Data, Model};
 use nalgebra::Matrix6xX;
 use numpy::{PyArray2, PyArray3};
@@ -66,8 +69,24 @@ where
     .or_py()
 }
 
+/// The workspace of one rayon worker: the batched kernels' and the single call's (the
+/// latter only used to name the row of an error).
+struct Workspace {
+    batch: BatchData,
+    data: Data,
+}
+
+impl Workspace {
+    fn new(model: &Model) -> Self {
+        Self {
+            batch: BatchData::new(model),
+            data: model.data(),
+        }
+    }
+}
+
 /// The rows of a chunk: `(row i of each input (nq values), row i of the output (width
-/// values))`, for the kernels that loop over single calls.
+/// values))`, for the single-call fallback that names the failing row.
 fn each_row<'a, const K: usize>(
     inputs: [&'a [f64]; K],
     nq: usize,
@@ -95,19 +114,21 @@ pub(crate) fn fk<'py>(
             inputs,
             out,
             16,
-            || model.data(),
-            |d, [q], out| fk_rows(model, d, q, out),
+            || Workspace::new(model),
+            |w, [q], out| fk_rows(model, w, q, out),
         )
     });
     done.map(|()| array)
 }
 
 /// The kernel of `fk_batch`: 16 values (the pose, row-major) per row of `q`.
-fn fk_rows(model: &Model, data: &mut Data, q: &[f64], out: &mut [f64]) -> arkad::Result<()> {
-    for ([q], row) in each_row([q], model.nq(), out, 16) {
-        convert::write_pose(&kinematics::ee_pose(model, data, q)?, row);
-    }
-    Ok(())
+fn fk_rows(model: &Model, w: &mut Workspace, q: &[f64], out: &mut [f64]) -> arkad::Result<()> {
+    batch::fk(model, &mut w.batch, q, out).or_else(|_| {
+        for ([q], row) in each_row([q], model.nq(), out, 16) {
+            convert::write_pose(&kinematics::ee_pose(model, &mut w.data, q)?, row);
+        }
+        Ok(())
+    })
 }
 
 /// `jacobian_batch`.
@@ -120,13 +141,16 @@ pub(crate) fn jacobian<'py>(
     let args = [Arg::shared(q, "Q")?];
     let nq = model.nq();
     let (n, inputs) = rows(&args, nq)?;
-    // The local and spatial Jacobians have no block of their own in `Data`: each worker keeps
-    // one beside its workspace.
-    let init = || (model.data(), Matrix6xX::zeros(nq));
     let (array, done) = convert::new_array(py, [n, 6, nq], |out| {
-        run(py, nq, inputs, out, 6 * nq, init, |(d, j), [q], out| {
-            jacobian_rows(model, d, j, reference, q, out)
-        })
+        run(
+            py,
+            nq,
+            inputs,
+            out,
+            6 * nq,
+            || Workspace::new(model),
+            |w, [q], out| jacobian_rows(model, w, reference, q, out),
+        )
     });
     done.map(|()| array)
 }
@@ -134,23 +158,21 @@ pub(crate) fn jacobian<'py>(
 /// The kernel of `jacobian_batch`: 6·nq values (the Jacobian, row-major) per row of `q`.
 fn jacobian_rows(
     model: &Model,
-    data: &mut Data,
-    j: &mut Matrix6xX<f64>,
+    w: &mut Workspace,
     reference: ReferenceFrame,
     q: &[f64],
     out: &mut [f64],
 ) -> arkad::Result<()> {
     let nq = model.nq();
-    for ([q], row) in each_row([q], nq, out, 6 * nq) {
-        if reference == ReferenceFrame::LocalWorldAligned {
-            convert::write_rows(compute_ee_jacobian(model, data, q)?, row);
-        } else {
-            kinematics::forward_kinematics(model, data, q)?;
-            ee_jacobian(model, data, reference, j)?;
-            convert::write_rows(j, row);
+    batch::jacobian(model, &mut w.batch, q, reference, out).or_else(|_| {
+        let mut j = Matrix6xX::zeros(nq);
+        for ([q], row) in each_row([q], nq, out, 6 * nq) {
+            kinematics::forward_kinematics(model, &mut w.data, q)?;
+            ee_jacobian(model, &w.data, reference, &mut j)?;
+            convert::write_rows(&j, row);
         }
-    }
-    Ok(())
+        Ok(())
+    })
 }
 
 /// `rnea_batch`.
@@ -174,8 +196,8 @@ pub(crate) fn rnea<'py>(
             inputs,
             out,
             nq,
-            || model.data(),
-            |d, [q, qd, qdd], out| rnea_rows(model, d, [q, qd, qdd], &options, out),
+            || Workspace::new(model),
+            |w, x, out| rnea_rows(model, w, x, &options, out),
         )
     });
     done.map(|()| array)
@@ -184,16 +206,19 @@ pub(crate) fn rnea<'py>(
 /// The kernel of `rnea_batch`: τ (nq values) per row of `q`, `qd`, `qdd`.
 fn rnea_rows(
     model: &Model,
-    data: &mut Data,
-    [q, qd, qdd]: [&[f64]; 3],
+    w: &mut Workspace,
+    x: [&[f64]; 3],
     options: &DynamicsOptions,
     out: &mut [f64],
 ) -> arkad::Result<()> {
     let nq = model.nq();
-    for ([q, qd, qdd], tau) in each_row([q, qd, qdd], nq, out, nq) {
-        tau.copy_from_slice(dynamics::rnea(model, data, q, qd, qdd, options)?.as_slice());
-    }
-    Ok(())
+    batch::rnea(model, &mut w.batch, x, options, out).or_else(|_| {
+        for ([q, qd, qdd], tau) in each_row(x, nq, out, nq) {
+            let row = dynamics::rnea(model, &mut w.data, q, qd, qdd, options)?;
+            tau.copy_from_slice(row.as_slice());
+        }
+        Ok(())
+    })
 }
 
 /// `aba_batch`.
@@ -217,8 +242,8 @@ pub(crate) fn aba<'py>(
             inputs,
             out,
             nq,
-            || model.data(),
-            |d, [q, qd, tau], out| aba_rows(model, d, [q, qd, tau], &options, out),
+            || Workspace::new(model),
+            |w, x, out| aba_rows(model, w, x, &options, out),
         )
     });
     done.map(|()| array)
@@ -227,16 +252,19 @@ pub(crate) fn aba<'py>(
 /// The kernel of `aba_batch`: q̈ (nq values) per row of `q`, `qd`, `tau`.
 fn aba_rows(
     model: &Model,
-    data: &mut Data,
-    [q, qd, tau]: [&[f64]; 3],
+    w: &mut Workspace,
+    x: [&[f64]; 3],
     options: &DynamicsOptions,
     out: &mut [f64],
 ) -> arkad::Result<()> {
     let nq = model.nq();
-    for ([q, qd, tau], qdd) in each_row([q, qd, tau], nq, out, nq) {
-        qdd.copy_from_slice(dynamics::aba(model, data, q, qd, tau, options)?.as_slice());
-    }
-    Ok(())
+    batch::aba(model, &mut w.batch, x, options, out).or_else(|_| {
+        for ([q, qd, tau], qdd) in each_row(x, nq, out, nq) {
+            let row = dynamics::aba(model, &mut w.data, q, qd, tau, options)?;
+            qdd.copy_from_slice(row.as_slice());
+        }
+        Ok(())
+    })
 }
 
 /// `mass_matrix_batch`.
@@ -256,8 +284,8 @@ pub(crate) fn mass_matrix<'py>(
             inputs,
             out,
             nq * nq,
-            || model.data(),
-            |d, [q], out| mass_matrix_rows(model, d, q, &options, out),
+            || Workspace::new(model),
+            |w, [q], out| mass_matrix_rows(model, w, q, &options, out),
         )
     });
     done.map(|()| array)
@@ -266,14 +294,16 @@ pub(crate) fn mass_matrix<'py>(
 /// The kernel of `mass_matrix_batch`: M (nq·nq values, row-major) per row of `q`.
 fn mass_matrix_rows(
     model: &Model,
-    data: &mut Data,
+    w: &mut Workspace,
     q: &[f64],
     options: &DynamicsOptions,
     out: &mut [f64],
 ) -> arkad::Result<()> {
     let nq = model.nq();
-    for ([q], row) in each_row([q], nq, out, nq * nq) {
-        convert::write_rows(dynamics::crba(model, data, q, options)?, row);
-    }
-    Ok(())
+    batch::crba(model, &mut w.batch, q, options, out).or_else(|_| {
+        for ([q], row) in each_row([q], nq, out, nq * nq) {
+            convert::write_rows(dynamics::crba(model, &mut w.data, q, options)?, row);
+        }
+        Ok(())
+    })
 }
