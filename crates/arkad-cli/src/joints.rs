@@ -2,6 +2,9 @@
 //! an object keyed by joint name (issue 17, "Inputs the way ROS hands them over": a ROS
 //! `JointState` is a list of names beside a list of values, easily zipped into an object).
 
+use std::path::Path;
+
+use arkad::io::{JointHeadings, Table};
 use arkad::Model;
 use serde_json::Value;
 
@@ -74,43 +77,74 @@ fn quoted(names: &[&str]) -> String {
         .join(", ")
 }
 
-/// `--names`: the JSON outputs key their joint arrays by joint name.
+/// `--names`: the JSON outputs key their joint arrays by joint name, and the CSV files head
+/// their joint columns `q:NAME`, `qd:NAME`, … instead of `q1`, `qd1`, ….
 #[derive(clap::Args, Debug, Clone, Copy)]
 pub struct JointNames {
     /// Key the joint arrays of the JSON output by joint name ({"joint": value, …}) instead of
-    /// listing them in configuration order.
+    /// listing them in configuration order, and head the joint columns of CSV files by name
+    /// (q:NAME, qd:NAME, …) instead of number (q1, qd1, …).
     #[arg(long)]
     pub names: bool,
+}
+
+impl JointNames {
+    /// The headings of the CSV joint columns for the joints `names` (configuration order,
+    /// as `Model::dof_names`): by name with `--names`, by number without.
+    pub fn headings<'a>(&self, names: &'a [&'a str]) -> JointHeadings<'a> {
+        if self.names {
+            JointHeadings::Named(names)
+        } else {
+            JointHeadings::Numbered(names.len())
+        }
+    }
+
+    /// With `--names`, [`key_by_name`]; without, `value` as it is.
+    pub fn apply(&self, model: &Model, value: &mut Value, keys: &[&str]) {
+        if self.names {
+            key_by_name(model, value, keys);
+        }
+    }
+}
+
+/// Reads a CSV file whose joint columns are headed `q1…qn` or `q:NAME` (any order) for the
+/// joints `names` (configuration order); the named ones come back under their numbered
+/// heading ([`Table::with_joint_names`]). The one reader of joint tables on the command line.
+pub fn read_joint_table(path: &Path, names: &[&str]) -> arkad::Result<Table> {
+    Table::read_file(path)?.with_joint_names(names)
+}
+
+/// [`read_joint_table`] of `text`, named `source` in errors.
+pub fn joint_table_from_text(text: &str, source: &str, names: &[&str]) -> arkad::Result<Table> {
+    Table::from_text(text, source)?.with_joint_names(names)
 }
 
 /// With `--names`: replaces every joint array of `value` under one of `keys` (at any depth,
 /// also inside lists of objects) by an object keyed by joint name. An array that is not one
 /// number per configuration joint is left as it is.
 pub fn key_by_name(model: &Model, value: &mut Value, keys: &[&str]) {
+    key_by_names(&model.dof_names(), value, keys);
+}
+
+/// [`key_by_name`] for the joints `names` (configuration order).
+pub fn key_by_names(names: &[&str], value: &mut Value, keys: &[&str]) {
     match value {
         Value::Object(map) => {
             for (k, v) in map.iter_mut() {
                 let is_joint_array = matches!(&*v, Value::Array(a)
-                    if a.len() == model.nq() && a.iter().all(Value::is_number));
+                    if a.len() == names.len() && a.iter().all(Value::is_number));
                 if keys.contains(&k.as_str()) && is_joint_array {
                     if let Value::Array(a) = std::mem::take(v) {
-                        *v = Value::Object(
-                            model
-                                .dof_names()
-                                .into_iter()
-                                .map(str::to_string)
-                                .zip(a)
-                                .collect(),
-                        );
+                        *v = Value::Object(names.iter().map(|n| n.to_string()).zip(a).collect());
                     }
                 } else {
-                    key_by_name(model, v, keys);
+                    key_by_names(names, v, keys);
                 }
             }
         }
         Value::Array(items) => {
             for item in items {
-                key_by_name(model, item, keys);
+                key_by_names(names, item, keys);
             }
         }
         _ => {}

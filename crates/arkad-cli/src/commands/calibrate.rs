@@ -2,7 +2,8 @@
 //! calibration (`arkad::calibration`) of a DH robot from measured tool poses or positions.
 //!
 //! The CSV header is exactly `q1,…,qn,x,y,z` or `q1,…,qn,x,y,z,r11,…,r33` (metres, radians;
-//! the rotation row by row). Data without the rotation columns are position data whether or not
+//! the rotation row by row); the joint columns may come in any order and be headed by joint
+//! name (`q:NAME`, as `--simulate --names` writes them). Data without the rotation columns are position data whether or not
 //! `--positions-only` is given; with it, measured rotations are ignored. `--out` writes the
 //! calibrated robot as a DH-form TOML description (rows with Hayati's `beta`, corrected `base`
 //! and `tool`), which every command reads, `arkad eval` included. `--select N` recommends the
@@ -47,13 +48,14 @@ use arkad::calibration::{
     MeasurementKind,
 };
 use arkad::calibration::{
-    measurements_to_csv, random_configurations, random_errors, read_measurements_file,
-    simulate_measurements,
+    measurements_from_table, measurements_to_csv_with, random_configurations, random_errors,
+    simulate_measurements, Measurement,
 };
 use arkad::model::toml::to_toml_string;
 use serde_json::{json, Value};
 
 use crate::args::{check_cap, RobotArgs};
+use crate::joints::{read_joint_table, JointNames};
 use crate::output::{check_output_files, print_json};
 use crate::{CliError, CliResult};
 
@@ -66,7 +68,8 @@ const MAX_SIMULATED_POSES: f64 = 1e5;
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Measurements: CSV with header q1,…,qn,x,y,z[,r11,…,r33] (written by --simulate).
+    /// Measurements: CSV with header q1,…,qn,x,y,z[,r11,…,r33] or the joints by name,
+    /// q:NAME, in any order (written by --simulate).
     #[arg(long)]
     data: PathBuf,
     /// Use the measured positions only (laser tracker), ignoring any rotation columns.
@@ -104,6 +107,20 @@ pub struct Args {
     /// Print the result as JSON.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    names: JointNames,
+}
+
+/// Reads a measurement file of `model`'s joints, headed `q1…` or `q:NAME`.
+fn read_measurements(
+    path: &std::path::Path,
+    model: &arkad::Model,
+) -> Result<(Vec<Measurement>, MeasurementKind), CliError> {
+    let names = model.dof_names();
+    Ok(measurements_from_table(
+        &read_joint_table(path, &names)?,
+        names.len(),
+    )?)
 }
 
 fn unit(is_angle: bool) -> &'static str {
@@ -151,7 +168,7 @@ pub fn run(a: Args) -> CliResult {
         )?;
         return simulate(&a, &model, &cal, &settings, n);
     }
-    let (data, file_kind) = read_measurements_file(&a.data, cal.nq())?;
+    let (data, file_kind) = read_measurements(&a.data, &model)?;
     let kind = if a.positions_only {
         MeasurementKind::Position
     } else {
@@ -169,7 +186,7 @@ pub fn run(a: Args) -> CliResult {
     let validation = match &a.validate {
         None => None,
         Some(path) => {
-            let (val, val_kind) = read_measurements_file(path, cal.nq())?;
+            let (val, val_kind) = read_measurements(path, &model)?;
             if kind == MeasurementKind::Pose && val_kind == MeasurementKind::Position {
                 return Err(CliError::Input(format!(
                     "{}: validation data have no rotations but the calibration used poses",
@@ -436,7 +453,9 @@ fn simulate(
         settings.scaling.orientation_sigma,
         a.seed + 2,
     )?;
-    write(&a.data, &measurements_to_csv(&data, kind))?;
+    let names = model.dof_names();
+    let headings = a.names.headings(&names);
+    write(&a.data, &measurements_to_csv_with(&data, kind, headings))?;
     if let Some(path) = &a.validate {
         let qv = random_configurations(model, n, a.seed + 3);
         let val = simulate_measurements(
@@ -448,7 +467,7 @@ fn simulate(
             settings.scaling.orientation_sigma,
             a.seed + 4,
         )?;
-        write(path, &measurements_to_csv(&val, kind))?;
+        write(path, &measurements_to_csv_with(&val, kind, headings))?;
     }
     if let Some(out) = &a.out {
         let t = cal.model(&truth)?.with_description(format!(

@@ -1,6 +1,7 @@
 //! `arkad collision`: self-collision and obstacle checks of a robot with collision geometry.
 //!
-//! One configuration (`--q`), or with `--batch` JSON lines `{"q": […]}` on standard input,
+//! One configuration (`--q` or the SRDF group state `--state`), or with `--batch` JSON lines
+//! `{"q": […]}` (a list, or an object keyed by joint name) on standard input,
 //! one answer per line as `arkad eval` does (a bad line gets `{"error": "…"}`). The answer:
 //! `{"in_collision", "min_distance", "pairs": [{"a", "b", "collision", "distance",
 //! "point_a", "point_b"}]}`, one entry per active pair, links named as in the URDF, points
@@ -15,7 +16,8 @@ use std::path::{Path, PathBuf};
 use arkad::collision::{CollisionChecker, CollisionData, CollisionOptions, MeshMode, Scene};
 use serde_json::{json, Map, Value};
 
-use crate::args::{parse_q, OutputFormat, RobotArgs};
+use crate::args::{configuration, OutputFormat, RobotArgs};
+use crate::joints::joint_vector;
 use crate::output::print_json;
 use crate::stream::{answer_lines, error_record, line_text};
 use crate::{CliError, CliResult};
@@ -26,8 +28,16 @@ pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
     /// Joint values, comma separated, root to tip (rad or m); not with --batch.
-    #[arg(long, allow_hyphen_values = true, required_unless_present = "batch")]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        required_unless_present_any = ["batch", "state"],
+        conflicts_with = "state"
+    )]
     q: Option<String>,
+    /// A group state of the SRDF instead of --q.
+    #[arg(long, conflicts_with = "batch")]
+    state: Option<String>,
     /// Obstacles fixed in the world: a TOML scene file (`arkad::collision::Scene`).
     #[arg(long)]
     scene: Option<PathBuf>,
@@ -43,6 +53,9 @@ pub struct Args {
 
 /// Builds the checker and answers.
 pub fn run(args: Args) -> CliResult {
+    if args.batch {
+        args.robot.reject_stdin("collision --batch")?;
+    }
     let model = args.robot.load_for_drawing(false)?.model;
     let mode = if args.hull {
         MeshMode::ConvexHull
@@ -56,8 +69,7 @@ pub fn run(args: Args) -> CliResult {
             answer_line(&checker, &mut data, line)
         });
     }
-    let text = args.q.as_deref().unwrap_or_default();
-    let q = parse_q(&model, "--q", text, false)?;
+    let q = configuration(&model, args.q.as_deref(), args.state.as_deref(), false)?;
     let answer = check(&checker, &mut data, &q)?;
     if args.output.json {
         return print_json(&answer);
@@ -114,8 +126,8 @@ pub fn check(checker: &CollisionChecker, d: &mut CollisionData, q: &[f64]) -> ar
     }))
 }
 
-/// The answer to one line of `--batch`: `{"q": […]}` in, [`check`]'s object or an error
-/// record out.
+/// The answer to one line of `--batch`: `{"q": […]}` (a list, or an object keyed by joint
+/// name) in, [`check`]'s object or an error record out.
 pub fn answer_line(checker: &CollisionChecker, d: &mut CollisionData, line: &[u8]) -> Value {
     let answer = line_text(line).and_then(|text| {
         let req: Value =
@@ -125,10 +137,7 @@ pub fn answer_line(checker: &CollisionChecker, d: &mut CollisionData, line: &[u8
             return Err(format!("unknown key {key:?} (the key is \"q\")"));
         }
         let q = req.get("q").ok_or("missing \"q\"")?;
-        let q: Option<Vec<f64>> = q
-            .as_array()
-            .and_then(|a| a.iter().map(Value::as_f64).collect());
-        let q = q.ok_or("\"q\" must be a list of numbers")?;
+        let q = joint_vector(checker.model(), "q", q)?;
         check(checker, d, &q).map_err(|e| e.to_string())
     });
     answer.unwrap_or_else(error_record)

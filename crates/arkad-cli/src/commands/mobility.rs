@@ -1,21 +1,22 @@
 //! `arkad mobility MODEL`: degrees of freedom by the Grübler-Kutzbach count and by the rank of
 //! the loop constraints (`arkad::mechanism`).
 //!
-//! MODEL is a serial robot (built-in, .urdf or .toml), a parallel robot (`stewart-6-6`,
+//! MODEL is a serial robot (built-in, .urdf, .xacro or .toml, or `-` for a description on
+//! standard input, read with the package paths, SRDF and group every command takes), a
+//! parallel robot (`stewart-6-6`,
 //! `stewart-6-3`, `delta` or their TOML), the built-in `four-bar`, or a mechanism description
 //! (`kind = "mechanism"`, documented in `crates/arkad/src/mechanism/description.rs`).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use arkad::mechanism::{
     delta_mechanism, four_bar, from_mechanism_toml_str, mobility, serial_mechanism,
     stewart_mechanism, DeltaLegs, Mechanism, StewartLegs,
 };
-use arkad::model::robots;
 use arkad::parallel::robots::{self as parallel_robots, ParallelRobot};
 use serde_json::json;
 
-use crate::args::parse_q;
+use crate::args::{configuration, RobotArgs};
 use crate::output::print_json;
 use crate::{CliError, CliResult};
 
@@ -40,9 +41,25 @@ pub struct Args {
     /// Serial robots: end-effector frame of a URDF.
     #[arg(long)]
     ee: Option<String>,
+    /// Serial robots: a xacro argument NAME=VALUE for `$(arg NAME)` (repeatable).
+    #[arg(long = "xacro-arg", value_name = "NAME=VALUE")]
+    xacro_arg: Vec<String>,
+    /// Serial robots: where package NAME is, for package:// URIs and $(find NAME)
+    /// (repeatable).
+    #[arg(long = "package-path", value_name = "NAME=DIR")]
+    package_path: Vec<String>,
+    /// Serial robots: the SRDF (by default srdf/NAME.srdf beside the description's urdf/).
+    #[arg(long)]
+    srdf: Option<PathBuf>,
+    /// Serial robots: a planning group of the SRDF whose tip is the end effector.
+    #[arg(long, conflicts_with = "ee")]
+    group: Option<String>,
     /// Serial robots: the configuration to analyse (default: the middle of the joint ranges).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "state")]
     q: Option<String>,
+    /// Serial robots: a group state of the SRDF to analyse instead of --q.
+    #[arg(long)]
+    state: Option<String>,
     /// With --q: degrees for revolute joints.
     #[arg(long)]
     deg: bool,
@@ -137,18 +154,30 @@ fn mechanism(args: &Args) -> Result<Mechanism, CliError> {
     if parallel_robots::find(&args.model).is_some() {
         return parallel(args, parallel_robots::load(&args.model)?);
     }
-    let model = robots::load(&args.model, args.ee.as_deref())?.model;
-    let q = match &args.q {
-        Some(text) => parse_q(&model, "--q", text, args.deg)?,
-        None => model.neutral().as_slice().to_vec(),
+    let robot = RobotArgs {
+        robot: args.model.clone(),
+        xacro_arg: args.xacro_arg.clone(),
+        ee: args.ee.clone(),
+        tool: None,
+        payload: None,
+        gravity: None,
+        package_path: args.package_path.clone(),
+        srdf: args.srdf.clone(),
+        group: args.group.clone(),
+    };
+    let model = robot.load(args.deg)?.model;
+    let q = match (&args.q, &args.state) {
+        (None, None) => model.neutral().as_slice().to_vec(),
+        (q, state) => configuration(&model, q.as_deref(), state.as_deref(), args.deg)?,
     };
     Ok(serial_mechanism(&model, &q)?)
 }
 
 fn parallel(args: &Args, robot: ParallelRobot) -> Result<Mechanism, CliError> {
-    if args.q.is_some() {
+    if args.q.is_some() || args.state.is_some() {
         return Err(CliError::Input(
-            "--q applies to serial robots; a parallel robot is analysed at its home pose".into(),
+            "--q and --state apply to serial robots; a parallel robot is analysed at its home pose"
+                .into(),
         ));
     }
     Ok(match robot {

@@ -20,6 +20,7 @@
 
 use std::path::PathBuf;
 
+use arkad::io::JointHeadings;
 use arkad::kinematics::ee_pose;
 use arkad::spatial::{rotation_to_rpy, rpy_to_rotation};
 use arkad::trajectory::Arc;
@@ -37,6 +38,7 @@ use nalgebra::Vector3;
 use serde_json::json;
 
 use crate::args::{check_cap, parse_list, RobotArgs, MAX_TIME_SAMPLES};
+use crate::joints::JointNames;
 use crate::output::check_output_files;
 use crate::{CliError, CliResult};
 
@@ -129,6 +131,8 @@ pub struct Args {
     /// Choose the knot period so that the position deviation stays within T (m).
     #[arg(long, requires = "micro_interpolation")]
     tolerance: Option<f64>,
+    #[command(flatten)]
+    names: JointNames,
 }
 
 fn parse_points(text: &str) -> Result<Vec<Vector3<f64>>, CliError> {
@@ -261,13 +265,15 @@ fn finish(
     let samples = traj.sample(a.dt)?;
     let joints = to_joint_space(model, &samples, seed)?;
     if let Some(p) = &a.csv {
-        write_csv(p, &samples, &joints)?;
+        write_csv(p, &samples, &joints, a.names.headings(&model.dof_names()))?;
     }
     if let Some(p) = &a.svg {
         crate::render::path::plot(p, &samples)?;
     }
     if a.json {
-        outln!("{}", to_json(len, duration, &samples, &joints))?;
+        let mut answer = to_json(len, duration, &samples, &joints);
+        a.names.apply(model, &mut answer, &["q", "qd", "qdd"]);
+        outln!("{answer}")?;
     } else if a.csv.is_none() {
         outln!(
             "path length {len:.6} m, duration {duration:.6} s, {} samples, {} violations",
@@ -317,6 +323,7 @@ fn topp_law(
         json: a.json,
         csv: a.csv.clone(),
         svg: a.svg.clone(),
+        names: a.names,
     };
     crate::commands::traj::topp::run_cartesian(model, seed, path, orientation, a.vmax, 100, &out)
 }
@@ -353,18 +360,23 @@ fn to_json(
     json!({"length": len, "duration": duration, "samples": rows, "violations": violations})
 }
 
-fn write_csv(path: &PathBuf, samples: &[CartesianSample], j: &JointPath) -> CliResult {
+/// The Cartesian samples and the joint trajectory, joint columns headed by `headings`.
+fn write_csv(
+    path: &PathBuf,
+    samples: &[CartesianSample],
+    j: &JointPath,
+    headings: JointHeadings,
+) -> CliResult {
     use std::io::Write;
     let err = |e: std::io::Error| CliError::Output(format!("{}: {e}", path.display()));
     let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(err)?);
-    let n = j.q.first().map_or(0, Vec::len);
     let mut header: Vec<String> =
         "t,s,sd,sdd,x,y,z,vx,vy,vz,roll,pitch,yaw,tx,ty,tz,nx,ny,nz,bx,by,bz"
             .split(',')
             .map(String::from)
             .collect();
     for prefix in ["q", "qd", "qdd"] {
-        header.extend((1..=n).map(|k| format!("{prefix}{k}")));
+        header.extend(headings.headings(prefix));
     }
     writeln!(w, "{}", header.join(",")).map_err(err)?;
     for (i, s) in samples.iter().enumerate() {
@@ -420,7 +432,7 @@ fn micro<P: Path, L: TimingLaw>(
         _ => unreachable!("checked in run; clap makes the two flags exclusive"),
     };
     if let Some(p) = &a.csv {
-        write_micro_csv(p, &result)?;
+        write_micro_csv(p, &result, a.names.headings(&model.dof_names()))?;
     }
     let len = traj.path.length();
     if a.json {
@@ -495,13 +507,13 @@ fn micro<P: Path, L: TimingLaw>(
     Ok(())
 }
 
-fn write_micro_csv(path: &PathBuf, r: &MicroInterpolation) -> CliResult {
+/// The interpolated joints and their deviations, joint columns headed by `headings`.
+fn write_micro_csv(path: &PathBuf, r: &MicroInterpolation, headings: JointHeadings) -> CliResult {
     use std::io::Write;
     let err = |e: std::io::Error| CliError::Output(format!("{}: {e}", path.display()));
     let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(err)?);
-    let n = r.q.first().map_or(0, Vec::len);
     let mut header = vec!["t".to_string()];
-    header.extend((1..=n).map(|k| format!("q{k}")));
+    header.extend(headings.headings("q"));
     header.push("position_deviation".into());
     header.push("orientation_deviation".into());
     writeln!(w, "{}", header.join(",")).map_err(err)?;

@@ -169,3 +169,21 @@ fn joint_vectors_may_be_keyed_by_joint_name() {
         "{v}"
     );
 }
+
+#[test]
+fn a_xacro_package_loads_with_package_path() {
+    // kr3r540.xacro includes `$(find kuka_kr3_support)/…`, a package whose folder is named
+    // kuka_kr3: only --package-path says where it is (kuka_resources is found beside it).
+    let robot = data("robots/xacro/kuka_description/kuka_kr3/urdf/kr3r540.xacro");
+    let q = "0.1,-0.4,0.3,0.2,-0.5,0.6";
+    let e = exits_with(&arkad(&["fk", &robot, "--q", q]), 2);
+    assert!(e.contains("kuka_kr3_support"), "{e}");
+    let pair = format!(
+        "kuka_kr3_support={}",
+        data("robots/xacro/kuka_description/kuka_kr3")
+    );
+    assert_eq!(
+        fk(&robot, &["--package-path", &pair], q),
+        fk(&data("xacro/expanded/kr3r540.urdf"), &[], q)
+    );
+}

@@ -15,6 +15,7 @@ mod cli_collision;
 mod cli_geometry;
 mod cli_hardening;
 mod cli_ik_algebraic;
+mod cli_joint_names;
 mod cli_otg;
 mod cli_topp;
 mod cli_traj;

@@ -4,7 +4,8 @@
 //! CSV: a header exactly `q1,…,qn,x,y,z` (positions) or `q1,…,qn,x,y,z,r11,…,r33` (poses; the
 //! rotation `world_from_tool` row by row), then one measurement per line; metres and radians
 //! (metres for prismatic joints); the syntax is [`crate::io::csv`]'s (blank lines and lines
-//! starting with `#` skipped).
+//! starting with `#` skipped). The joint columns may come in any order and be headed by
+//! joint name (`q:NAME`, read through [`Table::with_joint_names`]).
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use rand::{Rng, SeedableRng};
@@ -13,7 +14,7 @@ use rand_distr::StandardNormal;
 
 use super::parameterisation::CalibrationModel;
 use crate::error::Result;
-use crate::io::Table;
+use crate::io::{JointHeadings, Table};
 use crate::spatial::{exp_so3, orthonormalize};
 use crate::Model;
 
@@ -39,7 +40,12 @@ pub struct Measurement {
 
 /// The header of `nq` joints, with or without the rotation columns.
 pub fn csv_header(nq: usize, kind: MeasurementKind) -> String {
-    let mut h: Vec<String> = (1..=nq).map(|k| format!("q{k}")).collect();
+    csv_header_with(JointHeadings::Numbered(nq), kind)
+}
+
+/// [`csv_header`] with the joint columns headed by `headings` (`q1` or `q:NAME`).
+pub fn csv_header_with(headings: JointHeadings, kind: MeasurementKind) -> String {
+    let mut h = headings.headings("q");
     h.extend(["x", "y", "z"].map(String::from));
     if kind == MeasurementKind::Pose {
         for i in 1..=3 {
@@ -70,24 +76,46 @@ pub fn read_measurements_file(
     measurements_from_table(&Table::read_file(path)?, nq)
 }
 
-/// The measurements in a table whose header is exactly one of the two forms (module docs).
-fn measurements_from_table(
+/// The measurements in a table whose header is exactly one of the two forms (module docs);
+/// read a header naming the joints (`q:NAME`) through [`Table::with_joint_names`] first.
+pub fn measurements_from_table(
     table: &Table,
     nq: usize,
 ) -> Result<(Vec<Measurement>, MeasurementKind)> {
-    let header = table.header().join(",");
-    let kind = if header == csv_header(nq, MeasurementKind::Pose) {
+    // The joint columns by name (any order, as `with_joint_names` leaves a named header),
+    // then the measured columns in the documented order.
+    let q_cols: Vec<usize> = (1..=nq)
+        .filter_map(|k| table.find(&format!("q{k}")))
+        .collect();
+    let rest: Vec<usize> = (0..table.header().len())
+        .filter(|c| !q_cols.contains(c))
+        .collect();
+    let canonical: Vec<&str> = (1..=nq)
+        .map(|_| "q")
+        .chain(rest.iter().map(|&c| table.header()[c].as_str()))
+        .collect();
+    let pattern = |kind| {
+        let h = csv_header(nq, kind);
+        let h: Vec<&str> = h
+            .split(',')
+            .map(|c| if c.starts_with('q') { "q" } else { c })
+            .collect();
+        h.join(",")
+    };
+    let found = (q_cols.len() == nq).then(|| canonical.join(","));
+    let kind = if found.as_deref() == Some(&pattern(MeasurementKind::Pose)) {
         MeasurementKind::Pose
-    } else if header == csv_header(nq, MeasurementKind::Position) {
+    } else if found.as_deref() == Some(&pattern(MeasurementKind::Position)) {
         MeasurementKind::Position
     } else {
         return Err(table.header_error(format!(
-            "header must be '{}' or '{}' for this {nq}-joint robot, got '{header}'",
+            "header must be '{}' or '{}' for this {nq}-joint robot (joint columns in any order), got '{}'",
             csv_header(nq, MeasurementKind::Position),
-            csv_header(nq, MeasurementKind::Pose)
+            csv_header(nq, MeasurementKind::Pose),
+            table.header().join(",")
         )));
     };
-    let all: Vec<usize> = (0..table.header().len()).collect();
+    let all: Vec<usize> = q_cols.iter().chain(&rest).copied().collect();
     let mut out = Vec::with_capacity(table.len());
     for r in 0..table.len() {
         let v = table.values(r, &all)?;
@@ -113,7 +141,17 @@ fn measurements_from_table(
 /// The CSV text of measurements (full precision, so reading it back is exact).
 pub fn measurements_to_csv(measurements: &[Measurement], kind: MeasurementKind) -> String {
     let nq = measurements.first().map_or(0, |m| m.q.len());
-    let mut s = csv_header(nq, kind);
+    measurements_to_csv_with(measurements, kind, JointHeadings::Numbered(nq))
+}
+
+/// [`measurements_to_csv`] with the joint columns headed by `headings`, which must count
+/// as many joints as the measurements have.
+pub fn measurements_to_csv_with(
+    measurements: &[Measurement],
+    kind: MeasurementKind,
+    headings: JointHeadings,
+) -> String {
+    let mut s = csv_header_with(headings, kind);
     s.push('\n');
     for m in measurements {
         let mut cells: Vec<f64> = m.q.clone();

@@ -41,7 +41,8 @@ pub use identifiability::{observability, IDENTIFIABILITY_TOLERANCE};
 pub use identification_jacobian::{identification_jacobian, scaled_jacobian, Scaling};
 pub use identification_jacobian::{residual, rows_per_pose};
 pub use measurements::{
-    csv_header, measurements_from_csv, measurements_to_csv, random_configurations, random_errors,
+    csv_header, csv_header_with, measurements_from_csv, measurements_from_table,
+    measurements_to_csv, measurements_to_csv_with, random_configurations, random_errors,
     read_measurements_file, simulate_measurements,
 };
 pub use measurements::{Measurement, MeasurementKind};

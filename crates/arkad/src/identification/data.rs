@@ -154,8 +154,9 @@ fn optional_columns(table: &Table, prefix: &str, nq: usize) -> Result<Option<Vec
     }
 }
 
-/// The log in a table whose columns are found by name (module docs).
-fn log_from_table(table: &Table, nq: usize) -> Result<JointLog> {
+/// The log in a table whose columns are found by name (module docs); read a header naming
+/// the joints (`tau:NAME`, …) through [`Table::with_joint_names`] first.
+pub fn log_from_table(table: &Table, nq: usize) -> Result<JointLog> {
     let t_col = table.column("t")?;
     let required = |prefix: &str| -> Result<Vec<usize>> {
         (1..=nq)

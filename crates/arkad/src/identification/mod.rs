@@ -43,8 +43,9 @@ pub use consistency::{
 pub use consistency::{
     BARRIER_TOLERANCE, CONSISTENCY_TOLERANCE, DEFAULT_MIN_MASS, NEWTON_TOLERANCE,
 };
-pub use data::{prepare, read_log_file, read_log_str, JointLog, PreprocessSettings, Samples};
+pub use data::{log_from_table, prepare, read_log_file, read_log_str};
 pub use data::{Butterworth2, DEFAULT_MIN_VELOCITY, UNIFORM_SAMPLING_TOLERANCE};
+pub use data::{JointLog, PreprocessSettings, Samples};
 pub use estimate::{
     estimate, ConsistencyReport, Estimate, EstimationSettings, LambdaChoice, Method, Observations,
 };

@@ -8,6 +8,12 @@
 //!
 //! Every fault is an [`Error::Csv`], shown `file:line:column: message` with the 1-based line
 //! of the file (comments and blank lines counted) and the 1-based field number.
+//!
+//! Joint columns are headed by number (`q1…qn`, `qd1…`, one per configuration joint in
+//! configuration order) or by joint name (`q:panda_joint1`, …; issue 17). [`JointHeadings`]
+//! writes either form; [`Table::with_joint_names`] reads the named form as the numbered one,
+//! so every reader that looks its columns up by number accepts both, named columns in any
+//! order.
 
 use std::io::Read;
 use std::path::Path;
@@ -15,6 +21,41 @@ use std::path::Path;
 use ::csv::{ReaderBuilder, StringRecord, Trim};
 
 use crate::error::{Error, Result};
+
+/// The prefixes of joint columns: positions, velocities, accelerations, jerks, efforts.
+pub const JOINT_PREFIXES: [&str; 5] = ["q", "qd", "qdd", "qddd", "tau"];
+
+/// How a CSV writer heads its joint columns: `q1…qn`, or `q:NAME` by joint name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointHeadings<'a> {
+    /// `PREFIX1…PREFIXn` for `n` joints.
+    Numbered(usize),
+    /// `PREFIX:NAME`, one per joint name, in configuration order.
+    Named(&'a [&'a str]),
+}
+
+impl JointHeadings<'_> {
+    /// Number of joints.
+    pub fn count(&self) -> usize {
+        match self {
+            Self::Numbered(n) => *n,
+            Self::Named(names) => names.len(),
+        }
+    }
+
+    /// The heading of joint `k` (0-based) for `prefix` (one of [`JOINT_PREFIXES`]).
+    pub fn heading(&self, prefix: &str, k: usize) -> String {
+        match self {
+            Self::Numbered(_) => format!("{prefix}{}", k + 1),
+            Self::Named(names) => format!("{prefix}:{}", names[k]),
+        }
+    }
+
+    /// The headings of every joint for `prefix`, in configuration order.
+    pub fn headings(&self, prefix: &str) -> Vec<String> {
+        (0..self.count()).map(|k| self.heading(prefix, k)).collect()
+    }
+}
 
 /// One data row and the file line it starts on.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,6 +69,9 @@ struct Row {
 pub struct Table {
     source_name: String,
     header: Vec<String>,
+    /// The headings as written, for messages (they differ from `header` where
+    /// [`Table::with_joint_names`] renamed `q:NAME` to `qK`).
+    written: Vec<String>,
     header_line: usize,
     rows: Vec<Row>,
 }
@@ -55,6 +99,7 @@ impl Table {
         let mut table = Table {
             source_name: source_name.to_string(),
             header: Vec::new(),
+            written: Vec::new(),
             header_line: 0,
             rows: Vec::new(),
         };
@@ -86,6 +131,7 @@ impl Table {
             }
             if table.header_line == 0 {
                 table.header = record.iter().map(str::to_string).collect();
+                table.written.clone_from(&table.header);
                 table.header_line = line;
             } else if record.len() != table.header.len() {
                 return Err(table.error(
@@ -144,6 +190,71 @@ impl Table {
         })
     }
 
+    /// The table with its joint columns headed by name (`PREFIX:NAME`, a prefix of
+    /// [`JOINT_PREFIXES`], `names` the joints in configuration order) renamed to their
+    /// numbered heading (`PREFIXk`, `k` the 1-based place of NAME in `names`), so that a
+    /// reader looking up `q1…qn` reads both forms, named columns in any order. Messages about
+    /// a cell keep the heading as written.
+    ///
+    /// Errors, on the header line naming the heading: a name that is not one of `names`, a
+    /// joint headed twice for one prefix (`q:a` beside `q:a` or beside its `qK`), and a prefix
+    /// that names some joints but not all (naming the missing ones).
+    pub fn with_joint_names(mut self, names: &[&str]) -> Result<Self> {
+        let mut renamed = self.header.clone();
+        for (c, heading) in self.header.iter().enumerate() {
+            let Some((prefix, name)) = heading.split_once(':') else {
+                continue;
+            };
+            if !JOINT_PREFIXES.contains(&prefix) {
+                continue;
+            }
+            let k = names.iter().position(|n| *n == name).ok_or_else(|| {
+                self.error(
+                    self.header_line,
+                    Some(c),
+                    format!(
+                        "column '{heading}': unknown joint '{name}' (the joints are {})",
+                        names.join(", ")
+                    ),
+                )
+            })?;
+            renamed[c] = format!("{prefix}{}", k + 1);
+        }
+        for (c, heading) in renamed.iter().enumerate() {
+            if let Some(first) = renamed[..c].iter().position(|h| h == heading) {
+                if renamed[first] != self.header[first] || self.header[c] != *heading {
+                    return Err(self.error(
+                        self.header_line,
+                        Some(c),
+                        format!(
+                            "column '{}' heads the same joint as column '{}'",
+                            self.written[c], self.written[first]
+                        ),
+                    ));
+                }
+            }
+        }
+        for prefix in JOINT_PREFIXES {
+            let named = |h: &String| h.split_once(':').is_some_and(|(p, _)| p == prefix);
+            if !self.header.iter().any(named) {
+                continue;
+            }
+            let missing: Vec<&str> = (1..=names.len())
+                .filter(|k| !renamed.contains(&format!("{prefix}{k}")))
+                .map(|k| names[k - 1])
+                .collect();
+            if !missing.is_empty() {
+                return Err(self.header_error(format!(
+                    "the '{prefix}:' columns miss joint{} {} (the header must name every joint)",
+                    if missing.len() == 1 { "" } else { "s" },
+                    missing.join(", ")
+                )));
+            }
+        }
+        self.header = renamed;
+        Ok(self)
+    }
+
     /// The 1-based file line of data row `row`.
     ///
     /// # Panics
@@ -169,7 +280,7 @@ impl Table {
                     Some(column),
                     format!(
                         "column '{}': '{cell}' is not a finite number",
-                        self.header[column]
+                        self.written[column]
                     ),
                 )
             })
@@ -267,6 +378,48 @@ mod tests {
         assert_eq!(
             t.column("tau1").unwrap_err().to_string(),
             "a.csv:3: no column 'tau1' in the header (t,q1,energy)"
+        );
+    }
+
+    #[test]
+    fn joint_headings_by_name_read_as_numbered() {
+        let names = ["shoulder", "elbow"];
+        let h = JointHeadings::Named(&names);
+        assert_eq!(h.headings("qd"), ["qd:shoulder", "qd:elbow"]);
+        assert_eq!(JointHeadings::Numbered(2).headings("tau"), ["tau1", "tau2"]);
+        let text = "t,q:elbow,q:shoulder,energy,x:y\n0,2,1,x,z\n";
+        let t = Table::from_text(text, "n.csv").unwrap();
+        let t = t.with_joint_names(&names).unwrap();
+        assert_eq!(t.header(), ["t", "q2", "q1", "energy", "x:y"]);
+        assert_eq!(t.value(0, t.column("q1").unwrap()).unwrap(), 1.0);
+        let t = Table::from_text("q:elbow,q:shoulder\n0,z\n", "m.csv").unwrap();
+        let e = t.with_joint_names(&names).unwrap().value(0, 1).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "m.csv:2:2: column 'q:shoulder': 'z' is not a finite number"
+        );
+        let numbered = Table::from_text("t,q1,q2\n0,1,2\n", "a.csv").unwrap();
+        assert_eq!(numbered.clone().with_joint_names(&names).unwrap(), numbered);
+    }
+
+    #[test]
+    fn bad_joint_headings_name_the_column() {
+        let names = ["shoulder", "elbow"];
+        let fault = |text: &str| {
+            let t = Table::from_text(text, "b.csv").unwrap();
+            t.with_joint_names(&names).unwrap_err().to_string()
+        };
+        assert_eq!(
+            fault("# joints\nt,q:shoulder,q:wrist\n"),
+            "b.csv:2:3: column 'q:wrist': unknown joint 'wrist' (the joints are shoulder, elbow)"
+        );
+        assert_eq!(
+            fault("q:elbow,q2\n"),
+            "b.csv:1:2: column 'q2' heads the same joint as column 'q:elbow'"
+        );
+        assert_eq!(
+            fault("q:elbow,q:shoulder,qd:elbow\n"),
+            "b.csv:1: the 'qd:' columns miss joint shoulder (the header must name every joint)"
         );
     }
 

@@ -5,4 +5,4 @@
 
 pub mod csv;
 
-pub use self::csv::Table;
+pub use self::csv::{JointHeadings, Table, JOINT_PREFIXES};

@@ -7,6 +7,7 @@ use std::io::Write;
 
 use super::{Point, Trajectory};
 use crate::error::{Error, Result};
+use crate::io::JointHeadings;
 
 /// Samples of an n-joint trajectory at `t = 0, Δt, 2Δt, …` and always at `T`.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -25,16 +26,31 @@ impl Samples {
 
     /// The CSV header for `n` joints.
     pub fn csv_header(n: usize) -> String {
+        Self::csv_header_with(JointHeadings::Numbered(n))
+    }
+
+    /// The CSV header with the joint columns headed by `headings` (`q1` or `q:NAME`).
+    pub fn csv_header_with(headings: JointHeadings) -> String {
         let mut h = vec!["t".to_string()];
         for prefix in ["q", "qd", "qdd", "qddd"] {
-            h.extend((1..=n).map(|k| format!("{prefix}{k}")));
+            h.extend(headings.headings(prefix));
         }
         h.join(",")
     }
 
     /// Writes the samples as CSV (header, then one row per sample, full precision).
-    pub fn write_csv(&self, mut w: impl Write) -> std::io::Result<()> {
-        writeln!(w, "{}", Self::csv_header(self.dofs()))?;
+    pub fn write_csv(&self, w: impl Write) -> std::io::Result<()> {
+        self.write_csv_with(w, JointHeadings::Numbered(self.dofs()))
+    }
+
+    /// [`write_csv`](Self::write_csv) with the joint columns headed by `headings`, which
+    /// must count as many joints as the samples have.
+    pub fn write_csv_with(
+        &self,
+        mut w: impl Write,
+        headings: JointHeadings,
+    ) -> std::io::Result<()> {
+        writeln!(w, "{}", Self::csv_header_with(headings))?;
         for (t, row) in self.t.iter().zip(&self.points) {
             write!(w, "{t}")?;
             for f in [

@@ -6,6 +6,7 @@ use serde_json::json;
 
 use crate::args::{OutputFormat, RobotArgs, StateArgs};
 use crate::commands::dynamics::{matrix_rows, options, parse_vector, print_matrix};
+use crate::joints::JointNames;
 use crate::output::{clean, print_json};
 use crate::CliResult;
 
@@ -27,6 +28,8 @@ pub struct Args {
     derivatives: bool,
     #[command(flatten)]
     output: OutputFormat,
+    #[command(flatten)]
+    names: JointNames,
 }
 
 /// Prints q̈ = M⁻¹(τ − h − τ_f).
@@ -51,6 +54,7 @@ pub fn run(args: Args) -> CliResult {
             v["dqdd_dqd"] = json!(matrix_rows(dqd));
             v["dqdd_dtau"] = json!(matrix_rows(dtau));
         }
+        args.names.apply(&model, &mut v, &["qdd"]);
         return print_json(&v);
     }
     for w in model.limit_violations(&q) {

@@ -12,6 +12,7 @@ use nalgebra::{DMatrix, DVector};
 use serde_json::{json, Map, Value};
 
 use crate::args::{parse_list, OutputFormat, RobotArgs, StateArgs};
+use crate::joints::JointNames;
 use crate::output::{clean, print_json};
 use crate::{CliError, CliResult};
 
@@ -30,6 +31,8 @@ pub struct Args {
     rigid: bool,
     #[command(flatten)]
     output: OutputFormat,
+    #[command(flatten)]
+    names: JointNames,
 }
 
 /// The drive terms the `--rigid` switch selects.
@@ -126,7 +129,7 @@ pub fn run(args: Args) -> CliResult {
     let p = parts(&model, &mut data, &q, &qd, &qdd, &options(args.rigid))?;
     let v = |x: &DVector<f64>| x.as_slice().to_vec();
     if args.output.json {
-        return print_json(&json!({
+        let mut answer = json!({
             "robot": model.name(),
             "rigid": args.rigid,
             "tau": v(&p.tau),
@@ -138,7 +141,10 @@ pub fn run(args: Args) -> CliResult {
             "C": matrix_rows(&p.c),
             "g": v(&p.gravity),
             "warnings": model.limit_violations(&q),
-        }));
+        });
+        let keys = ["tau", "inertial", "coriolis", "gravity", "friction", "g"];
+        args.names.apply(&model, &mut answer, &keys);
+        return print_json(&answer);
     }
     for w in model.limit_violations(&q) {
         eprintln!("warning: {w}");

@@ -1,5 +1,6 @@
 //! `arkad simulate`: a robot under a torque law, integrated in time; one CSV row per `--dt`
-//! (`t,q1…,qd1…,qdd1…,tau1…,energy`), optionally plotted to SVG.
+//! (`t,q1…,qd1…,qdd1…,tau1…,energy`; the joint columns `q:NAME`, … with `--names`),
+//! optionally plotted to SVG.
 
 use std::io::{IsTerminal, Write};
 use std::ops::ControlFlow;
@@ -10,6 +11,7 @@ use arkad::dynamics::{
     simulate, FrictionModel, Integrator, JointTrajectory, LimitPolicy, SimulationReport,
     SimulationSettings, SimulationStatus, TorqueLaw,
 };
+use arkad::io::JointHeadings;
 use arkad::Model;
 use nalgebra::DVector;
 use rand::{Rng, SeedableRng};
@@ -17,6 +19,7 @@ use serde_json::json;
 
 use crate::args::{check_cap, parse_list, parse_q, RobotArgs, MAX_TIME_SAMPLES};
 use crate::commands::dynamics::{options, parse_vector};
+use crate::joints::{joint_table_from_text, JointNames};
 use crate::output::{check_output_files, print_json};
 use crate::render;
 use crate::{CliError, CliResult};
@@ -90,7 +93,8 @@ pub struct Args {
     /// With `--control pd`: add the gravity torque g(q).
     #[arg(long)]
     gravity_compensation: bool,
-    /// Reference of `--control ctc`: CSV with header t,q1…,qd1…,qdd1… (other columns ignored).
+    /// Reference of `--control ctc`: CSV with header t,q1…,qd1…,qdd1… or the joint columns by
+    /// name, q:NAME, … in any order (other columns ignored).
     #[arg(long)]
     reference: Option<PathBuf>,
     /// Simulated time (s); 2 by default, the reference's last time with `--control ctc`. At
@@ -133,6 +137,8 @@ pub struct Args {
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    names: JointNames,
 }
 
 /// Default gains of `--control ctc`: critically damped error dynamics, `kd = 2·sqrt(kp)`.
@@ -183,12 +189,10 @@ fn law(args: &Args, model: &Model) -> Result<TorqueLaw, CliError> {
                 .ok_or_else(|| CliError::Input("--control ctc needs --reference".into()))?;
             let text = std::fs::read_to_string(path)
                 .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+            let table =
+                joint_table_from_text(&text, &path.display().to_string(), &model.dof_names())?;
             TorqueLaw::ComputedTorque {
-                reference: JointTrajectory::from_csv_str(
-                    &text,
-                    model.nq(),
-                    &path.display().to_string(),
-                )?,
+                reference: JointTrajectory::from_table(&table, model.nq())?,
                 kp: gains(model, "--kp", args.kp.as_deref().or(Some(CTC_KP)))?,
                 kd: gains(model, "--kd", args.kd.as_deref().or(Some(CTC_KD)))?,
             }
@@ -252,11 +256,12 @@ fn settings(args: &Args, law: &TorqueLaw) -> Result<SimulationSettings, CliError
     Ok(s)
 }
 
-/// The CSV header `t,q1,…,qn,qd1,…,qdd1,…,tau1,…,energy`.
-fn header(n: usize) -> String {
+/// The CSV header `t,q1,…,qn,qd1,…,qdd1,…,tau1,…,energy`, joint columns headed by
+/// `headings`.
+fn header(headings: JointHeadings) -> String {
     let mut cols = vec!["t".to_string()];
     for prefix in ["q", "qd", "qdd", "tau"] {
-        cols.extend((1..=n).map(|k| format!("{prefix}{k}")));
+        cols.extend(headings.headings(prefix));
     }
     cols.push("energy".into());
     cols.join(",")
@@ -300,7 +305,7 @@ pub fn run(args: Args) -> CliResult {
         )),
         None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
     };
-    writeln!(out, "{}", header(n))?;
+    writeln!(out, "{}", header(args.names.headings(&model.dof_names())))?;
     let total = s.intervals() + 1;
     let bar = if std::io::stderr().is_terminal() && total >= PROGRESS_MIN_SAMPLES {
         indicatif::ProgressBar::with_draw_target(

@@ -1,6 +1,7 @@
 //! `arkad excite`: an optimised excitation trajectory for identification (finite Fourier series,
 //! Swevers et al. 1997; `arkad::identification::excitation`), sampled to CSV with the header
-//! `t,q1,…,qn,qd1,…,qdn,qdd1,…,qddn`, the reference format of `arkad simulate --control ctc`.
+//! `t,q1,…,qn,qd1,…,qdn,qdd1,…,qddn` (the joint columns `q:NAME`, … with `--names`), the
+//! reference format of `arkad simulate --control ctc`.
 
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -8,10 +9,12 @@ use std::path::PathBuf;
 use arkad::identification::{
     optimize_excitation, BaseParameterSettings, BaseParameters, ExcitationSettings,
 };
+use arkad::io::JointHeadings;
 use serde_json::json;
 
 use crate::args::{check_cap, parse_list, RobotArgs, MAX_TIME_SAMPLES};
 use crate::commands::dynamics::options;
+use crate::joints::JointNames;
 use crate::output::{check_output_files, print_json};
 use crate::{CliError, CliResult};
 
@@ -58,16 +61,18 @@ pub struct Args {
     /// Print the summary as JSON (with --out, so the CSV does not share standard output).
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    names: JointNames,
 }
 
 /// Searches with at least this many evaluations get a progress bar.
 const PROGRESS_MIN_EVALUATIONS: usize = 200;
 
-/// The CSV header `t,q1,…,qn,qd1,…,qdn,qdd1,…,qddn`.
-fn header(n: usize) -> String {
+/// The CSV header `t,q1,…,qn,qd1,…,qdn,qdd1,…,qddn`, joint columns headed by `headings`.
+fn header(headings: JointHeadings) -> String {
     let mut cols = vec!["t".to_string()];
     for prefix in ["q", "qd", "qdd"] {
-        cols.extend((1..=n).map(|k| format!("{prefix}{k}")));
+        cols.extend(headings.headings(prefix));
     }
     cols.join(",")
 }
@@ -147,7 +152,7 @@ pub fn run(args: Args) -> CliResult {
         )),
         None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
     };
-    writeln!(out, "{}", header(n))?;
+    writeln!(out, "{}", header(args.names.headings(&model.dof_names())))?;
     let samples = (args.duration / args.dt).round() as usize;
     let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut line = String::new();
@@ -179,7 +184,7 @@ pub fn run(args: Args) -> CliResult {
             .collect()
     };
     if args.json {
-        return print_json(&json!({
+        let mut answer = json!({
             "robot": model.name(),
             "condition_number": result.condition,
             "n_base": base.count(),
@@ -194,7 +199,10 @@ pub fn run(args: Args) -> CliResult {
             "peak_qdd": result.peak_qdd.as_slice(),
             "peak_tau": result.peak_tau.as_slice(),
             "limits_ok": result.limits_ok,
-        }));
+        });
+        let keys = ["q0", "peak_qd", "peak_qdd", "peak_tau"];
+        args.names.apply(&model, &mut answer, &keys);
+        return print_json(&answer);
     }
     let q0 = q
         .iter()

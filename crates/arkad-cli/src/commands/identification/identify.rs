@@ -12,11 +12,10 @@ use std::path::{Path, PathBuf};
 
 use arkad::identification::DEFAULT_MIN_VELOCITY;
 use arkad::identification::{
-    estimate, model_with_parameters, parameters, prepare, read_log_file, std_meaning,
+    estimate, log_from_table, model_with_parameters, parameters, prepare, std_meaning,
     BaseParameterSettings, BaseParameters, Estimate, EstimationSettings, LambdaChoice, Method,
     Observations, ParameterSet, PreprocessSettings, Samples,
 };
-use arkad::model::robots;
 use arkad::model::toml::to_toml_string;
 use arkad::model::urdf::to_urdf_string;
 use arkad::Model;
@@ -25,6 +24,7 @@ use serde_json::{json, Value};
 
 use crate::args::RobotArgs;
 use crate::commands::dynamics::options;
+use crate::joints::{read_joint_table, JointNames};
 use crate::output::{check_output_dir, check_output_files, print_json};
 use crate::render;
 use crate::{CliError, CliResult};
@@ -47,7 +47,8 @@ enum MethodArg {
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// The measured log: CSV with header t,q1…,[qd1…,qdd1…,]tau1… (columns by name).
+    /// The measured log: CSV with header t,q1…,[qd1…,qdd1…,]tau1… (columns by name; the
+    /// joint columns may be headed by joint name, q:NAME, tau:NAME, …).
     #[arg(long)]
     data: PathBuf,
     /// The estimator.
@@ -85,6 +86,8 @@ pub struct Args {
     /// Print the result as JSON.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    names: JointNames,
 }
 
 /// Logs with at least this many samples get a progress bar.
@@ -118,7 +121,7 @@ fn lambda_choice(args: &Args) -> Result<LambdaChoice, CliError> {
 /// Reads and prepares a log; errors about its contents (too few samples to filter, uneven
 /// sampling) name the file.
 fn load_samples(path: &Path, model: &Model, pre: &PreprocessSettings) -> Result<Samples, CliError> {
-    let log = read_log_file(path, model.nq())?;
+    let log = log_from_table(&read_joint_table(path, &model.dof_names())?, model.nq())?;
     prepare(&log, pre).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
 }
 
@@ -212,7 +215,13 @@ pub fn run(args: Args) -> CliResult {
     let prior = match &args.prior {
         None => parameters(&model, set),
         Some(p) => {
-            let prior_model = robots::load(p, args.robot.ee.as_deref())?.model;
+            // The prior is read as ROBOT is: the same package paths, SRDF group, --ee, tool
+            // and payload, so that its parameters are those of the same chain.
+            let prior_args = RobotArgs {
+                robot: p.clone(),
+                ..args.robot.clone()
+            };
+            let prior_model = prior_args.load(false)?.model;
             let pi = parameters(&prior_model, set);
             if pi.len() != set.count(&model) || prior_model.nq() != model.nq() {
                 return Err(CliError::Input(format!(
@@ -262,7 +271,9 @@ pub fn run(args: Args) -> CliResult {
             .map_err(|e| CliError::Output(format!("--out {}: {e}", path.display())))?;
     }
 
-    let summary = summary_json(&model, &base, &est, validation.as_ref().map(|v| &v.1))?;
+    let mut summary = summary_json(&model, &base, &est, validation.as_ref().map(|v| &v.1))?;
+    args.names
+        .apply(&model, &mut summary, &["rms_residual", "rms_validation"]);
     let text = summary_text(&model, &base, &est, validation.as_ref().map(|v| &v.1));
     if let Some(dir) = &args.report {
         write_report(

@@ -13,6 +13,7 @@ use arkad::Model;
 use serde_json::{json, Value};
 
 use crate::args::{configuration, show_joint_value, OutputFormat, RobotArgs};
+use crate::joints::JointNames;
 use crate::output::{check_output_files, clean, opt, print_json, rows, PoseSummary};
 use crate::{CliError, CliResult};
 
@@ -53,6 +54,8 @@ pub struct Args {
     task_dof: Option<usize>,
     #[command(flatten)]
     output: OutputFormat,
+    #[command(flatten)]
+    names: JointNames,
 }
 
 /// Prints or exports the model.
@@ -100,6 +103,7 @@ pub fn run(args: Args) -> CliResult {
             "task_dof": redundancy.task_dof,
             "degree": redundancy.degree,
         });
+        args.names.apply(&model, &mut v, &["q"]);
         return print_json(&v);
     }
     print_summary(&model, args.deg)?;

@@ -11,6 +11,7 @@ use nalgebra::{DVector, Vector6};
 use serde_json::json;
 
 use crate::args::{parse_list, AngleUnits, Configuration, OutputFormat, RobotArgs};
+use crate::joints::JointNames;
 use crate::output::{clean, print_json};
 use crate::{CliError, CliResult};
 
@@ -33,6 +34,8 @@ pub struct Args {
     units: AngleUnits,
     #[command(flatten)]
     output: OutputFormat,
+    #[command(flatten)]
+    names: JointNames,
 }
 
 /// Prints τ for a wrench, or the wrench for τ.
@@ -54,7 +57,9 @@ pub fn run(args: Args) -> CliResult {
         let mut tau = DVector::zeros(n);
         ee_joint_torques(&model, &mut data, &q, &wrench, &mut tau)?;
         if args.output.json {
-            return print_json(&json!({"robot": model.name(), "wrench": w, "tau": tau.as_slice()}));
+            let mut answer = json!({"robot": model.name(), "wrench": w, "tau": tau.as_slice()});
+            args.names.apply(&model, &mut answer, &["tau"]);
+            return print_json(&answer);
         }
         outln!(
             "{}: joint torques that hold the wrench the end effector exerts, τ = Jᵀγ:",

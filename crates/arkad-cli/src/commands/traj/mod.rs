@@ -14,7 +14,10 @@ use arkad::trajectory::{JointLaws, Limits, Trajectory};
 use arkad::trajectory::{Move, Reversal};
 use serde_json::json;
 
+use arkad::io::JointHeadings;
+
 use crate::args::parse_list;
+use crate::joints::key_by_names;
 use crate::output::check_output_files;
 use crate::render;
 use crate::{CliError, CliResult};
@@ -212,12 +215,23 @@ fn ptp(kind: LawKind, a: PtpArgs) -> CliResult {
             },
         )?
     };
-    emit(&traj, &a.out, Some(&limits))
+    emit(&traj, &a.out, Some(&limits), None)
 }
 
-/// Samples `traj` and writes it as the output options ask.
-pub fn emit(traj: &impl Trajectory, out: &OutputArgs, limits: Option<&[Limits]>) -> CliResult {
+/// Samples `traj` and writes it as the output options ask; with `names` (`--names`, the
+/// joints in order), the CSV heads its joint columns `q:NAME` and the JSON keys its joint
+/// arrays by name.
+pub fn emit(
+    traj: &impl Trajectory,
+    out: &OutputArgs,
+    limits: Option<&[Limits]>,
+    names: Option<&[&str]>,
+) -> CliResult {
     let samples = sample(traj, out.dt)?;
+    let headings = names.map_or(
+        JointHeadings::Numbered(samples.dofs()),
+        JointHeadings::Named,
+    );
     if let Some(path) = &out.svg {
         render::traj::plot(path, &samples, limits)?;
     }
@@ -225,11 +239,15 @@ pub fn emit(traj: &impl Trajectory, out: &OutputArgs, limits: Option<&[Limits]>)
         let file = std::fs::File::create(path)
             .map_err(|e| CliError::Output(format!("{}: {e}", path.display())))?;
         samples
-            .write_csv(std::io::BufWriter::new(file))
+            .write_csv_with(std::io::BufWriter::new(file), headings)
             .map_err(|e| CliError::Output(format!("{}: {e}", path.display())))?;
     }
     if out.json {
-        outln!("{}", samples_json(traj.duration(), &samples))?;
+        let mut answer = samples_json(traj.duration(), &samples);
+        if let Some(names) = names {
+            key_by_names(names, &mut answer, &["q", "qd", "qdd", "qddd"]);
+        }
+        outln!("{answer}")?;
     } else if out.csv.is_none() {
         table(traj.duration(), &samples)?;
     }

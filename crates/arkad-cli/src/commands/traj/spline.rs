@@ -1,5 +1,7 @@
 //! `arkad traj spline`: a cubic spline per joint through the points of a CSV file (header
-//! `t,q1,…,qn`, or `q1,…,qn` with `--times` and `--duration`).
+//! `t,q1,…,qn`, or `q1,…,qn` with `--times` and `--duration`). The joint columns may be headed
+//! by joint name instead (`q:NAME`, the joints in file order, as `--names` writes them); then
+//! `--names` heads the output's joint columns (and keys its JSON) by those names.
 
 use std::path::{Path, PathBuf};
 
@@ -40,9 +42,14 @@ pub enum Times {
 /// Options of `arkad traj spline`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// CSV file with header t,q1,…,qn (or q1,…,qn with --times and --duration).
+    /// CSV file with header t,q1,…,qn (or q1,…,qn with --times and --duration); or the
+    /// joint columns headed q:NAME, the joints in file order.
     #[arg(long)]
     points: PathBuf,
+    /// Head the CSV output's joint columns (and key the JSON output's joint arrays) by the
+    /// joint names of the points file (its columns q:NAME).
+    #[arg(long)]
+    names: bool,
     /// End conditions.
     #[arg(long, value_enum, default_value_t = Bc::Natural)]
     bc: Bc,
@@ -94,25 +101,43 @@ impl TimingLaw for Multi {
     }
 }
 
-/// Knot times when the file has them, and one row of joint values per point.
-type Points = (Option<Vec<f64>>, Vec<Vec<f64>>);
+/// Knot times when the file has them, one row of joint values per point, and the joint
+/// names when the file heads its columns by name.
+type Points = (Option<Vec<f64>>, Vec<Vec<f64>>, Option<Vec<String>>);
 
-/// Reads the points file (`arkad::io::csv`): optional times (shifted to start at 0) and rows of
-/// joint values.
+/// The joint names of the headings `q:NAME…` (all of them named, each name once), `None` for
+/// `q1…qn`; any other heading is an error on the header line.
+fn joint_names(table: &Table, headings: &[String]) -> Result<Option<Vec<String>>, CliError> {
+    let named: Vec<Option<&str>> = headings.iter().map(|h| h.strip_prefix("q:")).collect();
+    if !headings.is_empty() && named.iter().all(|n| n.is_some_and(|n| !n.is_empty())) {
+        let names: Vec<String> = named.into_iter().flatten().map(str::to_string).collect();
+        if let Some(k) = (1..names.len()).find(|&k| names[..k].contains(&names[k])) {
+            return Err(table
+                .header_error(format!("column 'q:{}' is there twice", names[k]))
+                .into());
+        }
+        return Ok(Some(names));
+    }
+    for (k, name) in headings.iter().enumerate() {
+        if *name != format!("q{}", k + 1) {
+            return Err(table
+                .header_error(format!(
+                    "expected the header t,q1,…,qn or q1,…,qn (or the joints by name, q:NAME), got column '{name}'"
+                ))
+                .into());
+        }
+    }
+    Ok(None)
+}
+
+/// Reads the points file (`arkad::io::csv`): optional times (shifted to start at 0), rows of
+/// joint values and the joint names of a header that has them.
 fn read_points(path: &Path) -> Result<Points, CliError> {
     let table = Table::read_file(path)?;
     let names = table.header();
     let has_t = names.first().is_some_and(|n| n == "t");
     let n = names.len() - usize::from(has_t);
-    for (k, name) in names.iter().skip(usize::from(has_t)).enumerate() {
-        if *name != format!("q{}", k + 1) {
-            return Err(table
-                .header_error(format!(
-                    "expected the header t,q1,…,qn or q1,…,qn, got column '{name}'"
-                ))
-                .into());
-        }
-    }
+    let joints = joint_names(&table, &names[usize::from(has_t)..])?;
     if table.len() < 2 {
         let why = "a spline needs at least two points (rows after the header)";
         return Err(match table.len() {
@@ -148,16 +173,32 @@ fn read_points(path: &Path) -> Result<Points, CliError> {
         let t0 = times.first().copied().unwrap_or(0.0);
         times.iter().map(|t| t - t0).collect()
     });
-    Ok((times, rows))
+    Ok((times, rows, joints))
 }
 
 /// Runs `arkad traj spline`.
 pub fn run(a: Args) -> CliResult {
     a.out.check()?;
-    let (times, rows) = read_points(&a.points)?;
+    let (times, rows, joints) = read_points(&a.points)?;
+    let joint_names: Option<Vec<&str>> = joints
+        .as_ref()
+        .map(|j| j.iter().map(String::as_str).collect());
+    let names = match (a.names, joint_names.as_deref()) {
+        (false, _) => None,
+        (true, Some(names)) => Some(names),
+        (true, None) => {
+            return Err(CliError::Input(format!(
+                "--names: {} heads its joint columns by number (q1…); head them q:NAME to name the joints",
+                a.points.display()
+            )))
+        }
+    };
     let in_file = |j: usize| {
         let path = a.points.display().to_string();
-        move |e: arkad::Error| CliError::Input(format!("{path}: column q{}: {e}", j + 1))
+        let column = joint_names
+            .as_ref()
+            .map_or(format!("q{}", j + 1), |n| format!("q:{}", n[j]));
+        move |e: arkad::Error| CliError::Input(format!("{path}: column {column}: {e}"))
     };
     let t = match (times, a.times, a.duration) {
         (Some(_), Some(_), _) => {
@@ -216,7 +257,7 @@ pub fn run(a: Args) -> CliResult {
     if a.compare_polynomial {
         let mut out = a.out.clone();
         let svg = out.svg.take().unwrap_or_default();
-        emit(&traj, &out, None)?;
+        emit(&traj, &out, None, names)?;
         let polys: Vec<Vec<f64>> = (0..n)
             .map(|j| {
                 let q: Vec<f64> = rows.iter().map(|r| r[j]).collect();
@@ -226,5 +267,5 @@ pub fn run(a: Args) -> CliResult {
         return render::spline::compare_plot(&svg, &t, &rows, &traj, &polys)
             .map_err(|e| CliError::Output(format!("{}: {e}", svg.display())));
     }
-    emit(&traj, &a.out, None)
+    emit(&traj, &a.out, None, names)
 }

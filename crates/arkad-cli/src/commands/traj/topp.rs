@@ -3,12 +3,14 @@
 //! (TOPP-RA, `arkad::trajectory::topp`), and `arkad path … --law topp`, the same on a
 //! Cartesian path mapped to joints by IK.
 //!
-//! The points file has the header `q1,…,qn` (one column per joint, any order) and optionally
+//! The points file has the header `q1,…,qn` or `q:NAME,…` (one column per joint, any order)
+//! and optionally
 //! an `s` column, strictly increasing (else `s_i = i/(n−1)`); the path is the natural cubic
 //! spline in `s`. Output: a summary, JSON (`{"status": "ok" | "infeasible", "infeasible_at":
 //! {"index", "s"} | null, "duration", "grid": {"s", "sd"}, "samples": [{"t", "q", "qd",
 //! "qdd", "tau"}]}`) or CSV (`t,q1,…,qn,qd1,…,qdn,qdd1,…,qddn,tau1,…,taun`), an SVG plot of
-//! q̇, q̈ and τ against their limits. Infeasible: the status (JSON with `--json`), exit 3.
+//! q̇, q̈ and τ against their limits; `--names` heads the CSV's joint columns `q:NAME`, … and
+//! keys the JSON's joint arrays by name. Infeasible: the status (JSON with `--json`), exit 3.
 //!
 //! Drives: unless `--rigid`, motor inertia enters m(s) and Coulomb friction the constant
 //! term; viscous friction is bounded conservatively through the path velocity limit when
@@ -20,7 +22,7 @@ use std::path::{Path, PathBuf};
 
 use arkad::dynamics::DynamicsOptions;
 use arkad::ik::{IkSettings, IkSolver};
-use arkad::io::Table;
+use arkad::io::JointHeadings;
 use arkad::spatial::Transform;
 use arkad::trajectory::topp::{
     sample, topp, JointPath, Parameterisation, ToppConstraints, ToppSample, ToppSettings,
@@ -33,6 +35,7 @@ use serde_json::{json, Value};
 
 use super::per_joint;
 use crate::args::RobotArgs;
+use crate::joints::{read_joint_table, JointNames};
 use crate::output::check_output_files;
 use crate::render::topp::{plot, ToppLimits};
 use crate::{CliError, CliResult};
@@ -42,7 +45,8 @@ use crate::{CliError, CliResult};
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// CSV of waypoints: header q1,…,qn, optionally an s column (strictly increasing).
+    /// CSV of waypoints: header q1,…,qn or q:NAME,… (any order), optionally an s column
+    /// (strictly increasing).
     #[arg(long)]
     points: PathBuf,
     /// Grid intervals N (N + 1 uniform grid points).
@@ -79,6 +83,8 @@ pub struct ToppOutput {
     /// Plot velocity, acceleration and torque against their limits (SVG).
     #[arg(long)]
     pub svg: Option<PathBuf>,
+    #[command(flatten)]
+    pub names: JointNames,
 }
 
 impl ToppOutput {
@@ -96,7 +102,7 @@ impl ToppOutput {
 pub fn run(a: Args) -> CliResult {
     a.out.check()?;
     let model = a.robot.load(false)?.model;
-    let (s, rows) = read_points(&a.points, model.nq())?;
+    let (s, rows) = read_points(&a.points, &model.dof_names())?;
     let path = JointPath::through_waypoints(&rows, s.as_deref())?;
     let dynamics = if a.rigid {
         DynamicsOptions::RIGID
@@ -119,15 +125,17 @@ pub fn run(a: Args) -> CliResult {
 /// one) and the joint values of each.
 type Waypoints = (Option<Vec<f64>>, Vec<Vec<f64>>);
 
-/// Reads the waypoints: the `s` column when there is one, and `q1 … qn` per row.
-fn read_points(path: &Path, nq: usize) -> Result<Waypoints, CliError> {
-    let table = Table::read_file(path)?;
+/// Reads the waypoints of the joints `names`: the `s` column when there is one, and
+/// `q1 … qn` (or `q:NAME`) per row.
+fn read_points(path: &Path, names: &[&str]) -> Result<Waypoints, CliError> {
+    let table = read_joint_table(path, names)?;
+    let nq = names.len();
     let joints: Vec<String> = (1..=nq).map(|k| format!("q{k}")).collect();
     for name in table.header() {
         if name != "s" && !joints.contains(name) {
             return Err(table
                 .header_error(format!(
-                    "unexpected column '{name}' (the header is q1,…,q{nq}, optionally with s)"
+                    "unexpected column '{name}' (the header is q1,…,q{nq} or q:NAME for each joint, optionally with s)"
                 ))
                 .into());
         }
@@ -201,7 +209,9 @@ fn solve_and_emit(
         .map_err(|e| CliError::Input(format!("{e}")))?;
     if let ToppStatus::Infeasible { index, s, cause } = p.status {
         if out.json {
-            outln!("{}", to_json(&p, &[]))?;
+            let mut answer = to_json(&p, &[]);
+            out.names.apply(model, &mut answer, &JOINT_KEYS);
+            outln!("{answer}")?;
         } else {
             outln!("status infeasible at grid point {index} (s = {s}): {cause:?}")?;
         }
@@ -220,10 +230,12 @@ fn solve_and_emit(
         plot(file, &samples, &limits)?;
     }
     if let Some(file) = &out.csv {
-        write_csv(file, model.nq(), &samples)?;
+        write_csv(file, out.names.headings(&model.dof_names()), &samples)?;
     }
     if out.json {
-        outln!("{}", to_json(&p, &samples))?;
+        let mut answer = to_json(&p, &samples);
+        out.names.apply(model, &mut answer, &JOINT_KEYS);
+        outln!("{answer}")?;
     } else if out.csv.is_none() {
         summary(&p, &samples, &limits, grid)?;
     }
@@ -249,13 +261,17 @@ pub fn to_json(p: &Parameterisation, samples: &[ToppSample]) -> Value {
     })
 }
 
-/// `t,q1,…,qn,qd1,…,qdn,qdd1,…,qddn,tau1,…,taun`, one row per sample.
-fn write_csv(file: &Path, n: usize, samples: &[ToppSample]) -> CliResult {
+/// The joint arrays of the JSON samples, keyed by name with `--names`.
+const JOINT_KEYS: [&str; 4] = ["q", "qd", "qdd", "tau"];
+
+/// `t,q1,…,qn,qd1,…,qdn,qdd1,…,qddn,tau1,…,taun` (joint columns headed by `headings`), one
+/// row per sample.
+fn write_csv(file: &Path, headings: JointHeadings, samples: &[ToppSample]) -> CliResult {
     let fail = |e: std::io::Error| CliError::Output(format!("{}: {e}", file.display()));
     let mut w = std::io::BufWriter::new(std::fs::File::create(file).map_err(fail)?);
     let mut header = vec!["t".to_string()];
-    for prefix in ["q", "qd", "qdd", "tau"] {
-        header.extend((1..=n).map(|k| format!("{prefix}{k}")));
+    for prefix in JOINT_KEYS {
+        header.extend(headings.headings(prefix));
     }
     writeln!(w, "{}", header.join(",")).map_err(fail)?;
     for s in samples {

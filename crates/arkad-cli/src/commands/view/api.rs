@@ -5,7 +5,7 @@
 use std::f64::consts::PI;
 
 use arkad::dynamics::JointTrajectory;
-use arkad::io::Table;
+
 use arkad::kinematics::{
     analyze_manipulability, forward_kinematics, skeleton, update_frames, world_joint_axes, Segment,
     TaskSpace,
@@ -17,6 +17,7 @@ use nalgebra::{Matrix4, Vector3};
 use serde_json::{json, Map, Value};
 
 use super::scene::Scene;
+use crate::joints::{joint_table_from_text, joint_vector};
 use crate::output::PoseSummary;
 
 /// A joint value may pass its slider range by this much (rad or m): what a number loses on its
@@ -270,28 +271,14 @@ impl Viewer {
         Ok(())
     }
 
-    /// `POST /api/state {"q": [...]}`: sets the whole configuration; answers the new state.
+    /// `POST /api/state {"q": [...]}`: sets the whole configuration (a list in configuration
+    /// order, or an object keyed by joint name); answers the new state.
     pub fn set_state(&mut self, body: &str) -> Result<Value, ApiError> {
         let request = parse_object(body)?;
-        let n = self.model.nq();
-        let list = request
+        let value = request
             .get("q")
-            .ok_or_else(|| ApiError::bad_request("missing \"q\""))?
-            .as_array()
-            .ok_or_else(|| ApiError::bad_request("\"q\" must be a list of numbers"))?;
-        let q: Vec<f64> = list
-            .iter()
-            .map(Value::as_f64)
-            .collect::<Option<_>>()
-            .ok_or_else(|| ApiError::bad_request("\"q\" must be a list of numbers"))?;
-        if q.len() != n {
-            return Err(ApiError::bad_request(format!(
-                "\"q\": {} has {n} joints ({}), got {} values",
-                self.model.name(),
-                self.model.dof_names().join(", "),
-                q.len()
-            )));
-        }
+            .ok_or_else(|| ApiError::bad_request("missing \"q\""))?;
+        let q = joint_vector(&self.model, "q", value).map_err(ApiError::bad_request)?;
         for (k, &v) in q.iter().enumerate() {
             self.check_value(k, v)?;
         }
@@ -333,12 +320,12 @@ impl Viewer {
 
     /// `POST /api/trajectory` (CSV body) and `--traj FILE`: reads a trajectory written by
     /// `arkad traj --csv` or `arkad path --csv` (columns `t`, `q1…qn`, `qd1…`, `qdd1…` found
-    /// by name) and answers its frames: at most [`MAX_TRAJECTORY_FRAMES`] states with their
+    /// by name, or headed by joint name, `q:NAME`, …, as `--names` writes them) and answers its frames: at most [`MAX_TRAJECTORY_FRAMES`] states with their
     /// times. Samples outside the joint limits are shown, with a warning per joint.
     pub fn load_trajectory(&mut self, source: &str, text: &str) -> Result<Value, ApiError> {
         let n = self.model.nq();
-        let table =
-            Table::from_text(text, source).map_err(|e| ApiError::bad_request(e.to_string()))?;
+        let table = joint_table_from_text(text, source, &self.model.dof_names())
+            .map_err(|e| ApiError::bad_request(e.to_string()))?;
         let q_columns = table
             .header()
             .iter()
@@ -506,6 +493,35 @@ mod tests {
             .load_trajectory("c.csv", "t,q1,q2,qd1,qd2,qdd1,qdd2\n0,0,x,0,0,0,0\n")
             .unwrap_err();
         assert!(e.message.contains("c.csv:2"), "{}", e.message);
+    }
+
+    #[test]
+    fn trajectories_with_joint_columns_by_name_are_read_in_any_order() {
+        let mut v = viewer("planar2r");
+        let [a, b] = [0, 1].map(|k| v.model.dof_joint(k).name.clone());
+        let numbered = "t,q1,q2,qd1,qd2,qdd1,qdd2\n0,0,0,0,0,0,0\n1,0.2,0.4,0,0,0,0\n";
+        let named = format!(
+            "t,qdd:{b},q:{b},qd:{a},q:{a},qd:{b},qdd:{a}\n0,0,0,0,0,0,0\n1,0,0.4,0,0.2,0,0\n"
+        );
+        let mut by_number = v.load_trajectory("a.csv", numbered).unwrap();
+        let mut by_name = v.load_trajectory("a.csv", &named).unwrap();
+        assert_eq!(by_name["frames"][1]["state"]["q"], json!([0.2, 0.4]));
+        by_number["source"] = json!("");
+        by_name["source"] = json!("");
+        assert_eq!(by_name, by_number);
+        let e = v
+            .load_trajectory("e.csv", "t,q:elbow,q2,qd1,qd2,qdd1,qdd2\n0,0,0,0,0,0,0\n")
+            .unwrap_err();
+        assert!(
+            e.message.contains("e.csv:1:2") && e.message.contains("unknown joint 'elbow'"),
+            "{}",
+            e.message
+        );
+        // A state keyed by joint name.
+        let state = v
+            .set_state(&json!({ "q": { b.as_str(): 0.4, a.as_str(): 0.2 } }).to_string())
+            .unwrap();
+        assert_eq!(state["q"], json!([0.2, 0.4]));
     }
 
     #[test]
