@@ -278,6 +278,15 @@ impl Viewer {
         let value = request
             .get("q")
             .ok_or_else(|| ApiError::bad_request("missing \"q\""))?;
+        let n = self.model.nq();
+        if let Some(list) = value.as_array().filter(|l| l.len() != n) {
+            return Err(ApiError::bad_request(format!(
+                "\"q\": {} has {n} joints ({}), got {} values",
+                self.model.name(),
+                self.model.dof_names().join(", "),
+                list.len()
+            )));
+        }
         let q = joint_vector(&self.model, "q", value).map_err(ApiError::bad_request)?;
         for (k, &v) in q.iter().enumerate() {
             self.check_value(k, v)?;
