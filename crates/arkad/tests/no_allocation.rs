@@ -75,6 +75,7 @@ fn hot_paths_do_not_allocate() {
     COUNTED.with(|c| c.set(true));
     parallel_hot_paths_do_not_allocate();
     collision_queries_do_not_allocate();
+    otg_does_not_allocate();
     for b in BUILTINS {
         let model = builtin(b.name).unwrap();
         let mut data = model.data();
@@ -380,6 +381,64 @@ fn parallel_hot_paths_do_not_allocate() {
     }
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert_eq!(after - before, 0, "a parallel-robot hot path allocated");
+}
+
+/// The time-optimal generator with its `Otg` and `OtgTrajectory` built for the joint count:
+/// nothing per `calculate`, in every mode (state to state with a brake, rest to rest, phase
+/// and no synchronisation, the velocity interface, a disabled joint, a minimum duration).
+fn otg_does_not_allocate() {
+    use arkad::trajectory::otg::{
+        ControlInterface, KinematicState, Otg, OtgInput, OtgStatus, OtgTrajectory, Synchronization,
+    };
+    let moving = OtgInput {
+        current: KinematicState {
+            position: vec![0.0, 1.0, -0.5],
+            velocity: vec![0.4, -1.5, 0.0],
+            acceleration: vec![1.0, 0.0, -0.3],
+        },
+        target: KinematicState {
+            position: vec![1.0, -1.0, 0.7],
+            velocity: vec![0.2, 0.0, -0.1],
+            acceleration: vec![0.0, 0.5, 0.0],
+        },
+        max_velocity: vec![1.0, 1.2, 2.0],
+        max_acceleration: vec![2.0, 3.0, 1.5],
+        max_jerk: vec![10.0, 5.0, 8.0],
+        ..OtgInput::default()
+    };
+    let rest = OtgInput {
+        current: KinematicState::at_rest(vec![0.0, 1.0, -0.5]),
+        target: KinematicState::at_rest(vec![1.0, 0.5, 0.25]),
+        ..moving.clone()
+    };
+    let mut cases = vec![moving.clone(), rest.clone()];
+    for sync in [Synchronization::Phase, Synchronization::None] {
+        cases.push(OtgInput {
+            synchronization: sync,
+            ..rest.clone()
+        });
+    }
+    cases.push(OtgInput {
+        control_interface: ControlInterface::Velocity,
+        ..moving.clone()
+    });
+    cases.push(OtgInput {
+        enabled: vec![true, false, true],
+        minimum_duration: Some(4.0),
+        ..moving
+    });
+    let mut otg = Otg::new(3);
+    let mut traj = OtgTrajectory::new(3);
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for _ in 0..10 {
+        for inp in &cases {
+            let status = otg.calculate(black_box(inp), &mut traj).unwrap();
+            assert_eq!(status, OtgStatus::Solved);
+            black_box(&traj);
+        }
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert_eq!(after - before, 0, "the OTG allocated");
 }
 
 /// The collision queries on the panda's exact meshes, free and colliding configurations:

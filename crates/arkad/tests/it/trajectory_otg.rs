@@ -317,12 +317,12 @@ fn mixed_limits_across_the_range_never_give_a_wrong_solved_answer() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
-/// The limits mixed across the range (v at 1e-6 with j at 1e6, …): a known accuracy loss,
-/// kept as a failing test for the OTG's owner (a jerk phase of a/j = 1e-12 s inside a move of
-/// 1e3 s loses the final position's digits: `(1e-6, 1e-6, 1e6)` moving 1.2e-3 ends at
-/// 1.115e-3). Run with `--ignored`.
+/// The limits mixed across the range (v at 1e-6 with j at 1e6, …), rest to rest: the
+/// durations agree with Ruckig to 1e-8 relative and the final state, read at the trajectory's
+/// duration, is met to 1e-8 relative (once lost: a jerk phase of a/j = 1e-12 s inside a move
+/// of 1e3 s; the closed form of `otg::rest` keeps the digits, and the duration is the longest
+/// profile's, so the state at the end is every profile's exact end).
 #[test]
-#[ignore = "known: mixed extreme limits lose the final state's accuracy"]
 fn mixed_limits_across_the_range_keep_their_accuracy() {
     let [lo, hi] = arkad::trajectory::otg::OTG_LIMIT_RANGE;
     let scales = [lo, 1.0, hi];

@@ -293,6 +293,23 @@ pub fn max_displacement(e: &Edge, total: f64) -> Option<Uddu> {
         .find_map(|&case| case_candidate(e, total, case))
 }
 
+/// [`max_displacement`] trying the case `hint` first and leaving in it the case that is
+/// valid: along a root search the case rarely changes, and the valid case is unique except
+/// where two cases meet and agree, so the answer is the same.
+pub fn max_displacement_hinted(e: &Edge, total: f64, hint: &mut Case) -> Option<Uddu> {
+    if let Some(u) = case_candidate(e, total, *hint) {
+        return Some(u);
+    }
+    CASES.iter().find_map(|&case| {
+        if case == *hint {
+            return None;
+        }
+        let u = case_candidate(e, total, case)?;
+        *hint = case;
+        Some(u)
+    })
+}
+
 /// `dD_max/dT` of a UDDU profile: the (constant) Hamiltonian of the optimal-control problem.
 /// With the position costate 1 the jerk switching function is the parabola
 /// `λ_a = (t − τ_A)(t − τ_B)/2` whose roots bound the falling (`−j`) arc, so
@@ -323,9 +340,9 @@ pub fn slope(e: &Edge, u: &Uddu) -> f64 {
 ///
 /// with `K = jΔv + (a₀² − a_f²)/2`, `m = 2jΔv + a₀² − a_f² − 2a_max a₀ + 2a_max a_f`,
 /// `C = v₀ + (a_max² − a₀² + m)/(2j) + a_max(a₀ − a_f)/j` and
-/// `k = (a_f² − a₀² − 2a_max a₀ + 2a_max a_f − 2jΔv)/2`. Only roots whose case is the one
-/// that realises `D_max` there are kept.
-pub fn stationary_points(e: &Edge, lo: f64, hi: f64, out: &mut [f64; 8]) -> usize {
+/// `k = (a_f² − a₀² − 2a_max a₀ + 2a_max a_f − 2jΔv)/2`. Only roots whose case is valid there
+/// (and so realises `D_max`, the valid case being unique) are kept, each as `(T, D_max(T))`.
+pub fn stationary_points(e: &Edge, lo: f64, hi: f64, out: &mut [(f64, f64); 8]) -> usize {
     let (j, amax) = (e.j, e.a);
     let (a0, af, v0) = (e.a0, e.af, e.v0);
     let dv = e.vf - e.v0;
@@ -334,14 +351,9 @@ pub fn stationary_points(e: &Edge, lo: f64, hi: f64, out: &mut [f64; 8]) -> usiz
         if !(t > lo && t < hi) || n >= out.len() {
             return;
         }
-        let Some(c) = case_candidate(e, t, case) else {
-            return;
-        };
-        if let Some(best) = max_displacement(e, t) {
-            if (best.d - c.d).abs() <= 1e-12 * (1.0 + c.d.abs()) {
-                out[n] = t;
-                n += 1;
-            }
+        if let Some(c) = case_candidate(e, t, case) {
+            out[n] = (t, c.d);
+            n += 1;
         }
     };
     // (i)
@@ -388,7 +400,7 @@ pub fn stationary_points(e: &Edge, lo: f64, hi: f64, out: &mut [f64; 8]) -> usiz
     let q = (dv - (af * af - a0 * a0) / (2.0 * j)) / amax;
     let r = -2.0 * (v0 + (amax * amax - a0 * a0) / (2.0 * j) + amax * amax / j) / amax - q;
     push(r + (4.0 * amax - a0 + af) / j, Case::HoldBoth);
-    out[..n].sort_by(f64::total_cmp);
+    out[..n].sort_by(|x, y| x.0.total_cmp(&y.0));
     n
 }
 
@@ -593,8 +605,9 @@ fn slack(e: &Edge, m: &Edge, dp: f64, t: f64) -> f64 {
 /// both cruise onsets `D_max` and `D_min` are linear with slopes `±v_max`, so the tail is
 /// feasible from a point computed in closed form. On each bounded piece, the stationary
 /// points of `D_max` and of `D_min` ([`stationary_points`]) split it into intervals where
-/// each is monotone; a crossing of `Δp` in such an interval is found by [`find_root`]. The
-/// sign of the slack between consecutive crossings then gives the feasible intervals.
+/// each is monotone; a crossing of `Δp` in such an interval is found by Newton's method on
+/// [`slope`] (or [`find_root`] where a case boundary defeats it). The crossings, sorted, switch
+/// each bound's admission of `Δp` on and off, which gives the feasible intervals.
 pub fn feasible_set(e: &Edge, dp: f64, fastest: &Uddu) -> Option<FeasibleSet> {
     let m = e.mirrored();
     let tv = fastest.duration();
@@ -611,20 +624,213 @@ pub fn feasible_set(e: &Edge, dp: f64, fastest: &Uddu) -> Option<FeasibleSet> {
     }
     let mut out = FeasibleSet::default();
     let mut b_end = tv;
-    for &(a, b) in &pieces {
+    for (i, &(a, b)) in pieces.iter().enumerate() {
         if !(b > a) {
             continue;
         }
         b_end = b_end.max(b);
-        scan_piece(e, &m, dp, a, b, &mut out);
+        // Known without a case search: at T_v the profile is the unique fastest one
+        // (D_max = D_min), and from the cruise onsets on both bounds are linear.
+        let at_a = (i == 0).then_some((fastest.d, -fastest.d));
+        let at_b =
+            (b >= tc_u && b >= tc_l).then(|| (dc_u + e.v * (b - tc_u), dc_l + e.v * (b - tc_l)));
+        scan_piece(e, &m, dp, (a, at_a), (b, at_b), &mut out);
     }
     out.push(tail_start.max(b_end), f64::INFINITY);
     Some(out)
 }
 
-/// The crossings of `D(T) = target` on `(a, b)` for the `D_max` of `e`, appended to `roots`.
-fn crossings(e: &Edge, target: f64, a: f64, b: f64, roots: &mut [f64; 12], n: &mut usize) {
-    let mut st = [0.0; 8];
+/// Where one bound starts or stops admitting `Δp`: `D_max(T) − Δp` (`upper`) or
+/// `Δp − D_min(T)` changes sign at `t`, and is `≥ 0` after it exactly when `after`.
+#[derive(Clone, Copy, Debug, Default)]
+struct Crossing {
+    t: f64,
+    upper: bool,
+    after: bool,
+}
+
+/// Room for the crossings of both bounds on one piece (up to eight stationary points each).
+const MAX_CROSSINGS: usize = 20;
+
+/// The crossings of `D_max(T) = target` of `e` on `(a, b)`, appended to `out`, and whether
+/// `D_max(a) ≥ target`. Between consecutive stationary points `D_max` is monotone, so a sign
+/// change of `D_max − target` between them is one crossing, found by [`newton_root`].
+/// `None` when `D_max` could not be evaluated at a knot (round-off at a case boundary): the
+/// caller then samples the slack instead.
+fn crossings(
+    e: &Edge,
+    target: f64,
+    upper: bool,
+    (a, d_a): (f64, Option<f64>),
+    (b, d_b): (f64, Option<f64>),
+    out: &mut [Crossing; MAX_CROSSINGS],
+    n: &mut usize,
+) -> Option<bool> {
+    let mut st = [(0.0, 0.0); 8];
+    let ns = stationary_points(e, a, b, &mut st);
+    let mut hint = Case::Free;
+    let d = |t: f64, hint: &mut Case| {
+        max_displacement_hinted(e, t, hint).map_or(f64::NAN, |u| u.d) - target
+    };
+    // At the ends of a piece the profile is unique and round-off can leave every case a hair
+    // invalid: step inside by a relative 1e-12 there.
+    let nudge = |t: f64, inward: f64, hint: &mut Case| {
+        let f = d(t, hint);
+        if f.is_finite() {
+            f
+        } else {
+            d(t + inward * (1e-12 * (1.0 + t.abs())), hint)
+        }
+    };
+    let mut t0 = a;
+    let mut f0 = match d_a {
+        Some(x) => x - target,
+        None => nudge(a, 1.0, &mut hint),
+    };
+    if !f0.is_finite() {
+        return None;
+    }
+    let first = f0 >= 0.0;
+    for k in 0..=ns {
+        let (t1, f1) = if k < ns {
+            (st[k].0, st[k].1 - target)
+        } else {
+            let f = match d_b {
+                Some(x) => x - target,
+                None => nudge(b, -1.0, &mut hint),
+            };
+            (b, f)
+        };
+        if !f1.is_finite() {
+            return None;
+        }
+        if (f0 >= 0.0) != (f1 >= 0.0) {
+            if *n >= out.len() {
+                return None;
+            }
+            let t = newton_root(e, target, &mut hint, (t0, f0), (t1, f1))
+                .unwrap_or_else(|| find_root(|t| d(t, &mut Case::Free), t0, f0, t1, f1));
+            out[*n] = Crossing {
+                t,
+                upper,
+                after: f1 >= 0.0,
+            };
+            *n += 1;
+        }
+        t0 = t1;
+        f0 = f1;
+    }
+    Some(first)
+}
+
+/// The root of `D_max(T) = target` between `(a, f(a))` and `(b, f(b))` of opposite signs, by
+/// Newton's method on the slope `dD_max/dT` ([`slope`]), kept inside the shrinking bracket by
+/// bisection (Press et al. 2007, *Numerical Recipes*, 3rd ed., §9.4, `rtsafe`). `None` when
+/// `D_max` cannot be evaluated at an iterate.
+fn newton_root(
+    e: &Edge,
+    target: f64,
+    hint: &mut Case,
+    (a, fa): (f64, f64),
+    (b, fb): (f64, f64),
+) -> Option<f64> {
+    if fa == 0.0 {
+        return Some(a);
+    }
+    if fb == 0.0 {
+        return Some(b);
+    }
+    // `lo` keeps the negative side, `hi` the positive one.
+    let (mut lo, mut hi) = if fa < 0.0 { (a, b) } else { (b, a) };
+    let mut x = a - fa * (b - a) / (fb - fa);
+    if !(x > a.min(b) && x < a.max(b)) {
+        x = 0.5 * (a + b);
+    }
+    let mut step_before = (b - a).abs();
+    for _ in 0..100 {
+        let u = max_displacement_hinted(e, x, hint)?;
+        let f = u.d - target;
+        if f == 0.0 {
+            return Some(x);
+        }
+        if f < 0.0 {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let step = f / slope(e, &u);
+        let next = x - step;
+        let (l, h) = (lo.min(hi), lo.max(hi));
+        let tol = NEWTON_TOL * (1.0 + x.abs());
+        if next.is_finite() && next > l && next < h && step.abs() < 0.5 * step_before {
+            step_before = step.abs();
+            x = next;
+            if step.abs() <= tol {
+                return Some(x);
+            }
+        } else {
+            step_before = 0.5 * (h - l);
+            x = 0.5 * (l + h);
+            if h - l <= 2.0 * ROOT_TOL * (1.0 + x.abs()) {
+                return Some(x);
+            }
+        }
+    }
+    Some(x)
+}
+
+/// The Newton step below which [`newton_root`] stops (relative): the error after a step of
+/// size δ is of order δ² (the convergence is quadratic), far below [`ROOT_TOL`].
+const NEWTON_TOL: f64 = 1e-11;
+
+/// Appends the feasible sub-intervals of `[a, b]` to `out`: the crossings of both bounds,
+/// sorted, switch the feasibility (both bounds admit `Δp`) on and off.
+/// `at_a` and `at_b` are `(D_max, −D_min)` at the ends when known.
+fn scan_piece(
+    e: &Edge,
+    m: &Edge,
+    dp: f64,
+    (a, at_a): (f64, Option<(f64, f64)>),
+    (b, at_b): (f64, Option<(f64, f64)>),
+    out: &mut FeasibleSet,
+) {
+    let mut ev = [Crossing::default(); MAX_CROSSINGS];
+    let mut n = 0;
+    let (up_a, low_a) = (at_a.map(|x| x.0), at_a.map(|x| x.1));
+    let (up_b, low_b) = (at_b.map(|x| x.0), at_b.map(|x| x.1));
+    let (Some(mut up), Some(mut low)) = (
+        crossings(e, dp, true, (a, up_a), (b, up_b), &mut ev, &mut n),
+        crossings(m, -dp, false, (a, low_a), (b, low_b), &mut ev, &mut n),
+    ) else {
+        return scan_piece_sampled(e, m, dp, a, b, out);
+    };
+    let ev = &mut ev[..n];
+    ev.sort_by(|x, y| x.t.total_cmp(&y.t));
+    let mut open = (up && low).then_some(a);
+    for c in ev.iter() {
+        if c.upper {
+            up = c.after;
+        } else {
+            low = c.after;
+        }
+        match (up && low, open) {
+            (true, None) => open = Some(c.t),
+            (false, Some(l)) => {
+                out.push(l, c.t);
+                open = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(l) = open {
+        out.push(l, b);
+    }
+}
+
+/// The crossings of `D(T) = target` on `(a, b)` for the `D_max` of `e`, appended to `roots`
+/// (the fallback of [`scan_piece_sampled`]).
+fn crossings_sampled(e: &Edge, target: f64, a: f64, b: f64, roots: &mut [f64; 12], n: &mut usize) {
+    let mut st = [(0.0, 0.0); 8];
     let ns = stationary_points(e, a, b, &mut st);
     let d = |t: f64| max_displacement(e, t).map_or(f64::NAN, |u| u.d) - target;
     // At the ends of a piece the profile is unique and round-off can leave every case a hair
@@ -640,7 +846,7 @@ fn crossings(e: &Edge, target: f64, a: f64, b: f64, roots: &mut [f64; 12], n: &m
     let mut t0 = a;
     let mut f0 = nudge(a, 1.0);
     for k in 0..=ns {
-        let t1 = if k < ns { st[k] } else { b };
+        let t1 = if k < ns { st[k].0 } else { b };
         let f1 = if k < ns { d(t1) } else { nudge(b, -1.0) };
         if f0.is_finite()
             && f1.is_finite()
@@ -657,12 +863,13 @@ fn crossings(e: &Edge, target: f64, a: f64, b: f64, roots: &mut [f64; 12], n: &m
     }
 }
 
-/// Appends the feasible sub-intervals of `[a, b]` to `out`.
-fn scan_piece(e: &Edge, m: &Edge, dp: f64, a: f64, b: f64, out: &mut FeasibleSet) {
+/// Appends the feasible sub-intervals of `[a, b]` to `out`, testing the slack between the
+/// crossings (where `D_max` could not be evaluated at a knot).
+fn scan_piece_sampled(e: &Edge, m: &Edge, dp: f64, a: f64, b: f64, out: &mut FeasibleSet) {
     let mut pts = [0.0; 12];
     let mut n = 0;
-    crossings(e, dp, a, b, &mut pts, &mut n);
-    crossings(m, -dp, a, b, &mut pts, &mut n);
+    crossings_sampled(e, dp, a, b, &mut pts, &mut n);
+    crossings_sampled(m, -dp, a, b, &mut pts, &mut n);
     pts[..n].sort_by(f64::total_cmp);
     // Feasibility is constant between consecutive crossings: test each gap's midpoint, and
     // the crossings themselves (a tangency can be feasible at one point only).

@@ -14,7 +14,10 @@
 //!    form an interval `[D_min(T), D_max(T)]` (the constraint set is convex), so the durations a
 //!    joint can take are `{T : D_min(T) ≤ Δp ≤ D_max(T)}`: a minimum time and up to two gaps
 //!    (blocked intervals). `D_max(T)` is a seven-segment bang-bang profile computed in closed
-//!    form; its crossings with `Δp` are found by a bracketing root finder to `1e-15` relative.
+//!    form; its crossings with `Δp` are found by Newton's method on its closed-form slope,
+//!    safeguarded by bisection, and the crossings of both bounds, sorted, switch the
+//!    feasibility on and off. A joint at rest at both ends takes the closed form of [`rest`]
+//!    instead (no gap, the minimum time and the profile as roots of a quadratic or a cubic).
 //! 3. **Synchronisation**: the smallest candidate (a joint's minimum time or the end of a gap)
 //!    that no joint blocks.
 //! 4. **Profiles at that duration**: each joint's motion is `λ·(D_max profile) + (1−λ)·(D_min
@@ -40,6 +43,7 @@ pub mod brake;
 pub mod extremal;
 pub mod phase;
 pub mod profile;
+pub mod rest;
 pub mod velocity;
 
 use crate::error::{check_len, Error, Result};
@@ -367,6 +371,8 @@ enum Mode {
     Off,
     /// Position interface.
     Position,
+    /// Position interface from rest to rest (the closed form of [`rest`]).
+    Rest,
     /// Velocity interface.
     Velocity,
 }
@@ -417,6 +423,12 @@ impl Otg {
         let status = self.solve(input, out)?;
         if status != OtgStatus::Solved {
             return Ok(status);
+        }
+        // A profile's segments sum to its duration only to round-off: the trajectory lasts as
+        // long as the longest, so that its state at `duration` is every profile's exact end
+        // (with a jerk of 1e6 an ulp of 1000 s is 1e-7 of acceleration).
+        for p in &out.profiles {
+            out.duration = out.duration.max(p.duration());
         }
         Ok(match final_state_error(input, out) {
             Some(joint) => OtgStatus::Failed { joint },
@@ -519,6 +531,13 @@ impl Otg {
             joint.mode = Mode::Velocity;
             joint.dp = 0.0;
             velocity::blocked(&edge)
+        } else if v == 0.0 && a == 0.0 && edge.vf == 0.0 && edge.af == 0.0 {
+            joint.mode = Mode::Rest;
+            joint.dp = input.target.position[k] - p;
+            Blocked {
+                t_min: rest::min_time(joint.dp, vm, am, jm),
+                ..Blocked::default()
+            }
         } else {
             joint.mode = Mode::Position;
             joint.dp = input.target.position[k] - p;
@@ -597,6 +616,12 @@ impl Otg {
                 let (up, lo, lambda) =
                     profile_for_duration(&edge, joint.dp, t_main, &joint.fastest).ok_or(k)?;
                 blend(prof, &edge, &up, &lo, lambda);
+            }
+            Mode::Rest => {
+                let segs = rest::profile(joint.dp, t_main, edge.v, edge.a, edge.j).ok_or(k)?;
+                for (tau, jerk) in segs {
+                    prof.push(tau, jerk);
+                }
             }
             Mode::Velocity => {
                 for (tau, jerk) in velocity::profile(&edge, t_main).ok_or(k)? {
