@@ -633,7 +633,7 @@ pub fn feasible_set(e: &Edge, dp: f64, fastest: &Uddu) -> Option<FeasibleSet> {
         // (D_max = D_min), and from the cruise onsets on both bounds are linear.
         let at_a = (i == 0).then_some((fastest.d, -fastest.d));
         let at_b =
-            (b >= tc_u && b >= tc_l).then(|| (dc_u + e.v * (b - tc_u), dc_l + e.v * (b - tc_l)));
+            (b >= tc_u && b >= tc_l).then_some((dc_u + e.v * (b - tc_u), dc_l + e.v * (b - tc_l)));
         scan_piece(e, &m, dp, (a, at_a), (b, at_b), &mut out);
     }
     out.push(tail_start.max(b_end), f64::INFINITY);
