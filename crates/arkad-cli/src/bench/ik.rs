@@ -5,7 +5,8 @@
 //!
 //! A solve counts as solved when forward kinematics of the returned q, recomputed here, is
 //! within 1e-6 m and 1e-6 rad of the target and q is inside the limits. The numeric solver runs
-//! with its defaults: damped least squares, a 5 ms budget per target, tolerances 1e-9.
+//! with its defaults: damped least squares, a budget of attempts and iterations (no clock, so
+//! the answers do not depend on the load; `arkad::ik::Budget`), tolerances 1e-9.
 
 use std::hint::black_box;
 use std::time::Instant;

@@ -3,6 +3,7 @@
 //! ```text
 //! arkad ik ROBOT --pose x,y,z,roll,pitch,yaw | --matrix m11,…,m44 [--all]
 //!          [--method auto|analytic|newton|transpose|dls|algebraic] [--seed q1,…] [--deg] [--json]
+//!          [--timeout-ms MS]
 //! arkad ik ROBOT [--ee FRAME] --batch [--all] [--method …]
 //! ```
 //!
@@ -71,9 +72,10 @@ pub struct Args {
     /// Let the numeric methods leave the joint limits.
     #[arg(long)]
     no_limits: bool,
-    /// Time budget per solve of the numeric methods (ms).
-    #[arg(long, default_value_t = 5.0)]
-    timeout_ms: f64,
+    /// Wall-clock limit per solve of the numeric methods (ms). By default there is none: the
+    /// work is bounded by attempts and iterations, so the answer does not depend on the load.
+    #[arg(long, value_name = "MS")]
+    timeout_ms: Option<f64>,
 }
 
 fn settings(args: &Args) -> Result<IkSettings, CliError> {
@@ -93,10 +95,14 @@ fn settings(args: &Args) -> Result<IkSettings, CliError> {
     if args.no_limits {
         s.numeric.limits = LimitHandling::Ignore;
     }
-    if !(args.timeout_ms.is_finite() && args.timeout_ms > 0.0) {
-        return Err(CliError::Input("--timeout-ms must be positive".into()));
+    if let Some(ms) = args.timeout_ms {
+        if !(ms.is_finite() && ms > 0.0) {
+            return Err(CliError::Input(format!(
+                "--timeout-ms must be positive, got {ms}"
+            )));
+        }
+        s.budget.max_time = Some(std::time::Duration::from_secs_f64(ms * 1e-3));
     }
-    s.budget.max_time = Some(std::time::Duration::from_secs_f64(args.timeout_ms * 1e-3));
     Ok(s)
 }
 

@@ -7,7 +7,8 @@
 //! | [`analytic`] | closed forms returning every solution: OPW arms, the Puma 560, UR-type arms, Pieper's decoupling, SCARA, planar 2R/3R, Cartesian gantries; the structure is detected from the geometry ([`analytic::dispatch`]) |
 //! | `pose_error.rs` | the task ([`Task`]: pose, position, 5-DOF axis alignment, world rows) and the orientation error ([`OrientationError`]: rotation vector, quaternion, Euler angles) |
 //! | `numeric.rs` | Newton-Raphson, Jacobian transpose, damped least squares / Levenberg-Marquardt; steps that never leave the joint limits |
-//! | `restarts.rs` | [`IkSolver`]: analytic dispatch, or numeric attempts from the seed and from deterministic random restarts within a budget |
+//! | `restarts.rs` | [`IkSolver`]: analytic dispatch, or numeric attempts from the seed, the nearest seed-table entries and deterministic random restarts within a budget of attempts and iterations |
+//! | `seed_table.rs` | the restarts' table of configurations and their poses, searched for the entries nearest the target |
 //! | `nullspace.rs` | secondary goals of redundant arms in the null space of the task |
 //! | [`clik`] | closed-loop IK along a sampled end-effector trajectory |
 //!
@@ -42,6 +43,7 @@ pub(crate) mod nullspace;
 pub(crate) mod numeric;
 pub(crate) mod pose_error;
 pub(crate) mod restarts;
+pub(crate) mod seed_table;
 
 use std::fmt;
 use std::str::FromStr;
@@ -60,7 +62,10 @@ pub use pose_error::{
     EULER_SINGULAR_DET,
 };
 pub use pose_error::{OrientationError, Task};
-pub use restarts::{Budget, IkReport, IkSettings, IkSolution, IkSolver};
+pub use restarts::{
+    Budget, IkReport, IkSettings, IkSolution, IkSolver, DEFAULT_MAX_ATTEMPTS,
+    DEFAULT_MAX_ITERATIONS, DEFAULT_SEED_TABLE, DEFAULT_TABLE_RESTARTS,
+};
 
 /// Default position tolerance of a converged solution (m): the residual `‖p_d − p‖`.
 pub const DEFAULT_POSITION_TOLERANCE: f64 = 1e-9;

@@ -3,7 +3,8 @@
 //! first from the seed, then from deterministic random restarts — until one converges or the
 //! [`Budget`] runs out, as TRAC-IK does (Beeson & Ames, "TRAC-IK: an open-source library for
 //! improved solving of generic inverse kinematics", Humanoids 2015: random restarts of a
-//! Jacobian solver within a time budget).
+//! Jacobian solver within a time budget) — except that arkad's budget is counted in attempts
+//! and iterations, not in time, unless the caller asks for a time limit.
 //!
 //! # Statuses
 //!
@@ -22,14 +23,20 @@
 //!
 //! Restart configurations are drawn by [`Model::sample_configuration`] (uniform within the
 //! limits, ±π for an unlimited revolute joint, ±1 m for an unlimited prismatic one) from a
-//! ChaCha8 generator re-seeded with [`IkSettings::random_seed`] at the start of every solve:
-//! the same call gives the same answer unless the time budget cuts it at a different attempt.
+//! ChaCha8 generator re-seeded with [`IkSettings::random_seed`] at the start of every solve.
+//! Before them, [`IkSettings::table_restarts`] attempts start from the entries of a seed
+//! table (`seed_table.rs`: [`IkSettings::seed_table`] configurations drawn the same way, once
+//! per solver, from a generator seeded with `random_seed` too) whose end-effector poses are
+//! nearest the target: most targets the seed misses are solved from the first of them.
 //!
 //! # Budget
 //!
-//! The default is at most 5 ms per solve (TRAC-IK's benchmark protocol), at most 100,000
-//! attempts and 1,000,000 iterations in total; each attempt has its own iteration limit
-//! ([`NumericSettings::max_iterations`]).
+//! By default the work is bounded by counts alone — at most [`DEFAULT_MAX_ATTEMPTS`] attempts
+//! and [`DEFAULT_MAX_ITERATIONS`] iterations in total per solve, each attempt with its own
+//! iteration limit ([`NumericSettings::max_iterations`]) — so the same call gives the same
+//! answer, bit for bit, on any machine and under any load. A wall-clock limit
+//! ([`Budget::max_time`], TRAC-IK's protocol of 5 ms) is an option for real-time callers; with
+//! it the answer depends on the machine's speed and load.
 
 use std::time::{Duration, Instant};
 
@@ -41,28 +48,46 @@ use super::algebraic::{AlgebraicSolutions, AlgebraicSolver, AlgebraicStatus};
 use super::analytic::{check_target, AnalyticSolutions, AnalyticSolver};
 use super::nullspace::{Refinement, SecondaryGoal};
 use super::numeric::{Attempt, LimitHandling, NumericMethod, NumericSettings, NumericSolver};
+use super::seed_table::SeedTable;
 use super::{IkStatus, Method, Task};
 use crate::error::{check_finite, check_len, Error, Result};
 use crate::model::{Data, JointKind, Model};
 use crate::spatial::Transform;
 
-/// When a numeric solve gives up.
+/// Attempts per numeric solve by default, the first from the seed.
+pub const DEFAULT_MAX_ATTEMPTS: usize = 100;
+/// Iterations per numeric solve by default, over all attempts: about 5 ms of damped least
+/// squares on a 7-joint arm on this project's 2-core test machine (TRAC-IK's time budget,
+/// turned into a count so that it does not depend on the machine).
+pub const DEFAULT_MAX_ITERATIONS: usize = 5_000;
+
+/// Configurations in the seed table by default.
+pub const DEFAULT_SEED_TABLE: usize = 1024;
+/// Restarts from the nearest table entries by default.
+pub const DEFAULT_TABLE_RESTARTS: usize = 8;
+/// The table's generator is seeded with [`IkSettings::random_seed`] XOR this, so that it does
+/// not repeat the random restarts' sequence.
+const TABLE_SEED_SALT: u64 = 0x7AB1_E5EE_D000_0001;
+
+/// When a numeric solve gives up: the first of the limits reached.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Budget {
-    /// Wall-clock limit per solve (default 5 ms; `None` for none).
+    /// Opt-in wall-clock limit per solve (default `None`: the answer then depends only on the
+    /// input). With a limit the solve stops after the attempt during which it ran out, so the
+    /// answer depends on the machine's speed and load.
     pub max_time: Option<Duration>,
-    /// Attempts per solve, the first from the seed (default 100,000).
+    /// Attempts per solve, the first from the seed (default [`DEFAULT_MAX_ATTEMPTS`]).
     pub max_attempts: usize,
-    /// Iterations per solve over all attempts (default 1,000,000).
+    /// Iterations per solve over all attempts (default [`DEFAULT_MAX_ITERATIONS`]).
     pub max_iterations: usize,
 }
 
 impl Default for Budget {
     fn default() -> Self {
         Self {
-            max_time: Some(Duration::from_millis(5)),
-            max_attempts: 100_000,
-            max_iterations: 1_000_000,
+            max_time: None,
+            max_attempts: DEFAULT_MAX_ATTEMPTS,
+            max_iterations: DEFAULT_MAX_ITERATIONS,
         }
     }
 }
@@ -82,12 +107,19 @@ pub struct IkSettings {
     pub random_seed: u64,
     /// A secondary goal for redundant arms (numeric methods; default none).
     pub secondary: Option<SecondaryGoal>,
-    /// Attempts of [`IkSolver::solve_all`] with a numeric method (default 64; the budget's time
-    /// limit also applies).
+    /// Attempts of [`IkSolver::solve_all`] with a numeric method (default 64; the budget's
+    /// iteration and time limits also apply).
     pub all_attempts: usize,
     /// Two numeric solutions are the same when no joint differs by more than this (rad or m,
     /// revolute differences taken modulo 2π; default 1e-6).
     pub distinct_tolerance: f64,
+    /// Configurations in the seed table of the numeric restarts (default
+    /// [`DEFAULT_SEED_TABLE`]; 0 for none): built on the first solve that needs a restart,
+    /// once per solver (module docs).
+    pub seed_table: usize,
+    /// Restarts from the table entries nearest the target, after the seed and before the
+    /// random restarts (default [`DEFAULT_TABLE_RESTARTS`]).
+    pub table_restarts: usize,
 }
 
 impl Default for IkSettings {
@@ -100,6 +132,8 @@ impl Default for IkSettings {
             secondary: None,
             all_attempts: 64,
             distinct_tolerance: 1e-6,
+            seed_table: DEFAULT_SEED_TABLE,
+            table_restarts: DEFAULT_TABLE_RESTARTS,
         }
     }
 }
@@ -244,7 +278,8 @@ impl Reach {
 }
 
 /// The IK front end for one model (see the module docs). Holds every buffer: a solve allocates
-/// nothing (except [`IkSolver::solve_all`], which returns owned solutions).
+/// nothing (except [`IkSolver::solve_all`], which returns owned solutions, and the first solve
+/// that restarts, which builds the seed table once).
 #[derive(Debug, Clone)]
 pub struct IkSolver<'m> {
     model: &'m Model,
@@ -258,6 +293,7 @@ pub struct IkSolver<'m> {
     refinement: Refinement,
     reach: Option<Reach>,
     rng: ChaCha8Rng,
+    table: Option<SeedTable>,
     q: DVector<f64>,
     best: DVector<f64>,
     seed: DVector<f64>,
@@ -317,6 +353,7 @@ impl<'m> IkSolver<'m> {
             refinement: Refinement::new(n),
             reach: Reach::of(model),
             rng: ChaCha8Rng::seed_from_u64(settings.random_seed),
+            table: None,
             q: DVector::zeros(n),
             best: DVector::zeros(n),
             seed: DVector::zeros(n),
@@ -562,6 +599,24 @@ impl<'m> IkSolver<'m> {
         Ok(())
     }
 
+    /// Ranks the seed table (built on first use) for `target`: its `count` nearest entries.
+    fn rank_table(&mut self, target: &Transform, count: usize) -> Result<()> {
+        if self.table.is_none() {
+            let mut rng = ChaCha8Rng::seed_from_u64(self.settings.random_seed ^ TABLE_SEED_SALT);
+            self.table = Some(SeedTable::build(
+                self.model,
+                &mut self.data,
+                self.settings.seed_table,
+                &mut rng,
+            )?);
+        }
+        let task = *self.numeric.task();
+        let table = self.table.as_mut().expect("built above");
+        debug_assert_eq!(table.len(), self.settings.seed_table);
+        table.rank(&task, target, count);
+        Ok(())
+    }
+
     fn random_start(&mut self) -> Result<()> {
         self.model
             .sample_configuration(&mut self.rng, self.start.as_mut_slice())
@@ -580,7 +635,8 @@ impl<'m> IkSolver<'m> {
     }
 
     fn solve_numeric(&mut self, target: &Transform, all: bool) -> Result<IkReport> {
-        let started = Instant::now();
+        // Read only when the caller asked for a time limit (`Budget::max_time`).
+        let started = self.settings.budget.max_time.map(|_| Instant::now());
         let budget = self.settings.budget;
         let mut report = IkReport {
             status: IkStatus::MaxIterations,
@@ -616,9 +672,19 @@ impl<'m> IkSolver<'m> {
             report.within_limits = self.within_limits();
             return Ok(report);
         }
+        let table_restarts = self.settings.table_restarts.min(self.settings.seed_table);
         for attempt in 0..max_attempts {
             if attempt == 0 {
                 self.start.copy_from(&self.seed);
+            } else if attempt <= table_restarts {
+                if attempt == 1 {
+                    self.rank_table(target, table_restarts)?;
+                }
+                let table = self.table.as_ref().expect("ranked above");
+                match table.ranked(attempt - 1) {
+                    Some(q) => self.start.copy_from_slice(q),
+                    None => self.random_start()?,
+                }
             } else {
                 self.random_start()?;
             }
@@ -645,7 +711,10 @@ impl<'m> IkSolver<'m> {
             } else if !found {
                 self.record(&a, &mut report, &mut best_cost);
             }
-            let out_of_time = budget.max_time.is_some_and(|t| started.elapsed() >= t);
+            let out_of_time = budget
+                .max_time
+                .zip(started)
+                .is_some_and(|(t, s)| s.elapsed() >= t);
             if out_of_time || report.iterations >= budget.max_iterations {
                 break;
             }

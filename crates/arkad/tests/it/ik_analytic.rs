@@ -227,7 +227,8 @@ fn analytic_solution_sets_are_complete() {
         let mut settings = IkSettings::with_method(Method::Dls);
         settings.numeric.limits = LimitHandling::Ignore;
         settings.all_attempts = 1000;
-        settings.budget.max_time = None;
+        settings.budget.max_attempts = settings.all_attempts;
+        settings.budget.max_iterations = usize::MAX;
         let mut numeric = IkSolver::new(&model, settings).unwrap();
         let (lo, hi) = limits(&model);
         let mut r = rng(29);

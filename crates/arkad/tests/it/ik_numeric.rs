@@ -508,3 +508,65 @@ fn clik_null_space_term_keeps_tracking() {
         last(&plain)
     );
 }
+
+/// The default settings, with the budget's defaults (no clock), run over `targets` from the
+/// middle of the limits: the bits of every returned q and the statuses.
+fn default_answers(model: &Model, targets: &[Transform]) -> Vec<(IkStatus, Vec<u64>)> {
+    let mut solver = IkSolver::new(model, IkSettings::default()).unwrap();
+    targets
+        .iter()
+        .map(|t| {
+            let report = solver.solve(t, None).unwrap();
+            (
+                report.status,
+                solver.q().iter().map(|v| v.to_bits()).collect(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn default_budget_gives_the_same_answer_under_load() {
+    // Targets that need restarts (poses of random configurations, far from the middle of the
+    // limits) and some no restart reaches: with the default budget — attempts and iterations,
+    // no wall clock — the answers are bit-identical repeated, from a fresh solver, and with a
+    // thread spinning on the other core.
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Arc;
+    assert_eq!(IkSettings::default().budget.max_time, None);
+    let model = builtin("panda").unwrap();
+    let mut data = model.data();
+    let (lo, hi) = limits(&model);
+    let mut r = rng(19);
+    let mut targets: Vec<Transform> = (0..40)
+        .map(|_| {
+            let q = random_in_limits(&mut r, &lo, &hi);
+            ee_pose(&model, &mut data, q.as_slice()).unwrap()
+        })
+        .collect();
+    targets.push(Transform::from_xyz_rpy([0.0, 0.0, 0.2], [0.0, 0.0, 0.0]));
+    targets.push(Transform::from_xyz_rpy([0.5, 0.5, 0.9], [3.0, 0.0, 0.0]));
+    let quiet = default_answers(&model, &targets);
+    assert_eq!(quiet, default_answers(&model, &targets));
+    let stop = Arc::new(AtomicBool::new(false));
+    let spinner = {
+        let stop = Arc::clone(&stop);
+        std::thread::spawn(move || {
+            let mut x = 0u64;
+            while !stop.load(Ordering::Relaxed) {
+                x = std::hint::black_box(x.wrapping_mul(6364136223846793005).wrapping_add(1));
+            }
+            x
+        })
+    };
+    let loaded = default_answers(&model, &targets);
+    stop.store(true, Ordering::Relaxed);
+    spinner.join().unwrap();
+    assert_eq!(quiet, loaded, "the answers changed under load");
+    let converged = quiet.iter().filter(|(s, _)| s.is_converged()).count();
+    assert!(
+        converged >= 40,
+        "{converged} of {} converged",
+        targets.len()
+    );
+}

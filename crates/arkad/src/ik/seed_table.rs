@@ -1,0 +1,124 @@
+//! A table of configurations spread over the joint space with their end-effector poses: the
+//! restarts of numeric IK start from the entries whose pose is nearest the target, before any
+//! random restart.
+//!
+//! Starting a local solver from the stored configuration nearest the target in task space is
+//! the classic remedy for the long tail of random restarts (a "seed database", as in
+//! Sugihara, "Solvability-unconcerned inverse kinematics by the Levenberg-Marquardt method",
+//! *IEEE Trans. Robotics* 27(5), 2011, §V, where restarts from nearby configurations converge
+//! in a few iterations). The table is built once per solver from the solver's own seeded
+//! ChaCha8 generator, so it is the same on every machine.
+//!
+//! # Distance
+//!
+//! Between a stored pose `(R, p)` and the target `(R*, p*)`:
+//! `d = ‖p − p*‖²/ℓ² + (3 − tr(Rᵀ R*))` for a full pose task, where `3 − tr(RᵀR*) =
+//! 2(1 − cos θ) ≈ θ²` for the angle θ between the two orientations, and `ℓ` is the RMS distance
+//! of the stored positions from their centroid (one metre of the arm's workspace weighs like
+//! a radian). Other tasks use their own residuals, `d = (p_res/ℓ)² + r_res²`
+//! ([`Task::residuals`]).
+
+use nalgebra::Vector3;
+use rand_chacha::ChaCha8Rng;
+
+use super::pose_error::Task;
+use crate::error::Result;
+use crate::kinematics::forward::forward_pass;
+use crate::model::{Data, Model};
+use crate::spatial::Transform;
+
+/// The stored configurations and poses, and the scratch of the nearest-entry search.
+#[derive(Debug, Clone)]
+pub(crate) struct SeedTable {
+    nq: usize,
+    q: Vec<f64>,
+    poses: Vec<Transform>,
+    inv_length2: f64,
+    /// `(distance, entry)` of the last [`SeedTable::rank`], the nearest first.
+    order: Vec<(f64, u32)>,
+    nearest: usize,
+}
+
+impl SeedTable {
+    /// `size` configurations drawn by [`Model::sample_configuration`] from `rng`, with their
+    /// end-effector poses (`data` is scratch).
+    pub(crate) fn build(
+        model: &Model,
+        data: &mut Data,
+        size: usize,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Self> {
+        let nq = model.nq();
+        let mut q = vec![0.0; size * nq];
+        let mut poses = Vec::with_capacity(size);
+        for chunk in q.chunks_exact_mut(nq.max(1)).take(size) {
+            model.sample_configuration(rng, chunk)?;
+            forward_pass(model, data, chunk);
+            poses.push(super::numeric::ee_pose_from_joints(model, data));
+        }
+        let centroid = poses
+            .iter()
+            .fold(Vector3::zeros(), |c, p| c + p.translation.vector)
+            / size.max(1) as f64;
+        let spread = poses
+            .iter()
+            .map(|p| (p.translation.vector - centroid).norm_squared())
+            .sum::<f64>()
+            / size.max(1) as f64;
+        Ok(Self {
+            nq,
+            q,
+            poses,
+            inv_length2: if spread > 0.0 { 1.0 / spread } else { 1.0 },
+            order: vec![(0.0, 0); size],
+            nearest: 0,
+        })
+    }
+
+    /// Number of entries.
+    pub(crate) fn len(&self) -> usize {
+        self.poses.len()
+    }
+
+    /// Orders the `count` entries nearest `target` (module docs), the nearest first, for
+    /// [`SeedTable::ranked`]. Allocates nothing.
+    pub(crate) fn rank(&mut self, task: &Task, target: &Transform, count: usize) {
+        let r_target = target.rotation.matrix();
+        let p_target = target.translation.vector;
+        for (k, pose) in self.poses.iter().enumerate() {
+            let d = match task {
+                Task::Pose => {
+                    let r = pose.rotation.matrix();
+                    let trace = r.dot(r_target);
+                    (pose.translation.vector - p_target).norm_squared() * self.inv_length2
+                        + (3.0 - trace)
+                }
+                _ => {
+                    let (p, r) = task.residuals(pose, target);
+                    p * p * self.inv_length2 + r * r
+                }
+            };
+            self.order[k] = (d, k as u32);
+        }
+        let count = count.min(self.order.len());
+        if count == 0 {
+            self.nearest = 0;
+            return;
+        }
+        if count < self.order.len() {
+            self.order
+                .select_nth_unstable_by(count - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        }
+        self.order[..count].sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        self.nearest = count;
+    }
+
+    /// The configuration of the `i`-th nearest entry of the last [`SeedTable::rank`], if it
+    /// ranked that many.
+    pub(crate) fn ranked(&self, i: usize) -> Option<&[f64]> {
+        (i < self.nearest).then(|| {
+            let k = self.order[i].1 as usize;
+            &self.q[k * self.nq..(k + 1) * self.nq]
+        })
+    }
+}
