@@ -3,8 +3,9 @@
 //! The method of `bench/mod.rs`: a seeded pool of 1,000 random inputs, a warm-up, then `reps`
 //! timed loops; the median loop's time per call. Stewart poses are drawn within ±2 cm and ±3°
 //! of the home pose and kept when their legs are within the limits; Newton starts from the
-//! true pose moved by ~3 mm and ~1°, as in a control loop. The all-solutions method runs
-//! `max(1, iters/10_000)` calls per loop.
+//! true pose moved by ~3 mm and ~1°, as in a control loop. The all-solutions methods run
+//! `max(1, iters/10_000)` calls per loop (the general continuation of a 6-6 platform, the
+//! slow oracle, `max(1, iters/100_000)`).
 
 use std::hint::black_box;
 
@@ -12,6 +13,7 @@ use arkad::parallel::robots::{self, ParallelRobot};
 use arkad::parallel::{
     delta_fk, delta_ik, delta_jacobian, pose_from_xyz_rpy, pose_to_xyz_rpy, stewart_fk_all,
     stewart_fk_newton, stewart_ik, stewart_jacobian, AllSolutionsSettings, NewtonFkSettings,
+    StewartAssemblySolver,
 };
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
@@ -80,19 +82,35 @@ pub fn measure(
                 }),
             ));
             let all_settings = AllSolutionsSettings::default();
-            // The first call builds the continuation start system; keep it out of the timing.
-            stewart_fk_all(&platform, &poses[0].1, &all_settings)?;
-            results.push((
-                "stewart_fk_all",
-                if platform.shared_platform_points().is_some() {
-                    "all assemblies, elimination (6-3, degree 16)"
-                } else {
-                    "all assemblies, polynomial continuation (40 paths)"
-                },
-                time((iters / 10_000).max(1), reps, &poses[..10], |(_, l, _)| {
-                    black_box(stewart_fk_all(&platform, l, &all_settings).expect("valid"));
-                }),
-            ));
+            if platform.shared_platform_points().is_some() {
+                results.push((
+                    "stewart_fk_all",
+                    "all assemblies, elimination (6-3, degree 16)",
+                    time((iters / 10_000).max(1), reps, &poses[..10], |(_, l, _)| {
+                        black_box(stewart_fk_all(&platform, l, &all_settings).expect("valid"));
+                    }),
+                ));
+            } else {
+                // The general continuation (the oracle): its generic start system is built
+                // by the first call, kept out of the timing.
+                stewart_fk_all(&platform, &poses[0].1, &all_settings)?;
+                results.push((
+                    "stewart_fk_all",
+                    "all assemblies, general continuation (40 paths, all parameters)",
+                    time((iters / 100_000).max(1), reps, &poses[..10], |(_, l, _)| {
+                        black_box(stewart_fk_all(&platform, l, &all_settings).expect("valid"));
+                    }),
+                ));
+                // The start system of this geometry is solved once, outside the timing.
+                let solver = StewartAssemblySolver::new(&platform, &all_settings.homotopy)?;
+                results.push((
+                    "stewart_fk_assemblies",
+                    "all assemblies, StewartAssemblySolver (40 paths in the leg lengths)",
+                    time((iters / 10_000).max(1), reps, &poses[..10], |(_, l, _)| {
+                        black_box(solver.solve(l).expect("valid"));
+                    }),
+                ));
+            }
         }
         ParallelRobot::Delta(robot) => {
             let home = *robot.home();

@@ -182,55 +182,92 @@ fn norm<const N: usize>(v: &SVector<C64, N>) -> f64 {
     v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt()
 }
 
-/// Solves `a·x = b` by Gaussian elimination with partial pivoting (on copies); `None` when a
-/// pivot vanishes or the result is not finite.
-fn solve<const N: usize>(a: &SMatrix<C64, N, N>, b: &SVector<C64, N>) -> Option<SVector<C64, N>> {
-    let mut m = *a;
-    let mut x = *b;
-    for col in 0..N {
-        let (p, size) = (col..N)
-            .map(|r| (r, m[(r, col)].norm()))
-            .fold((col, -1.0), |best, c| if c.1 > best.1 { c } else { best });
-        if !(size > 0.0) {
-            return None;
-        }
-        if p != col {
-            m.swap_rows(p, col);
-            x.swap_rows(p, col);
-        }
-        let inv = C64::new(1.0, 0.0) / m[(col, col)];
-        for r in col + 1..N {
-            let f = m[(r, col)] * inv;
-            if f.norm() == 0.0 {
-                continue;
+/// An LU factorisation with partial pivoting, `P·A = L·U`, `L` unit lower triangular and both
+/// stored in one matrix (Golub & Van Loan, *Matrix Computations*, 4th ed., Alg. 3.4.1).
+struct Lu<const N: usize> {
+    lu: SMatrix<C64, N, N>,
+    pivots: [usize; N],
+}
+
+impl<const N: usize> Lu<N> {
+    /// `None` when a pivot vanishes.
+    fn new(a: &SMatrix<C64, N, N>) -> Option<Self> {
+        let mut m = *a;
+        let mut pivots = [0; N];
+        for col in 0..N {
+            let (p, size) = (col..N)
+                .map(|r| (r, m[(r, col)].norm_sqr()))
+                .fold((col, -1.0), |best, c| if c.1 > best.1 { c } else { best });
+            if !(size > 0.0) {
+                return None;
             }
-            for c in col..N {
-                let v = m[(col, c)];
-                m[(r, c)] -= f * v;
+            pivots[col] = p;
+            if p != col {
+                m.swap_rows(p, col);
             }
+            let inv = C64::new(1.0, 0.0) / m[(col, col)];
+            for r in col + 1..N {
+                let f = m[(r, col)] * inv;
+                m[(r, col)] = f;
+                if f.re == 0.0 && f.im == 0.0 {
+                    continue;
+                }
+                for c in col + 1..N {
+                    let v = m[(col, c)];
+                    m[(r, c)] -= f * v;
+                }
+            }
+        }
+        Some(Self { lu: m, pivots })
+    }
+
+    /// `A⁻¹·b`; `None` when the result is not finite.
+    fn solve(&self, b: &SVector<C64, N>) -> Option<SVector<C64, N>> {
+        let m = &self.lu;
+        let mut x = *b;
+        // P·b first (the rows of L were swapped with the later pivots), then L·y = P·b.
+        for col in 0..N {
+            let p = self.pivots[col];
+            if p != col {
+                x.swap_rows(p, col);
+            }
+        }
+        for col in 0..N {
             let v = x[col];
-            x[r] -= f * v;
+            for r in col + 1..N {
+                let f = m[(r, col)];
+                x[r] -= f * v;
+            }
         }
-    }
-    for col in (0..N).rev() {
-        let mut s = x[col];
-        for c in col + 1..N {
-            s -= m[(col, c)] * x[c];
+        for col in (0..N).rev() {
+            let mut s = x[col];
+            for c in col + 1..N {
+                s -= m[(col, c)] * x[c];
+            }
+            x[col] = s / m[(col, col)];
         }
-        x[col] = s / m[(col, col)];
+        x.iter()
+            .all(|z| z.re.is_finite() && z.im.is_finite())
+            .then_some(x)
     }
-    x.iter()
-        .all(|z| z.re.is_finite() && z.im.is_finite())
-        .then_some(x)
+}
+
+/// Solves `a·x = b` by Gaussian elimination with partial pivoting; `None` when a pivot
+/// vanishes or the result is not finite.
+fn solve<const N: usize>(a: &SMatrix<C64, N, N>, b: &SVector<C64, N>) -> Option<SVector<C64, N>> {
+    Lu::new(a)?.solve(b)
 }
 
 /// The Frobenius-norm condition number `‖A‖·‖A⁻¹‖`, ∞ when `A` is singular.
 fn condition<const N: usize>(a: &SMatrix<C64, N, N>) -> f64 {
+    let Some(lu) = Lu::new(a) else {
+        return f64::INFINITY;
+    };
     let mut inv_norm2 = 0.0;
     for k in 0..N {
         let mut e = SVector::<C64, N>::zeros();
         e[k] = C64::new(1.0, 0.0);
-        match solve(a, &e) {
+        match lu.solve(&e) {
             Some(col) => inv_norm2 += col.iter().map(|z| z.norm_sqr()).sum::<f64>(),
             None => return f64::INFINITY,
         }

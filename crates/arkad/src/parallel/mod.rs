@@ -82,8 +82,8 @@ pub use stewart::{
     stewart_singularity, stewart_workspace, stewart_workspace_bounds, AllSolutionsMethod,
     AllSolutionsSettings, Assembly, EliminationSettings, HomotopySettings, LegJoint,
     LimitViolation, NewtonFk, NewtonFkSettings, NewtonFkStatus, SemiRegular, SingularityMeasure,
-    StewartAssemblies, StewartIk, StewartIkStatus, StewartJointLimits, StewartPlatform,
-    FK_CHECK_TOLERANCE,
+    StewartAssemblies, StewartAssemblySolver, StewartIk, StewartIkStatus, StewartJointLimits,
+    StewartPlatform, FK_CHECK_TOLERANCE,
 };
 pub use workspace::MAX_RESOLUTION;
 pub use workspace::{Workspace, WorkspaceSettings};

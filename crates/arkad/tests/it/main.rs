@@ -33,6 +33,7 @@ mod jacobian;
 mod manipulability;
 mod mobility;
 mod orientation;
+mod parallel_assemblies;
 mod parallel_delta;
 mod parallel_elimination;
 mod parallel_homotopy;

@@ -54,8 +54,8 @@ pub mod workspace;
 pub use fk::{
     stewart_fk_all, stewart_fk_elimination, stewart_fk_homotopy, stewart_fk_newton,
     AllSolutionsMethod, AllSolutionsSettings, Assembly, EliminationSettings, HomotopySettings,
-    NewtonFk, NewtonFkSettings, NewtonFkStatus, StewartAssemblies, TrackerSettings,
-    FK_CHECK_TOLERANCE,
+    NewtonFk, NewtonFkSettings, NewtonFkStatus, StewartAssemblies, StewartAssemblySolver,
+    TrackerSettings, FK_CHECK_TOLERANCE,
 };
 pub use ik::{stewart_ik, StewartIk, StewartIkStatus};
 pub use jacobian::{leg_forces, platform_wrench, stewart_jacobian};

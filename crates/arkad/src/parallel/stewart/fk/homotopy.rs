@@ -443,28 +443,50 @@ pub fn stewart_fk_homotopy(
     // Work in units of the platform's size, so that the target is as well scaled as the
     // start system.
     let scale = lengths.iter().fold(platform.scale(), |a, &l| a.max(l));
-    let mut target: Params = [C64::new(0.0, 0.0); 6 * PER_LEG];
+    let target = scaled_params(platform, lengths, scale);
+    let start = start_system();
+    let hom = StudyHomotopy::new(
+        &start.params,
+        &target,
+        Some(gamma(settings.gamma_seed)),
+        start.patch,
+    );
+    let ends = track_all(&hom, &start.solutions, &settings.tracker);
+    Ok(assemblies_from_ends(
+        platform,
+        lengths,
+        scale,
+        &ends,
+        &settings.newton,
+    ))
+}
+
+/// The parameters of `platform` with leg lengths `lengths`, in units of `scale`.
+fn scaled_params(platform: &StewartPlatform, lengths: &[f64; 6], scale: f64) -> Params {
+    let mut params: Params = [C64::new(0.0, 0.0); 6 * PER_LEG];
     for i in 0..6 {
         let o = i * PER_LEG;
         for k in 0..3 {
-            target[o + k] = C64::new(platform.base_points()[i][k] / scale, 0.0);
-            target[o + 3 + k] = C64::new(platform.platform_points()[i][k] / scale, 0.0);
+            params[o + k] = C64::new(platform.base_points()[i][k] / scale, 0.0);
+            params[o + 3 + k] = C64::new(platform.platform_points()[i][k] / scale, 0.0);
         }
-        target[o + 6] = C64::new((lengths[i] / scale).powi(2), 0.0);
+        params[o + 6] = C64::new((lengths[i] / scale).powi(2), 0.0);
     }
-    let start = start_system();
-    let mut rng = ChaCha8Rng::seed_from_u64(settings.gamma_seed);
+    params
+}
+
+/// The γ of the gamma trick for `seed`: a random point of the unit circle.
+fn gamma(seed: u64) -> C64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let angle = std::f64::consts::TAU * rng.random::<f64>();
-    let gamma = C64::new(angle.cos(), angle.sin());
-    let hom = StudyHomotopy::new(&start.params, &target, Some(gamma), start.patch);
-    let mut ends: Vec<PathResult<8>> = start
-        .solutions
-        .iter()
-        .map(|s| track(&hom, s, &settings.tracker))
-        .collect();
-    // Two paths at one nonsingular endpoint means one of them jumped: track both again,
-    // cautiously.
-    let refined = settings.tracker.refined();
+    C64::new(angle.cos(), angle.sin())
+}
+
+/// Tracks every path of `hom` from `starts`. Two paths at one nonsingular endpoint means one
+/// of them jumped: both are tracked again, cautiously (twice at most).
+fn track_all(hom: &StudyHomotopy, starts: &[V8], tracker: &TrackerSettings) -> Vec<PathResult<8>> {
+    let mut ends: Vec<PathResult<8>> = starts.iter().map(|s| track(hom, s, tracker)).collect();
+    let refined = tracker.refined();
     for _ in 0..2 {
         let dup: Vec<usize> = (0..ends.len())
             .filter(|&i| {
@@ -480,18 +502,36 @@ pub fn stewart_fk_homotopy(
             break;
         }
         for i in dup {
-            ends[i] = track(&hom, &start.solutions[i], &refined);
+            ends[i] = track(hom, &starts[i], &refined);
         }
     }
-    let mut finite: Vec<&V8> = Vec::new();
-    for end in &ends {
+    ends
+}
+
+/// The distinct finite endpoints among `ends`.
+fn finite_endpoints(ends: &[PathResult<8>]) -> Vec<V8> {
+    let mut finite: Vec<V8> = Vec::new();
+    for end in ends {
         if end.status == PathStatus::Success
             && pose_of(&end.x).is_some()
             && !finite.iter().any(|y| same_point(y, &end.x))
         {
-            finite.push(&end.x);
+            finite.push(end.x);
         }
     }
+    finite
+}
+
+/// The real assemblies among the endpoints `ends` of a system in units of `scale`, polished
+/// by Newton's method on the true leg lengths.
+fn assemblies_from_ends(
+    platform: &StewartPlatform,
+    lengths: &[f64; 6],
+    scale: f64,
+    ends: &[PathResult<8>],
+    newton: &NewtonFkSettings,
+) -> StewartAssemblies {
+    let finite = finite_endpoints(ends);
     let mut assemblies = Vec::new();
     for x in &finite {
         let Some((r, t)) = pose_of(x) else { continue };
@@ -507,16 +547,119 @@ pub fn stewart_fk_homotopy(
         let rm = Matrix3::from_fn(|i, j| r[i][j].re);
         let tv = Vector3::new(t[0].re, t[1].re, t[2].re) * scale;
         let approx = pose_from_parts(&rm, &tv);
-        if let Some(a) = polish(platform, lengths, &approx, &settings.newton) {
+        if let Some(a) = polish(platform, lengths, &approx, newton) {
             push_distinct(&mut assemblies, a, platform.scale());
         }
     }
     sort_assemblies(&mut assemblies);
-    Ok(StewartAssemblies {
+    StewartAssemblies {
         assemblies,
         complex_solutions: finite.len(),
         method: AllSolutionsMethod::Continuation,
         paths: ends.len(),
         failed: ends.len() - finite.len(),
-    })
+    }
+}
+
+/// Seed of the random complex leg lengths of a [`StewartAssemblySolver`]'s start system.
+const GEOMETRY_START_SEED: u64 = 0x5EED_1E65_0006;
+
+/// Every assembly of one platform for any leg lengths, fast: the start system of the
+/// platform's own geometry is solved once, by [`stewart_fk_homotopy`]'s continuation, and each
+/// solve then tracks only its solutions (40 for a general 6-6 platform) while the leg lengths
+/// move.
+///
+/// # Method
+///
+/// A parameter homotopy (Morgan & Sommese 1989, as in the module docs) in the six squared leg
+/// lengths alone. The start system is the platform with random complex `ℓᵢ` (drawn from a
+/// fixed seed, of the size of the platform squared), whose isolated solutions are
+/// found once by the general homotopy from the generic start system: for almost every such
+/// `ℓ` they number the generic count `N` of this geometry (40 for a general 6-6 platform, 16
+/// for a 6-3 one). By the parameter-homotopy theorem, the `N` paths from there to any real
+/// `ℓ*` end at every isolated solution of the target. Equations (1) are affine in `ℓᵢ`, so
+/// the paths are short and smooth: ~50 times less work than the general homotopy, whose 40
+/// paths move all 42 parameters.
+///
+/// ```
+/// use arkad::parallel::{pose_from_xyz_rpy, robots, stewart_ik, HomotopySettings, StewartAssemblySolver};
+///
+/// let hexapod = robots::stewart("stewart-6-6").unwrap();
+/// let solver = StewartAssemblySolver::new(&hexapod, &HomotopySettings::default()).unwrap();
+/// assert_eq!(solver.start_solutions(), 28); // a special geometry: 28 solutions, not 40
+/// let pose = pose_from_xyz_rpy([0.01, 0.0, 0.37, 0.0, 0.04, 0.1]);
+/// let lengths = stewart_ik(&hexapod, &pose).unwrap().lengths;
+/// let all = solver.solve(&lengths).unwrap();
+/// assert!(all.assemblies.iter().any(|a| (a.pose.to_homogeneous() - pose.to_homogeneous()).amax() < 1e-9));
+/// ```
+#[derive(Debug, Clone)]
+pub struct StewartAssemblySolver {
+    platform: StewartPlatform,
+    settings: HomotopySettings,
+    scale: f64,
+    params: Params,
+    patch: V8,
+    solutions: Vec<V8>,
+}
+
+impl StewartAssemblySolver {
+    /// Solves the start system of `platform` (about the cost of one [`stewart_fk_homotopy`]).
+    /// Errors: invalid settings.
+    pub fn new(platform: &StewartPlatform, settings: &HomotopySettings) -> Result<Self> {
+        settings.validate()?;
+        let scale = platform.scale();
+        // Legs of the platform's own size (ℓ = 1 in units of its scale), made generic by a
+        // random complex factor.
+        let mut params = scaled_params(platform, &[scale; 6], scale);
+        let mut rng = ChaCha8Rng::seed_from_u64(GEOMETRY_START_SEED);
+        for i in 0..6 {
+            params[i * PER_LEG + 6] = C64::new(1.0, 0.0) + complex_normal(&mut rng) * 0.5;
+        }
+        let start = start_system();
+        let hom = StudyHomotopy::new(
+            &start.params,
+            &params,
+            Some(gamma(settings.gamma_seed)),
+            start.patch,
+        );
+        let ends = track_all(&hom, &start.solutions, &settings.tracker);
+        Ok(Self {
+            platform: platform.clone(),
+            settings: *settings,
+            scale,
+            params,
+            patch: start.patch,
+            solutions: finite_endpoints(&ends),
+        })
+    }
+
+    /// The number of isolated solutions of the start system: the paths each solve tracks (40
+    /// for a general 6-6 platform).
+    pub fn start_solutions(&self) -> usize {
+        self.solutions.len()
+    }
+
+    /// The platform.
+    pub fn platform(&self) -> &StewartPlatform {
+        &self.platform
+    }
+
+    /// Every real assembly for `lengths`, as [`stewart_fk_homotopy`] returns them (`paths`
+    /// is [`StewartAssemblySolver::start_solutions`]). Errors: leg lengths that are not finite
+    /// and positive. Allocates the result.
+    pub fn solve(&self, lengths: &[f64; 6]) -> Result<StewartAssemblies> {
+        check_leg_lengths(lengths)?;
+        let target = scaled_params(&self.platform, lengths, self.scale);
+        // The start's leg lengths are random complex numbers, so the straight segment to the
+        // real target already avoids the discriminant with probability one (no gamma arc).
+        let hom = StudyHomotopy::new(&self.params, &target, None, self.patch);
+        let ends = track_all(&hom, &self.solutions, &self.settings.tracker);
+        Ok(assemblies_from_ends(
+            &self.platform,
+            lengths,
+            self.scale,
+            &ends,
+            &self.settings.newton,
+        ))
+    }
 }

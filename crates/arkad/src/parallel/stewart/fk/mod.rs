@@ -20,7 +20,7 @@ pub use assemblies::{
     stewart_fk_all, AllSolutionsMethod, AllSolutionsSettings, Assembly, StewartAssemblies,
 };
 pub use elimination::{stewart_fk_elimination, EliminationSettings};
-pub use homotopy::{stewart_fk_homotopy, HomotopySettings};
+pub use homotopy::{stewart_fk_homotopy, HomotopySettings, StewartAssemblySolver};
 pub use newton::{stewart_fk_newton, NewtonFk, NewtonFkSettings, NewtonFkStatus};
 
 use crate::error::{check_finite, Error, Result};
