@@ -128,9 +128,14 @@ pub fn run(args: Args) -> CliResult {
         mut results,
         has_dynamics,
     } = measure(&model, args.iters, args.reps)?;
-    // The collision entries, for a robot whose description has collision geometry.
-    if model.geometry().iter().any(|g| !g.collisions.is_empty()) {
-        let with_meshes = robot.load_for_drawing(false)?.model;
+    // The collision entries, for a robot whose description has collision geometry and whose
+    // collision meshes were read (a built-in robot names mesh files it does not ship).
+    let has_collisions = model.geometry().iter().any(|g| !g.collisions.is_empty());
+    let with_meshes = match has_collisions {
+        true => Some(robot.load_for_drawing(false)?.model),
+        false => None,
+    };
+    if let Some(with_meshes) = with_meshes.filter(super::collision::has_checkable_geometry) {
         let checker = super::collision::build_checker(
             &with_meshes,
             &robot.robot,

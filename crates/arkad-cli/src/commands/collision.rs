@@ -100,6 +100,14 @@ pub fn build_checker(
     Ok(CollisionChecker::new(model, &options)?)
 }
 
+/// Whether `model` has collision geometry and every collision mesh of it was read, so that a
+/// checker can be built on it.
+pub fn has_checkable_geometry(model: &arkad::Model) -> bool {
+    let mut collisions = model.geometry().iter().flat_map(|g| &g.collisions).peekable();
+    collisions.peek().is_some()
+        && collisions.all(|c| c.shape.mesh().is_none_or(|m| m.data.is_some()))
+}
+
 /// The answer for one configuration.
 pub fn check(checker: &CollisionChecker, d: &mut CollisionData, q: &[f64]) -> arkad::Result<Value> {
     let pairs = checker.distances(d, q)?;
