@@ -28,12 +28,8 @@ pub struct Args {
     /// Joint values, comma separated, root to tip (rad or m); not with --batch.
     #[arg(long, allow_hyphen_values = true, required_unless_present = "batch")]
     q: Option<String>,
-    /// Obstacles fixed in the world: a TOML scene file (`arkad::collision::Scene`).
-    #[arg(long)]
-    scene: Option<PathBuf>,
-    /// Test the convex hulls of the meshes (faster, conservative) instead of their triangles.
-    #[arg(long)]
-    hull: bool,
+    #[command(flatten)]
+    check: CheckArgs,
     /// JSON lines {"q": [...]} on standard input, one answer per line.
     #[arg(long, conflicts_with = "q")]
     batch: bool,
@@ -41,15 +37,49 @@ pub struct Args {
     output: OutputFormat,
 }
 
+/// The collision options shared by the commands that check what they compute (`collision`,
+/// `ik --collision-free`, `path`, `traj topp`, `workspace --collision-free`).
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct CheckArgs {
+    /// Obstacles fixed in the world: a TOML scene file (`arkad::collision::Scene`).
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// Test the convex hulls of the meshes (faster, conservative) instead of their triangles.
+    #[arg(long)]
+    pub hull: bool,
+}
+
+impl CheckArgs {
+    /// How meshes are represented.
+    pub fn mode(&self) -> MeshMode {
+        if self.hull {
+            MeshMode::ConvexHull
+        } else {
+            MeshMode::Exact
+        }
+    }
+
+    /// Whether a flag was given.
+    pub fn given(&self) -> bool {
+        self.scene.is_some() || self.hull
+    }
+
+    /// [`build_checker`] with these options.
+    pub fn checker(&self, model: &arkad::Model, robot: &str) -> Result<CollisionChecker, CliError> {
+        build_checker(model, robot, self.scene.as_deref(), self.mode())
+    }
+}
+
+/// The names of pair `k` as a JSON list `["a", "b"]`.
+pub fn pair_json(checker: &CollisionChecker, k: usize) -> Value {
+    let (a, b) = checker.pair_names(k);
+    json!([a, b])
+}
+
 /// Builds the checker and answers.
 pub fn run(args: Args) -> CliResult {
     let model = args.robot.load_for_drawing(false)?.model;
-    let mode = if args.hull {
-        MeshMode::ConvexHull
-    } else {
-        MeshMode::Exact
-    };
-    let checker = build_checker(&model, &args.robot.robot, args.scene.as_deref(), mode)?;
+    let checker = args.check.checker(&model, &args.robot.robot)?;
     let mut data = checker.data();
     if args.batch {
         return answer_lines(std::io::stdin().lock(), std::io::stdout().lock(), |line| {
@@ -164,4 +194,83 @@ fn print_text(answer: &Value) -> CliResult {
         pairs.len()
     )?;
     Ok(())
+}
+
+/// The collision check of a sampled joint trajectory (`arkad path`, `arkad traj topp`): run
+/// whenever the model has collision geometry or a scene is given.
+pub enum SampleCheck {
+    /// The model has no collision geometry and there is no scene: nothing to check.
+    Nothing,
+    /// The model has collision geometry that cannot be used (a mesh that was not read), and
+    /// no collision flag asked for the check: why it was skipped.
+    Skipped(String),
+    /// The checker.
+    Run(Box<CollisionChecker>),
+}
+
+impl SampleCheck {
+    /// The check for `model` (loaded with its meshes from `robot`). With `--scene` or `--hull`
+    /// a checker that cannot be built is an error; without, the check is skipped.
+    pub fn new(model: &arkad::Model, robot: &str, check: &CheckArgs) -> Result<Self, CliError> {
+        let geometry = model.geometry().iter().any(|g| !g.collisions.is_empty());
+        if !geometry && !check.given() {
+            return Ok(Self::Nothing);
+        }
+        match check.checker(model, robot) {
+            Ok(c) => Ok(Self::Run(Box::new(c))),
+            Err(CliError::Input(why) | CliError::NoSolution(why) | CliError::Output(why))
+                if !check.given() =>
+            {
+                Ok(Self::Skipped(why))
+            }
+            Err(e) => Err(e),
+        }
+    }
+
+    /// The first colliding sample of `q` (sample `k` at time `t(k)`): the JSON keys
+    /// `"collision_checked"` and `"first_collision"` (`{"t", "sample", "a", "b"}` or null)
+    /// into `json`, and the one line of text output (`None` with nothing to check).
+    pub fn report<Q: AsRef<[f64]>>(
+        &self,
+        q: &[Q],
+        t: impl Fn(usize) -> f64,
+        json: &mut Value,
+    ) -> Result<Option<String>, CliError> {
+        let checker = match self {
+            Self::Nothing => {
+                json["collision_checked"] = json!(false);
+                json["first_collision"] = Value::Null;
+                return Ok(None);
+            }
+            Self::Skipped(why) => {
+                json["collision_checked"] = json!(false);
+                json["first_collision"] = Value::Null;
+                return Ok(Some(format!("collision: not checked ({why})")));
+            }
+            Self::Run(c) => c,
+        };
+        let mut d = checker.data();
+        let hit = arkad::collision::first_collision(checker, &mut d, q)?;
+        json["collision_checked"] = json!(true);
+        let line = match hit {
+            Some(h) => {
+                let (a, b) = checker.pair_names(h.pair);
+                let time = t(h.sample);
+                json["first_collision"] = json!({"t": time, "sample": h.sample, "a": a, "b": b});
+                format!(
+                    "first collision at t = {time:.6} s (sample {}): {a} with {b}",
+                    h.sample
+                )
+            }
+            None => {
+                json["first_collision"] = Value::Null;
+                format!(
+                    "collision-free: {} samples, {} pairs checked",
+                    q.len(),
+                    checker.pair_count()
+                )
+            }
+        };
+        Ok(Some(line))
+    }
 }

@@ -4,6 +4,8 @@
 //! arkad ik ROBOT --pose x,y,z,roll,pitch,yaw | --matrix m11,…,m44 [--all]
 //!          [--method auto|analytic|newton|transpose|dls|algebraic] [--seed q1,…] [--deg] [--json]
 //! arkad ik ROBOT [--ee FRAME] --batch [--all] [--method …]
+//! arkad ik ROBOT … --collision-free [--scene FILE] [--hull]
+//! arkad ik ROBOT … --secondary limits|manipulability|collision [--d0 M]
 //! ```
 //!
 //! The pose's rotation is `Rz(yaw)·Ry(pitch)·Rx(roll)`; `--matrix` takes the 4 × 4 homogeneous
@@ -17,6 +19,20 @@
 //! `--method algebraic` solves a general 6R arm through its eigenvalue problem (every real
 //! solution, up to 16, with `--all`); where the elimination degenerates (a spherical wrist,
 //! three parallel axes) the status is `"degenerate"` (exit 3).
+//!
+//! `--collision-free` (with `--scene FILE` for obstacles and `--hull` for convex hulls of the
+//! meshes) reads the model's collision geometry and accepts only collision-free solutions:
+//! numeric restarts skip colliding ones, the analytic and algebraic solvers return the free
+//! solution nearest the seed. The reply and every solution of `--all` then carry
+//! `"collision": true|false` and `"collision_pair": ["link_a", "link_b"]` (the first colliding
+//! pair, URDF names) or null. When every solution found collides the status is
+//! `"in_collision"` (exit 3); also in `--batch`.
+//!
+//! `--secondary limits|manipulability|collision` pursues a secondary goal of a redundant arm
+//! in the null space of the task once a numeric solution is found (`arkad::ik::SecondaryGoal`):
+//! away from the joint limits, away from singularities, or away from collisions (the pairs
+//! closer than `--d0` metres, default 0.05, pushed apart; reads the collision geometry, with
+//! `--scene` and `--hull` as above).
 
 use std::time::Instant;
 
@@ -28,7 +44,13 @@ use arkad::Model;
 use nalgebra::Matrix4;
 use serde_json::{json, Value};
 
+use std::sync::Arc;
+
+use arkad::collision::{CollisionAvoidance, CollisionChecker, DEFAULT_ACTIVATION_DISTANCE};
+use arkad::ik::SecondaryGoal;
+
 use crate::args::{parse_list, parse_q, show_joint_value, RobotArgs};
+use crate::commands::collision::{pair_json, CheckArgs};
 use crate::output::{clean, print_json};
 use crate::stream::{answer_lines, error_record, line_text};
 use crate::{CliError, CliResult};
@@ -74,6 +96,18 @@ pub struct Args {
     /// Time budget per solve of the numeric methods (ms).
     #[arg(long, default_value_t = 5.0)]
     timeout_ms: f64,
+    /// Accept only solutions free of self-collision (and of the --scene obstacles).
+    #[arg(long)]
+    collision_free: bool,
+    /// Secondary goal of the numeric methods, pursued in the null space of the task: limits
+    /// (centre of the joint ranges), manipulability or collision (keep pairs apart).
+    #[arg(long, value_parser = ["limits", "manipulability", "collision"])]
+    secondary: Option<String>,
+    /// Activation distance of --secondary collision (m): closer pairs are pushed apart.
+    #[arg(long)]
+    d0: Option<f64>,
+    #[command(flatten)]
+    check: CheckArgs,
 }
 
 fn settings(args: &Args) -> Result<IkSettings, CliError> {
@@ -135,9 +169,50 @@ pub fn run(args: Args) -> CliResult {
     if args.batch {
         args.robot.reject_stdin("ik --batch")?;
     }
-    let model = args.robot.load(args.deg)?.model;
-    let settings = settings(&args)?;
+    let avoid = args.secondary.as_deref() == Some("collision");
+    let geometry = args.collision_free || avoid;
+    if args.check.given() && !geometry {
+        return Err(CliError::Input(
+            "--scene and --hull apply with --collision-free or --secondary collision".into(),
+        ));
+    }
+    if args.d0.is_some() && !avoid {
+        return Err(CliError::Input(
+            "--d0 applies with --secondary collision".into(),
+        ));
+    }
+    let (model, checker) = if geometry {
+        let model = args.robot.load_for_drawing(args.deg)?.model;
+        let checker = args.check.checker(&model, &args.robot.robot)?;
+        (model, Some(Arc::new(checker)))
+    } else {
+        (args.robot.load(args.deg)?.model, None)
+    };
+    let mut settings = settings(&args)?;
+    settings.secondary = match args.secondary.as_deref() {
+        None => None,
+        Some("limits") => Some(SecondaryGoal::joint_limits()),
+        Some("manipulability") => Some(SecondaryGoal::manipulability()),
+        Some(_) => {
+            let d0 = args.d0.unwrap_or(DEFAULT_ACTIVATION_DISTANCE);
+            let checker = checker.clone().expect("read above for collision avoidance");
+            let avoidance = CollisionAvoidance::new(checker, d0)
+                .map_err(|e| CliError::Input(format!("--d0: {e}")))?;
+            Some(SecondaryGoal::collision_avoidance(avoidance))
+        }
+    };
     let mut solver = IkSolver::new(&model, settings)?;
+    if args.secondary.is_some() && matches!(solver.method(), Method::Analytic | Method::Algebraic) {
+        return Err(CliError::Input(format!(
+            "--secondary applies to the numeric methods (newton, transpose, dls), not to the {} solver of '{}'",
+            solver.method(),
+            model.name()
+        )));
+    }
+    if args.collision_free {
+        let c = checker.as_deref().expect("read above for --collision-free");
+        solver.set_collision_checker(c)?;
+    }
     if args.batch {
         return batch(&model, &mut solver, args.all, args.names.names);
     }
@@ -156,10 +231,11 @@ pub fn run(args: Args) -> CliResult {
     };
     let time_us = started.elapsed().as_secs_f64() * 1e6;
     let q = solver.q().to_vec();
+    let checker = solver.collision_checker();
     if args.json {
-        let mut v = reply(&report, &q, time_us);
+        let mut v = reply(&report, &q, time_us, checker);
         if args.all {
-            v["solutions"] = solutions_json(&solutions);
+            v["solutions"] = solutions_json(&solutions, checker);
         }
         if args.names.names {
             crate::joints::key_by_name(&model, &mut v, &["q"]);
@@ -170,6 +246,12 @@ pub fn run(args: Args) -> CliResult {
     }
     if report.status.is_converged() {
         Ok(())
+    } else if let (Some(c), Some(k)) = (checker, report.collision_pair) {
+        let (a, b) = c.pair_names(k);
+        Err(CliError::NoSolution(format!(
+            "{}: every solution found collides (this one: {a} with {b})",
+            report.status
+        )))
     } else {
         Err(CliError::NoSolution(format!(
             "{} (residual {:.3e} m, {:.3e} rad)",
@@ -178,33 +260,67 @@ pub fn run(args: Args) -> CliResult {
     }
 }
 
-/// The JSON object of one solve (a batch line).
-fn reply(report: &IkReport, q: &[f64], time_us: f64) -> Value {
-    json!({
+/// The JSON object of one solve (a batch line); with a collision checker also
+/// `"collision"` and `"collision_pair"`.
+fn reply(report: &IkReport, q: &[f64], time_us: f64, checker: Option<&CollisionChecker>) -> Value {
+    let mut v = json!({
         "status": report.status.name(),
         "q": q,
         "residual_pos": report.residual_pos,
         "residual_rot": report.residual_rot,
         "iterations": report.iterations,
         "time_us": time_us,
-    })
+    });
+    mark(&mut v, checker, report.collision, report.collision_pair);
+    v
 }
 
-fn solutions_json(solutions: &[IkSolution]) -> Value {
+/// `"collision": bool, "collision_pair": ["a", "b"] | null` into `v` when there is a checker.
+fn mark(
+    v: &mut Value,
+    checker: Option<&CollisionChecker>,
+    collision: Option<bool>,
+    pair: Option<usize>,
+) {
+    if let (Some(c), Some(collides)) = (checker, collision) {
+        v["collision"] = json!(collides);
+        v["collision_pair"] = pair.map_or(Value::Null, |k| pair_json(c, k));
+    }
+}
+
+fn solutions_json(solutions: &[IkSolution], checker: Option<&CollisionChecker>) -> Value {
     Value::Array(
         solutions
             .iter()
             .map(|s| {
-                json!({
+                let mut v = json!({
                     "q": s.q.as_slice(),
                     "label": s.label,
                     "within_limits": s.within_limits,
                     "residual_pos": s.residual_pos,
                     "residual_rot": s.residual_rot,
-                })
+                });
+                mark(&mut v, checker, s.collision, s.collision_pair);
+                v
             })
             .collect(),
     )
+}
+
+/// `"  free"` or `"  COLLISION a–b"` with a checker, empty without.
+fn collision_text(
+    checker: Option<&CollisionChecker>,
+    collision: Option<bool>,
+    pair: Option<usize>,
+) -> String {
+    match (checker, collision, pair) {
+        (Some(c), Some(true), Some(k)) => {
+            let (a, b) = c.pair_names(k);
+            format!("  COLLISION {a}–{b}")
+        }
+        (Some(_), Some(_), _) => "  collision-free".into(),
+        _ => String::new(),
+    }
 }
 
 fn joints(model: &Model, q: &[f64], deg: bool) -> String {
@@ -245,8 +361,9 @@ fn print_text(
     let unit = if deg { "deg" } else { "rad" };
     outln!("{}: {method}, {}", model.name(), report.status)?;
     outln!("  q ({unit}/m) {}", joints(model, q, deg))?;
+    let checker = solver.collision_checker();
     outln!(
-        "  residual    {:.3e} m  {:.3e} rad{}{}{}",
+        "  residual    {:.3e} m  {:.3e} rad{}{}{}{}",
         report.residual_pos,
         report.residual_rot,
         if report.label.is_empty() {
@@ -263,7 +380,8 @@ fn print_text(
             "  singular (one of a continuum)"
         } else {
             ""
-        }
+        },
+        collision_text(checker, report.collision, report.collision_pair)
     )?;
     if all {
         outln!("  {} solutions:", solutions.len())?;
@@ -277,14 +395,15 @@ fn print_text(
         )?;
         for (i, s) in solutions.iter().enumerate() {
             outln!(
-                "  {:>2}  {:<18} {:<7} {:>11.3e} {:>11.3e}  {}{}",
+                "  {:>2}  {:<18} {:<7} {:>11.3e} {:>11.3e}  {}{}{}",
                 i + 1,
                 s.label,
                 if s.within_limits { "inside" } else { "outside" },
                 s.residual_pos,
                 s.residual_rot,
                 joints(model, s.q.as_slice(), deg),
-                if s.singular { "  (singular)" } else { "" }
+                if s.singular { "  (singular)" } else { "" },
+                collision_text(checker, s.collision, s.collision_pair)
             )?;
         }
     }
@@ -357,9 +476,10 @@ pub fn answer_line(model: &Model, solver: &mut IkSolver<'_>, line: &[u8], all: b
     match result {
         Err(e) => error_record(e.to_string()),
         Ok((report, solutions)) => {
-            let mut v = reply(&report, solver.q(), time_us);
+            let checker = solver.collision_checker();
+            let mut v = reply(&report, solver.q(), time_us, checker);
             if all {
-                v["solutions"] = solutions_json(&solutions);
+                v["solutions"] = solutions_json(&solutions, checker);
             }
             v
         }

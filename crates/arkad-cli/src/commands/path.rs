@@ -6,6 +6,14 @@
 //! parameterises it time-optimally under the model's joint limits, with `--vmax` as the
 //! end-effector speed limit (`commands/traj/topp.rs`; the JSON and CSV of `arkad traj topp`).
 //!
+//! When the model has collision geometry (read with its meshes) or `--scene FILE` is given,
+//! the joint samples are checked for collisions (`--hull`: the meshes' convex hulls): JSON
+//! `"collision_checked": true|false` and `"first_collision": {"t", "sample", "a", "b"}` (the
+//! first colliding sample and its first colliding pair, URDF link names) or null; text output
+//! one line. A collision is reported, not an error (the exit status is that of the IK). Geometry
+//! that cannot be used (meshes not found) skips the check, saying why, unless `--scene` or
+//! `--hull` asked for it (then exit 2). Not with `--micro-interpolation`.
+//!
 //! `--micro-interpolation --knot-spacing S` solves IK only every S seconds and interpolates the
 //! joints linearly at the control rate `--dt` (`arkad::trajectory::micro_interpolation`); it
 //! prints the maximum Cartesian deviation from the true path at S and at S·2^k (k = 2 … −3,
@@ -37,6 +45,7 @@ use nalgebra::Vector3;
 use serde_json::json;
 
 use crate::args::{check_cap, parse_list, RobotArgs, MAX_TIME_SAMPLES};
+use crate::commands::collision::{CheckArgs, SampleCheck};
 use crate::output::check_output_files;
 use crate::{CliError, CliResult};
 
@@ -129,6 +138,8 @@ pub struct Args {
     /// Choose the knot period so that the position deviation stays within T (m).
     #[arg(long, requires = "micro_interpolation")]
     tolerance: Option<f64>,
+    #[command(flatten)]
+    check: CheckArgs,
 }
 
 fn parse_points(text: &str) -> Result<Vec<Vector3<f64>>, CliError> {
@@ -160,7 +171,22 @@ pub fn run(a: Args) -> CliResult {
         ));
     }
     check_output_files([("--csv", a.csv.as_deref()), ("--svg", a.svg.as_deref())])?;
-    let model = a.robot.load(false)?.model;
+    if a.micro_interpolation && a.check.given() {
+        return Err(CliError::Input(
+            "--scene and --hull do not apply to --micro-interpolation".into(),
+        ));
+    }
+    let loaded = if a.micro_interpolation {
+        a.robot.load(false)?
+    } else {
+        a.robot.load_for_drawing(false)?
+    };
+    let model = loaded.model;
+    let check = if a.micro_interpolation {
+        SampleCheck::Nothing
+    } else {
+        SampleCheck::new(&model, &a.robot.robot, &a.check)?
+    };
     let pts = parse_points(&a.points)?;
     let need = match a.kind {
         Kind::Line => None,
@@ -190,12 +216,18 @@ pub fn run(a: Args) -> CliResult {
     };
     let orientation = OrientationInterp::new(r_start, r_end);
     match a.kind {
-        Kind::Line if pts.len() == 2 => {
-            finish(&a, &model, &seed, Line::new(pts[0], pts[1])?, orientation)
-        }
+        Kind::Line if pts.len() == 2 => finish(
+            &a,
+            &model,
+            &check,
+            &seed,
+            Line::new(pts[0], pts[1])?,
+            orientation,
+        ),
         Kind::Line => finish(
             &a,
             &model,
+            &check,
             &seed,
             BlendedPolyline::new(&pts, a.blend)?,
             orientation,
@@ -203,23 +235,32 @@ pub fn run(a: Args) -> CliResult {
         Kind::Arc => finish(
             &a,
             &model,
+            &check,
             &seed,
             Arc::through(pts[0], pts[1], pts[2])?,
             orientation,
         ),
-        Kind::Spline => finish(&a, &model, &seed, SplinePath::through(&pts)?, orientation),
+        Kind::Spline => finish(
+            &a,
+            &model,
+            &check,
+            &seed,
+            SplinePath::through(&pts)?,
+            orientation,
+        ),
     }
 }
 
 fn finish(
     a: &Args,
     model: &arkad::Model,
+    check: &SampleCheck,
     seed: &[f64],
     path: impl Path,
     orientation: OrientationInterp,
 ) -> CliResult {
     let kind = match a.law {
-        LawArg::Topp => return topp_law(a, model, seed, &path, &orientation),
+        LawArg::Topp => return topp_law(a, model, check, seed, &path, &orientation),
         LawArg::DoubleS => LawKind::DoubleS,
         LawArg::Trapezoid => LawKind::Trapezoidal,
         LawArg::Poly3 => LawKind::Cubic,
@@ -266,14 +307,19 @@ fn finish(
     if let Some(p) = &a.svg {
         crate::render::path::plot(p, &samples)?;
     }
+    let mut json = to_json(len, duration, &samples, &joints);
+    let collision = check.report(&joints.q, |k| samples[k].t, &mut json)?;
     if a.json {
-        outln!("{}", to_json(len, duration, &samples, &joints))?;
+        outln!("{json}")?;
     } else if a.csv.is_none() {
         outln!(
             "path length {len:.6} m, duration {duration:.6} s, {} samples, {} violations",
             samples.len(),
             joints.violations.len()
         )?;
+        if let Some(line) = collision {
+            outln!("{line}")?;
+        }
         for v in joints.violations.iter().take(20) {
             let joint = v
                 .joint
@@ -303,6 +349,7 @@ fn finish(
 fn topp_law(
     a: &Args,
     model: &arkad::Model,
+    check: &SampleCheck,
     seed: &[f64],
     path: &impl Path,
     orientation: &OrientationInterp,
@@ -318,7 +365,16 @@ fn topp_law(
         csv: a.csv.clone(),
         svg: a.svg.clone(),
     };
-    crate::commands::traj::topp::run_cartesian(model, seed, path, orientation, a.vmax, 100, &out)
+    crate::commands::traj::topp::run_cartesian(
+        model,
+        check,
+        seed,
+        path,
+        orientation,
+        a.vmax,
+        100,
+        &out,
+    )
 }
 
 fn row_rpy(s: &CartesianSample) -> [f64; 3] {

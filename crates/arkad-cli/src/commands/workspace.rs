@@ -1,16 +1,22 @@
 //! `arkad workspace ROBOT`: the sampled reachable workspace (volume, extent, cross-sections)
 //! and, with `--dexterous`, the dexterity of its points (`arkad::workspace`).
+//!
+//! `--collision-free` reads the model's collision geometry and drops every sampled
+//! configuration in self-collision (or hitting the `--scene` obstacles; `--hull` tests the
+//! meshes' convex hulls): the workspace is that of the free samples, and the JSON gains
+//! `"collision_free": true` and `"dropped_samples"` (how many of the drawn samples collided).
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use arkad::workspace::{
-    dexterous_workspace, orientation_set, reachable_workspace, DexterousSettings,
-    ReachableSettings, ReachableWorkspace,
+    dexterous_workspace, orientation_set, reachable_workspace, reachable_workspace_collision_free,
+    DexterousSettings, ReachableSettings, ReachableWorkspace,
 };
 use serde_json::json;
 
 use crate::args::{check_cap, OutputFormat, RobotArgs, MAX_WORKSPACE_SAMPLES};
+use crate::commands::collision::CheckArgs;
 use crate::output::{check_output_files, print_json};
 use crate::render;
 use crate::CliResult;
@@ -41,6 +47,11 @@ pub struct Args {
     /// Draw the cross-sections through the workspace's centre in the three coordinate planes.
     #[arg(long)]
     svg: Option<PathBuf>,
+    /// Drop the samples in collision (self-collision, and the --scene obstacles).
+    #[arg(long)]
+    collision_free: bool,
+    #[command(flatten)]
+    check: CheckArgs,
     #[command(flatten)]
     output: OutputFormat,
 }
@@ -74,16 +85,29 @@ pub fn run(args: Args) -> CliResult {
         "dexterity points",
         MAX_DEXTERITY_POINTS,
     )?;
-    let model = args.robot.load(false)?.model;
+    if args.check.given() && !args.collision_free {
+        return Err(crate::CliError::Input(
+            "--scene and --hull apply with --collision-free".into(),
+        ));
+    }
+    let model = if args.collision_free {
+        args.robot.load_for_drawing(false)?.model
+    } else {
+        args.robot.load(false)?.model
+    };
     let settings = ReachableSettings {
         samples: args.samples,
         resolution: args.resolution,
         seed: args.seed,
     };
     let progress = bar(args.samples);
-    let w = reachable_workspace(&model, &settings, &|done| {
-        progress.set_position(done as u64)
-    })?;
+    let report = |done: usize| progress.set_position(done as u64);
+    let w = if args.collision_free {
+        let checker = args.check.checker(&model, &args.robot.robot)?;
+        reachable_workspace_collision_free(&model, &checker, &settings, &report)?
+    } else {
+        reachable_workspace(&model, &settings, &report)?
+    };
     progress.finish_and_clear();
     let d = if args.dexterous {
         let progress = bar(args.points);
@@ -112,6 +136,10 @@ pub fn run(args: Args) -> CliResult {
             "volume_half_samples": w.volume_half,
             "max_reach": w.max_reach,
         });
+        if args.collision_free {
+            v["collision_free"] = json!(true);
+            v["dropped_samples"] = json!(w.dropped);
+        }
         if let Some(d) = &d {
             v["dexterous"] = json!({
                 "points": d.points.len(),
@@ -129,6 +157,13 @@ pub fn run(args: Args) -> CliResult {
         w.samples,
         w.grid.size
     )?;
+    if args.collision_free {
+        outln!(
+            "  collision-free: {} of {} drawn samples dropped as colliding",
+            w.dropped,
+            w.samples + w.dropped
+        )?;
+    }
     outln!(
         "  volume {:.4} m³ ({} voxels; {:.4} m³ from half the samples), farthest point {:.4} m from the base",
         w.volume,

@@ -28,12 +28,16 @@
 //! surfaces. This is arkad's convention for the reference file's `contained` pairs. The
 //! convex hulls of [`MeshMode::ConvexHull`] are solids: there a contained part collides.
 
+pub(crate) mod avoidance;
 pub(crate) mod checker;
+pub(crate) mod first_collision;
 pub(crate) mod gradient;
 pub(crate) mod scene;
 pub(crate) mod shapes;
 
+pub use avoidance::{AvoidanceData, CollisionAvoidance, DEFAULT_ACTIVATION_DISTANCE};
 pub use checker::{CollisionChecker, CollisionData, CollisionOptions, PairDistance};
+pub use first_collision::{first_collision, SampleCollision};
 pub use gradient::MinDistance;
 pub use scene::{Obstacle, Scene};
 pub use shapes::MeshMode;

@@ -214,6 +214,11 @@ pub fn clik(
     let mut e = Vector6::zeros();
     let mut qd = DVector::zeros(n);
     let mut z = DVector::zeros(n);
+    let mut scratch = settings
+        .secondary
+        .as_ref()
+        .map(SecondaryGoal::data)
+        .unwrap_or_default();
     let mut report = ClikReport {
         q: Vec::with_capacity(poses.len()),
         position_error: Vec::with_capacity(poses.len()),
@@ -277,7 +282,7 @@ pub fn clik(
                 let y = damped_solve(&eig, &rhs, &unused, settings);
                 qd.gemv_tr(1.0, &jt, &y, 0.0);
                 if let Some(goal) = &settings.secondary {
-                    goal.gradient(model, data, q.as_slice(), rows, &mut z)?;
+                    goal.gradient(model, data, &mut scratch, q.as_slice(), rows, &mut z)?;
                     z *= goal.gain;
                     let jz = &jt * &z;
                     let y0 = exact_solve(&eig, &jz, &unused);

@@ -50,7 +50,7 @@ use crate::error::{Error, Result};
 
 pub use analytic::{AnalyticKind, AnalyticSolution, AnalyticSolutions, AnalyticSolver};
 pub use clik::{clik, ClikReport, ClikSettings, ClikVariant};
-pub use nullspace::{SecondaryGoal, SecondaryObjective};
+pub use nullspace::{SecondaryData, SecondaryGoal, SecondaryObjective};
 pub use numeric::{
     Attempt, NumericSolver, MAX_RELATIVE_DAMPING, MIN_RELATIVE_DAMPING, NEWTON_RANK_TOLERANCE,
 };
@@ -83,17 +83,21 @@ pub enum IkStatus {
     /// The algebraic solver's elimination degenerates on this geometry or pose (a spherical
     /// wrist, three parallel axes: see [`algebraic`]); no solution is claimed.
     Degenerate,
+    /// With a collision checker ([`IkSolver::set_collision_checker`]): every solution found
+    /// reaches the target but collides; the one returned is such a solution.
+    InCollision,
 }
 
 impl IkStatus {
-    /// `"converged"`, `"max_iterations"`, `"unreachable"` or `"degenerate"` (the batch
-    /// interface's spelling).
+    /// `"converged"`, `"max_iterations"`, `"unreachable"`, `"degenerate"` or `"in_collision"`
+    /// (the batch interface's spelling).
     pub fn name(self) -> &'static str {
         match self {
             IkStatus::Converged => "converged",
             IkStatus::MaxIterations => "max_iterations",
             IkStatus::Unreachable => "unreachable",
             IkStatus::Degenerate => "degenerate",
+            IkStatus::InCollision => "in_collision",
         }
     }
 

@@ -7,7 +7,10 @@
 //! - [`SecondaryObjective::JointLimits`]: `w = −(1/2n)·Σ((q_i − q̄_i)/(q_iM − q_im))²`, away from
 //!   the limits (eq. 3.57);
 //! - [`SecondaryObjective::Manipulability`]: Yoshikawa's `w = √det(J·Jᵀ)` (eq. 3.56), away from
-//!   singularities.
+//!   singularities;
+//! - [`SecondaryObjective::CollisionAvoidance`]: `w = −½ Σ_k max(0, d₀ − d_k)²` over the
+//!   collision pairs closer than the activation distance d₀, away from collisions (the
+//!   "avoid collision" goal of §3.5.1; [`CollisionAvoidance`]).
 //!
 //! In IK the primary task is first solved to tolerance; then each refinement step moves along
 //! `(I − J†J)·k₀·∇w` (the projector from the SVD of the task Jacobian, so the first-order change
@@ -20,6 +23,7 @@
 use nalgebra::DVector;
 
 use super::numeric::{NumericSettings, NumericSolver};
+use crate::collision::{AvoidanceData, CollisionAvoidance};
 use crate::error::{check_finite, check_len, Error, Result};
 use crate::kinematics::redundancy::{joint_limit_gradient, manipulability_gradient};
 use crate::kinematics::{TaskSpace, RANK_TOLERANCE};
@@ -35,6 +39,8 @@ pub enum SecondaryObjective {
     JointLimits,
     /// Stay away from singularities (Yoshikawa's manipulability of the task rows).
     Manipulability,
+    /// Keep the collision pairs apart, pushing those closer than the activation distance.
+    CollisionAvoidance(CollisionAvoidance),
 }
 
 /// A secondary goal and how hard to pursue it.
@@ -43,7 +49,8 @@ pub struct SecondaryGoal {
     /// The objective.
     pub objective: SecondaryObjective,
     /// The gain k₀ of `q̇₀ = k₀·∇w` (default 1 for posture; the other objectives have small
-    /// gradients, default 20 for joint limits and 5 for manipulability).
+    /// gradients, default 20 for joint limits, 5 for manipulability and 50 for collision
+    /// avoidance).
     pub gain: f64,
     /// Refinement steps after the task converged (default 30).
     pub iterations: usize,
@@ -77,7 +84,27 @@ impl SecondaryGoal {
         }
     }
 
-    /// Checks the gain and, for a posture, its length and values.
+    /// Keep the collision pairs of `avoidance` apart.
+    pub fn collision_avoidance(avoidance: CollisionAvoidance) -> Self {
+        Self {
+            objective: SecondaryObjective::CollisionAvoidance(avoidance),
+            gain: 50.0,
+            iterations: 30,
+        }
+    }
+
+    /// The buffers of [`gradient`](Self::gradient) (empty unless the objective needs some).
+    pub fn data(&self) -> SecondaryData {
+        SecondaryData {
+            avoidance: match &self.objective {
+                SecondaryObjective::CollisionAvoidance(a) => Some(a.data()),
+                _ => None,
+            },
+        }
+    }
+
+    /// Checks the gain, for a posture its length and values, for collision avoidance that the
+    /// checker is one of `model`.
     pub fn validate(&self, model: &Model) -> Result<()> {
         if !(self.gain.is_finite() && self.gain > 0.0) {
             return Err(Error::invalid(
@@ -89,15 +116,20 @@ impl SecondaryGoal {
             check_len("preferred posture", q.len(), model.nq())?;
             check_finite("preferred posture", q.as_slice())?;
         }
+        if let SecondaryObjective::CollisionAvoidance(a) = &self.objective {
+            a.validate(model)?;
+        }
         Ok(())
     }
 
     /// The objective w(q) and its gradient into `out`. Manipulability runs forward kinematics
-    /// (it overwrites `data`).
+    /// (it overwrites `data`); collision avoidance works in `scratch` (from
+    /// [`data`](Self::data); an empty one is filled at the first call).
     pub fn gradient(
         &self,
         model: &Model,
         data: &mut Data,
+        scratch: &mut SecondaryData,
         q: &[f64],
         task: TaskSpace,
         out: &mut DVector<f64>,
@@ -116,29 +148,51 @@ impl SecondaryGoal {
             SecondaryObjective::Manipulability => {
                 manipulability_gradient(model, data, q, task, out)
             }
+            SecondaryObjective::CollisionAvoidance(a) => {
+                let d = scratch.avoidance.get_or_insert_with(|| a.data());
+                a.gradient(d, q, out)
+            }
         }
+    }
+}
+
+/// The buffers a [`SecondaryGoal`]'s gradient needs beside the kinematics `Data` (those of
+/// collision avoidance), made by [`SecondaryGoal::data`]; one per thread.
+#[derive(Debug, Clone, Default)]
+pub struct SecondaryData {
+    avoidance: Option<AvoidanceData>,
+}
+
+impl SecondaryData {
+    /// The collision-avoidance buffers, after a gradient of that objective.
+    pub fn avoidance(&self) -> Option<&AvoidanceData> {
+        self.avoidance.as_ref()
     }
 }
 
 /// Buffers of the refinement.
 #[derive(Debug, Clone)]
 pub(crate) struct Refinement {
+    scratch: SecondaryData,
     grad: DVector<f64>,
     step: DVector<f64>,
     keep: DVector<f64>,
 }
 
 impl Refinement {
-    pub(crate) fn new(n: usize) -> Self {
+    pub(crate) fn new(n: usize, goal: Option<&SecondaryGoal>) -> Self {
         Self {
+            scratch: goal.map(SecondaryGoal::data).unwrap_or_default(),
             grad: DVector::zeros(n),
             step: DVector::zeros(n),
             keep: DVector::zeros(n),
         }
     }
 
-    /// Refines the converged configuration in `ns.q` (module docs); returns the iterations
-    /// of the numeric solver spent. On return `ns.q` still meets the tolerances.
+    /// Refines the converged configuration in `ns.q` (module docs), accepting only steps to
+    /// configurations that are `admissible` (free of collisions, when the IK asks for that);
+    /// returns the iterations of the numeric solver spent. On return `ns.q` still meets the
+    /// tolerances.
     pub(crate) fn run(
         &mut self,
         ns: &mut NumericSolver,
@@ -147,11 +201,19 @@ impl Refinement {
         settings: &NumericSettings,
         target: &Transform,
         goal: &SecondaryGoal,
+        admissible: &mut dyn FnMut(&[f64]) -> Result<bool>,
     ) -> Result<usize> {
         let task = ns.task().task_space();
         let mut iterations = 0;
         let mut gain = goal.gain;
-        let mut w = goal.gradient(model, data, ns.q().as_slice(), task, &mut self.grad)?;
+        let mut w = goal.gradient(
+            model,
+            data,
+            &mut self.scratch,
+            ns.q().as_slice(),
+            task,
+            &mut self.grad,
+        )?;
         for _ in 0..goal.iterations {
             self.keep.copy_from(ns.q());
             self.step.copy_from(&self.grad);
@@ -170,8 +232,15 @@ impl Refinement {
             self.step += &self.keep;
             let attempt = ns.run(model, data, settings, target, self.step.as_slice());
             iterations += attempt.iterations;
-            let w_new = if attempt.converged {
-                goal.gradient(model, data, ns.q().as_slice(), task, &mut self.step)?
+            let w_new = if attempt.converged && admissible(ns.q().as_slice())? {
+                goal.gradient(
+                    model,
+                    data,
+                    &mut self.scratch,
+                    ns.q().as_slice(),
+                    task,
+                    &mut self.step,
+                )?
             } else {
                 f64::NEG_INFINITY
             };
@@ -184,7 +253,14 @@ impl Refinement {
             self.step.copy_from(&self.keep);
             let back = ns.run(model, data, settings, target, self.step.as_slice());
             debug_assert!(back.converged);
-            goal.gradient(model, data, ns.q().as_slice(), task, &mut self.grad)?;
+            goal.gradient(
+                model,
+                data,
+                &mut self.scratch,
+                ns.q().as_slice(),
+                task,
+                &mut self.grad,
+            )?;
             gain *= 0.5;
             if gain < 1e-6 * goal.gain {
                 break;

@@ -25,6 +25,15 @@
 //! ChaCha8 generator re-seeded with [`IkSettings::random_seed`] at the start of every solve:
 //! the same call gives the same answer unless the time budget cuts it at a different attempt.
 //!
+//! # Collisions
+//!
+//! With a collision checker attached ([`IkSolver::set_collision_checker`]) a solution must
+//! also be collision-free: a numeric attempt that converges to a colliding configuration
+//! counts as failed and the next restart runs (a secondary goal's refinement only accepts
+//! free configurations); the analytic and algebraic solvers choose the free solution nearest
+//! the seed, and [`IkSolver::solve_all`] marks each of theirs. When every solution found
+//! collides the status is [`IkStatus::InCollision`] and q is one of them.
+//!
 //! # Budget
 //!
 //! The default is at most 5 ms per solve (TRAC-IK's benchmark protocol), at most 100,000
@@ -42,6 +51,7 @@ use super::analytic::{check_target, AnalyticSolutions, AnalyticSolver};
 use super::nullspace::{Refinement, SecondaryGoal};
 use super::numeric::{Attempt, LimitHandling, NumericMethod, NumericSettings, NumericSolver};
 use super::{IkStatus, Method, Task};
+use crate::collision::{CollisionChecker, CollisionData};
 use crate::error::{check_finite, check_len, Error, Result};
 use crate::model::{Data, JointKind, Model};
 use crate::spatial::Transform;
@@ -159,6 +169,10 @@ pub struct IkReport {
     pub singular: bool,
     /// The configuration label of an analytic solution (empty for numeric ones).
     pub label: &'static str,
+    /// With a collision checker attached: whether q collides (`None` without one).
+    pub collision: Option<bool>,
+    /// The first colliding pair at q, an index for [`CollisionChecker::pair_names`].
+    pub collision_pair: Option<usize>,
 }
 
 impl IkReport {
@@ -174,6 +188,8 @@ impl IkReport {
             within_limits: true,
             singular: false,
             label: "",
+            collision: None,
+            collision_pair: None,
         }
     }
 }
@@ -195,6 +211,43 @@ pub struct IkSolution {
     pub residual_rot: f64,
     /// A representative of a continuum of solutions.
     pub singular: bool,
+    /// With a collision checker attached: whether q collides (`None` without one).
+    pub collision: Option<bool>,
+    /// The first colliding pair at q, an index for [`CollisionChecker::pair_names`].
+    pub collision_pair: Option<usize>,
+}
+
+/// A collision checker attached to an [`IkSolver`], and its buffers.
+#[derive(Debug, Clone)]
+struct CollisionFilter<'m> {
+    checker: &'m CollisionChecker,
+    data: CollisionData,
+    /// Per closed-form solution of the last solve: its first colliding pair (`None`: free).
+    marks: Vec<Option<usize>>,
+}
+
+impl CollisionFilter<'_> {
+    fn collides(&mut self, q: &[f64]) -> Result<bool> {
+        self.checker.in_collision(&mut self.data, q)
+    }
+
+    fn first_pair(&mut self, q: &[f64]) -> Result<Option<usize>> {
+        Ok(self
+            .checker
+            .colliding_pairs(&mut self.data, q)?
+            .first()
+            .copied())
+    }
+
+    /// The first colliding pair of each configuration into `marks`.
+    fn mark<'q>(&mut self, qs: impl Iterator<Item = &'q [f64]>) -> Result<()> {
+        self.marks.clear();
+        for q in qs {
+            let pair = self.first_pair(q)?;
+            self.marks.push(pair);
+        }
+        Ok(())
+    }
 }
 
 /// An upper bound on the distance of the end effector from the first joint's origin.
@@ -266,6 +319,7 @@ pub struct IkSolver<'m> {
     lower: DVector<f64>,
     upper: DVector<f64>,
     solutions: Vec<IkSolution>,
+    collision: Option<CollisionFilter<'m>>,
 }
 
 impl<'m> IkSolver<'m> {
@@ -314,7 +368,7 @@ impl<'m> IkSolver<'m> {
             analytic_out: AnalyticSolutions::new(n.min(super::analytic::MAX_ANALYTIC_DOF)),
             algebraic_out: AlgebraicSolutions::new(),
             algebraic,
-            refinement: Refinement::new(n),
+            refinement: Refinement::new(n, settings.secondary.as_ref()),
             reach: Reach::of(model),
             rng: ChaCha8Rng::seed_from_u64(settings.random_seed),
             q: DVector::zeros(n),
@@ -322,11 +376,42 @@ impl<'m> IkSolver<'m> {
             seed: DVector::zeros(n),
             start: DVector::zeros(n),
             solutions: Vec::new(),
+            collision: None,
             numeric,
             analytic,
             settings,
             model,
         })
+    }
+
+    /// From now on, solutions must be free of collisions under `checker` (module
+    /// documentation). Errors: a checker built for a model with other joints.
+    pub fn set_collision_checker(&mut self, checker: &'m CollisionChecker) -> Result<()> {
+        let theirs = checker.model();
+        if theirs.nq() != self.model.nq() || theirs.dof_names() != self.model.dof_names() {
+            return Err(Error::invalid(
+                "collision checker",
+                format!(
+                    "built for '{}' ({} joints), not for the IK model '{}' ({} joints)",
+                    theirs.name(),
+                    theirs.nq(),
+                    self.model.name(),
+                    self.model.nq()
+                ),
+            ));
+        }
+        self.collision = Some(CollisionFilter {
+            checker,
+            data: checker.data(),
+            // Up to 16 closed-form solutions (a general 6R arm); more would only grow it once.
+            marks: Vec::with_capacity(16),
+        });
+        Ok(())
+    }
+
+    /// The collision checker attached, if any.
+    pub fn collision_checker(&self) -> Option<&'m CollisionChecker> {
+        self.collision.as_ref().map(|f| f.checker)
     }
 
     /// The settings (with the numeric method resolved).
@@ -389,13 +474,40 @@ impl<'m> IkSolver<'m> {
     /// first numeric attempt that converges. The configuration is then [`IkSolver::q`].
     pub fn solve(&mut self, target: &Transform, seed: Option<&[f64]>) -> Result<IkReport> {
         self.prepare(target, seed)?;
-        if self.algebraic.is_some() {
-            return self.solve_algebraic(target);
+        let mut report = if self.algebraic.is_some() {
+            self.solve_algebraic(target)?
+        } else if self.analytic.is_some() {
+            self.solve_analytic(target)?
+        } else {
+            self.solve_numeric(target, false)?
+        };
+        self.report_collision(&mut report)?;
+        Ok(report)
+    }
+
+    /// With a checker: whether the returned q collides, and the pair. A converged solution
+    /// was chosen free.
+    fn report_collision(&mut self, report: &mut IkReport) -> Result<()> {
+        if let Some(f) = self.collision.as_mut() {
+            report.collision_pair = if report.status.is_converged() {
+                None
+            } else {
+                f.first_pair(self.q.as_slice())?
+            };
+            report.collision = Some(report.collision_pair.is_some());
         }
-        if self.analytic.is_some() {
-            return self.solve_analytic(target);
+        Ok(())
+    }
+
+    /// The collision marks of closed-form solution `i` of the last solve.
+    fn marks(&self, i: usize) -> (Option<bool>, Option<usize>) {
+        match &self.collision {
+            Some(f) => {
+                let pair = f.marks.get(i).copied().flatten();
+                (Some(pair.is_some()), pair)
+            }
+            None => (None, None),
         }
-        self.solve_numeric(target, false)
     }
 
     /// Every solution: all analytic or algebraic ones (inside the limits or not, each with its
@@ -409,9 +521,10 @@ impl<'m> IkSolver<'m> {
     ) -> Result<(IkReport, &[IkSolution])> {
         self.prepare(target, seed)?;
         self.solutions.clear();
-        let report = if self.algebraic.is_some() {
+        let mut report = if self.algebraic.is_some() {
             let r = self.solve_algebraic(target)?;
-            for s in self.algebraic_out.iter() {
+            for (i, s) in self.algebraic_out.iter().enumerate() {
+                let (collision, collision_pair) = self.marks(i);
                 self.solutions.push(IkSolution {
                     q: DVector::from_column_slice(s.q()),
                     label: String::new(),
@@ -419,12 +532,15 @@ impl<'m> IkSolver<'m> {
                     residual_pos: s.residual_pos,
                     residual_rot: s.residual_rot,
                     singular: false,
+                    collision,
+                    collision_pair,
                 });
             }
             r
         } else if self.analytic.is_some() {
             let r = self.solve_analytic(target)?;
-            for s in self.analytic_out.iter() {
+            for (i, s) in self.analytic_out.iter().enumerate() {
+                let (collision, collision_pair) = self.marks(i);
                 self.solutions.push(IkSolution {
                     q: DVector::from_column_slice(s.q()),
                     label: s.label.to_string(),
@@ -432,12 +548,15 @@ impl<'m> IkSolver<'m> {
                     residual_pos: s.residual_pos,
                     residual_rot: s.residual_rot,
                     singular: s.singular,
+                    collision,
+                    collision_pair,
                 });
             }
             r
         } else {
             self.solve_numeric(target, true)?
         };
+        self.report_collision(&mut report)?;
         Ok((report, &self.solutions))
     }
 
@@ -448,15 +567,20 @@ impl<'m> IkSolver<'m> {
 
     /// Among closed-form solutions `(q, position residual, rotation residual, within limits)`,
     /// the index of the one nearest the seed (squared joint distance) that meets the tolerances
-    /// and, when enforced, the limits.
+    /// and, when enforced, the limits, and with `free` and a checker, is free of collisions
+    /// (the marks of the last solve).
     fn nearest_to_seed<'s>(
         &self,
         solutions: impl Iterator<Item = (&'s [f64], f64, f64, bool)>,
+        free: bool,
     ) -> Option<usize> {
         let enforce = self.settings.numeric.limits == LimitHandling::Enforce;
         let mut best: Option<(f64, usize)> = None;
         for (i, (q, pos, rot, within)) in solutions.enumerate() {
             if !self.tolerances_met(pos, rot) || (enforce && !within) {
+                continue;
+            }
+            if free && self.marks(i).0 == Some(true) {
                 continue;
             }
             let d: f64 = q
@@ -481,17 +605,23 @@ impl<'m> IkSolver<'m> {
             &self.seed.as_slice()[..n],
             &mut self.analytic_out,
         )?;
-        let best = self.nearest_to_seed(
-            self.analytic_out
-                .iter()
-                .map(|s| (s.q(), s.residual_pos, s.residual_rot, s.within_limits)),
-        );
+        if let Some(f) = self.collision.as_mut() {
+            f.mark(self.analytic_out.iter().map(|s| s.q()))?;
+        }
+        let (best, status) = self.choose(|this, free| {
+            this.nearest_to_seed(
+                this.analytic_out
+                    .iter()
+                    .map(|s| (s.q(), s.residual_pos, s.residual_rot, s.within_limits)),
+                free,
+            )
+        });
         let mut report = IkReport::closed_form(Method::Analytic);
         match best {
             Some(i) => {
                 let s = self.analytic_out.as_slice()[i];
                 self.q.copy_from_slice(s.q());
-                report.status = IkStatus::Converged;
+                report.status = status;
                 report.residual_pos = s.residual_pos;
                 report.residual_rot = s.residual_rot;
                 report.within_limits = s.within_limits;
@@ -517,16 +647,22 @@ impl<'m> IkSolver<'m> {
             self.seed.as_slice(),
             &mut self.algebraic_out,
         )?;
-        let best = self.nearest_to_seed(
-            self.algebraic_out
-                .iter()
-                .map(|s| (s.q(), s.residual_pos, s.residual_rot, s.within_limits)),
-        );
+        if let Some(f) = self.collision.as_mut() {
+            f.mark(self.algebraic_out.iter().map(|s| s.q()))?;
+        }
+        let (best, status) = self.choose(|this, free| {
+            this.nearest_to_seed(
+                this.algebraic_out
+                    .iter()
+                    .map(|s| (s.q(), s.residual_pos, s.residual_rot, s.within_limits)),
+                free,
+            )
+        });
         let mut report = IkReport::closed_form(Method::Algebraic);
         if let Some(i) = best {
             let s = self.algebraic_out.as_slice()[i];
             self.q.copy_from_slice(s.q());
-            report.status = IkStatus::Converged;
+            report.status = status;
             report.residual_pos = s.residual_pos;
             report.residual_rot = s.residual_rot;
             report.within_limits = s.within_limits;
@@ -538,6 +674,18 @@ impl<'m> IkSolver<'m> {
         let task = *self.numeric.task();
         self.seed_within_limits(target, &task, &mut report)?;
         Ok(report)
+    }
+
+    /// The closed-form solution to return, by `nearest(self, free)`: the nearest free one
+    /// (converged), else with a checker the nearest colliding one (in collision).
+    fn choose(&self, nearest: impl Fn(&Self, bool) -> Option<usize>) -> (Option<usize>, IkStatus) {
+        if let Some(i) = nearest(self, true) {
+            return (Some(i), IkStatus::Converged);
+        }
+        match self.collision {
+            Some(_) => (nearest(self, false), IkStatus::InCollision),
+            None => (None, IkStatus::Converged),
+        }
     }
 
     /// No closed-form solution to return: the answer is the seed, clamped into the limits when
@@ -592,6 +740,8 @@ impl<'m> IkSolver<'m> {
             within_limits: true,
             singular: false,
             label: "",
+            collision: None,
+            collision_pair: None,
         };
         let max_attempts = if all {
             budget.max_attempts.min(self.settings.all_attempts)
@@ -600,6 +750,8 @@ impl<'m> IkSolver<'m> {
         };
         let mut best_cost = f64::INFINITY;
         let mut found = false;
+        // A converged attempt that collides (with a checker): the best answer while none is free.
+        let mut colliding = false;
         if self.unreachable_by_reach(target) {
             // Out of reach: no iteration; the seed (inside the limits) with its residual.
             self.q.copy_from(&self.seed);
@@ -632,7 +784,16 @@ impl<'m> IkSolver<'m> {
             );
             report.attempts += 1;
             report.iterations += a.iterations;
-            if a.converged {
+            let free = match self.collision.as_mut() {
+                Some(f) if a.converged => !f.collides(self.numeric.q().as_slice())?,
+                _ => true,
+            };
+            if a.converged && !free {
+                if !found {
+                    self.record(&a, &mut report, &mut best_cost);
+                    colliding = true;
+                }
+            } else if a.converged {
                 if !found || !all {
                     self.record(&a, &mut report, &mut best_cost);
                     found = true;
@@ -642,7 +803,7 @@ impl<'m> IkSolver<'m> {
                 } else {
                     break;
                 }
-            } else if !found {
+            } else if !found && !colliding {
                 self.record(&a, &mut report, &mut best_cost);
             }
             let out_of_time = budget.max_time.is_some_and(|t| started.elapsed() >= t);
@@ -660,6 +821,11 @@ impl<'m> IkSolver<'m> {
                     target,
                     self.best.as_slice(),
                 );
+                let filter = &mut self.collision;
+                let mut free = |q: &[f64]| match filter.as_mut() {
+                    Some(f) => f.collides(q).map(|c| !c),
+                    None => Ok(true),
+                };
                 report.iterations += self.refinement.run(
                     &mut self.numeric,
                     self.model,
@@ -667,6 +833,7 @@ impl<'m> IkSolver<'m> {
                     &self.settings.numeric,
                     target,
                     &goal,
+                    &mut free,
                 )?;
                 self.q.copy_from(self.numeric.q());
                 let pose =
@@ -684,6 +851,8 @@ impl<'m> IkSolver<'m> {
             && (report.within_limits || !enforce)
         {
             IkStatus::Converged
+        } else if !found && colliding {
+            IkStatus::InCollision
         } else {
             IkStatus::MaxIterations
         };
@@ -736,6 +905,8 @@ impl<'m> IkSolver<'m> {
             residual_pos: a.residual_pos,
             residual_rot: a.residual_rot,
             singular: false,
+            collision: self.collision.as_ref().map(|_| false),
+            collision_pair: None,
         });
     }
 }

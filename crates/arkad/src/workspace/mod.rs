@@ -27,7 +27,9 @@ pub use dexterous::{dexterous_workspace, orientation_set, DexterousSettings, Dex
 pub use manipulability_map::{
     manipulability_map, ManipulabilityMap, ManipulabilitySettings, NearSingular, ProjectedCell,
 };
-pub use reachable::{reachable_workspace, ReachableSettings, ReachableWorkspace};
+pub use reachable::{
+    reachable_workspace, reachable_workspace_collision_free, ReachableSettings, ReachableWorkspace,
+};
 
 /// A regular grid of voxels over a box.
 #[derive(Debug, Clone, PartialEq)]

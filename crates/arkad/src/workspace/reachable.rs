@@ -8,6 +8,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::VoxelGrid;
+use crate::collision::CollisionChecker;
 use crate::error::{Error, Result};
 use crate::kinematics::ee_pose;
 use crate::model::Model;
@@ -58,8 +59,10 @@ pub struct ReachableWorkspace {
     pub volume_half: f64,
     /// The farthest sampled end-effector position from the base origin, m.
     pub max_reach: f64,
-    /// Samples drawn.
+    /// Samples used: those drawn, less the colliding ones dropped.
     pub samples: usize,
+    /// Colliding samples dropped by [`reachable_workspace_collision_free`] (0 otherwise).
+    pub dropped: usize,
 }
 
 impl ReachableWorkspace {
@@ -104,6 +107,44 @@ pub fn reachable_workspace(
     settings: &ReachableSettings,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<ReachableWorkspace> {
+    sample_workspace(model, settings, None, progress)
+}
+
+/// [`reachable_workspace`] of the collision-free configurations only: each drawn sample that
+/// `checker` finds in collision (self-collision, or with the scene's obstacles) is dropped and
+/// counted in [`ReachableWorkspace::dropped`]. The same samples are drawn as without the
+/// check, so the kept ones are a subset of [`reachable_workspace`]'s. Errors: those of
+/// [`reachable_workspace`], and a checker built for a model with other joints.
+pub fn reachable_workspace_collision_free(
+    model: &Model,
+    checker: &CollisionChecker,
+    settings: &ReachableSettings,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<ReachableWorkspace> {
+    let theirs = checker.model();
+    if theirs.nq() != model.nq() || theirs.dof_names() != model.dof_names() {
+        return Err(Error::invalid(
+            "collision checker",
+            format!(
+                "built for '{}' ({} joints), not for '{}' ({} joints)",
+                theirs.name(),
+                theirs.nq(),
+                model.name(),
+                model.nq()
+            ),
+        ));
+    }
+    sample_workspace(model, settings, Some(checker), progress)
+}
+
+/// The sampling of both: every chunk draws its configurations, drops the colliding ones when
+/// there is a checker, and maps the rest through the direct kinematics.
+fn sample_workspace(
+    model: &Model,
+    settings: &ReachableSettings,
+    checker: Option<&CollisionChecker>,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<ReachableWorkspace> {
     if settings.samples < 2 {
         return Err(Error::invalid(
             "samples",
@@ -126,10 +167,16 @@ pub fn reachable_workspace(
             let count = CHUNK.min(settings.samples - c * CHUNK);
             let mut rng = chunk_rng(settings.seed, c);
             let mut data = model.data();
+            let mut collision = checker.map(CollisionChecker::data);
             let mut q = vec![0.0; model.nq()];
             let mut out = Vec::with_capacity(count);
             for _ in 0..count {
                 model.sample_configuration(&mut rng, &mut q)?;
+                if let (Some(c), Some(d)) = (checker, collision.as_mut()) {
+                    if c.in_collision(d, &q)? {
+                        continue;
+                    }
+                }
                 out.push(ee_pose(model, &mut data, &q)?.translation.vector);
             }
             progress(done.fetch_add(count, Ordering::Relaxed) + count);
@@ -138,6 +185,15 @@ pub fn reachable_workspace(
         .into_iter()
         .collect::<Result<_>>()?;
     let all: Vec<Vector3<f64>> = points.into_iter().flatten().collect();
+    if all.is_empty() {
+        return Err(Error::invalid(
+            "samples",
+            format!(
+                "all {} configurations drawn collide: no collision-free sample",
+                settings.samples
+            ),
+        ));
+    }
     let mut bounds = [[f64::INFINITY, f64::NEG_INFINITY]; 3];
     for p in &all {
         for a in 0..3 {
@@ -172,5 +228,6 @@ pub fn reachable_workspace(
         hits,
         occupied,
         samples: all.len(),
+        dropped: settings.samples - all.len(),
     })
 }

@@ -18,6 +18,7 @@ mod aba_precision;
 mod analytic_jacobian;
 mod calibration;
 mod collision;
+mod collision_uses;
 mod dynamics_identities;
 mod dynamics_reference;
 mod dynamics_simulation;

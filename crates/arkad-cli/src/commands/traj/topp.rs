@@ -10,6 +10,10 @@
 //! "qdd", "tau"}]}`) or CSV (`t,q1,…,qn,qd1,…,qdn,qdd1,…,qddn,tau1,…,taun`), an SVG plot of
 //! q̇, q̈ and τ against their limits. Infeasible: the status (JSON with `--json`), exit 3.
 //!
+//! When the model has collision geometry or `--scene FILE` is given, the samples are checked
+//! for collisions as `arkad path` does (`commands/path.rs`): JSON `"collision_checked"` and
+//! `"first_collision": {"t", "sample", "a", "b"} | null`, one line of text.
+//!
 //! Drives: unless `--rigid`, motor inertia enters m(s) and Coulomb friction the constant
 //! term; viscous friction is bounded conservatively through the path velocity limit when
 //! every joint has a velocity limit, and left out of the plan otherwise (it is in the sampled
@@ -33,6 +37,7 @@ use serde_json::{json, Value};
 
 use super::per_joint;
 use crate::args::RobotArgs;
+use crate::commands::collision::{CheckArgs, SampleCheck};
 use crate::output::check_output_files;
 use crate::render::topp::{plot, ToppLimits};
 use crate::{CliError, CliResult};
@@ -62,6 +67,8 @@ pub struct Args {
     rigid: bool,
     #[command(flatten)]
     out: ToppOutput,
+    #[command(flatten)]
+    check: CheckArgs,
 }
 
 /// Output options of the TOPP commands.
@@ -95,7 +102,8 @@ impl ToppOutput {
 /// Runs `arkad traj topp`.
 pub fn run(a: Args) -> CliResult {
     a.out.check()?;
-    let model = a.robot.load(false)?.model;
+    let model = a.robot.load_for_drawing(false)?.model;
+    let check = SampleCheck::new(&model, &a.robot.robot, &a.check)?;
     let (s, rows) = read_points(&a.points, model.nq())?;
     let path = JointPath::through_waypoints(&rows, s.as_deref())?;
     let dynamics = if a.rigid {
@@ -112,7 +120,7 @@ pub fn run(a: Args) -> CliResult {
     if a.amax.is_some() {
         cons.acceleration = Some(per_joint("--amax", a.amax.as_deref(), n, 0.0)?);
     }
-    solve_and_emit(&model, &path, cons, a.grid, &a.out)
+    solve_and_emit(&model, &check, &path, cons, a.grid, &a.out)
 }
 
 /// The waypoints of a points file: the path parameter of each (its `s` column, when there is
@@ -171,6 +179,7 @@ fn read_points(path: &Path, nq: usize) -> Result<Waypoints, CliError> {
 /// The viscous-friction rule of the module docs, then the solve, the samples and the output.
 fn solve_and_emit(
     model: &Model,
+    check: &SampleCheck,
     path: &JointPath,
     mut cons: ToppConstraints,
     grid: usize,
@@ -201,7 +210,9 @@ fn solve_and_emit(
         .map_err(|e| CliError::Input(format!("{e}")))?;
     if let ToppStatus::Infeasible { index, s, cause } = p.status {
         if out.json {
-            outln!("{}", to_json(&p, &[]))?;
+            let mut json = to_json(&p, &[]);
+            check.report::<Vec<f64>>(&[], |_| 0.0, &mut json)?;
+            outln!("{json}")?;
         } else {
             outln!("status infeasible at grid point {index} (s = {s}): {cause:?}")?;
         }
@@ -222,10 +233,16 @@ fn solve_and_emit(
     if let Some(file) = &out.csv {
         write_csv(file, model.nq(), &samples)?;
     }
+    let mut json = to_json(&p, &samples);
+    let q: Vec<&[f64]> = samples.iter().map(|s| s.q.as_slice()).collect();
+    let collision = check.report(&q, |k| samples[k].t, &mut json)?;
     if out.json {
-        outln!("{}", to_json(&p, &samples))?;
+        outln!("{json}")?;
     } else if out.csv.is_none() {
         summary(&p, &samples, &limits, grid)?;
+        if let Some(line) = collision {
+            outln!("{line}")?;
+        }
     }
     Ok(())
 }
@@ -316,6 +333,7 @@ fn summary(
 /// end-effector speed limit (m/s). Exit 3 when an IK point fails or the path is infeasible.
 pub fn run_cartesian(
     model: &Model,
+    check: &SampleCheck,
     seed: &[f64],
     path: &impl CartesianPath,
     orientation: &OrientationInterp,
@@ -349,5 +367,5 @@ pub fn run_cartesian(
     let joint_path = JointPath::through_waypoints(&rows, None)?;
     let mut cons = ToppConstraints::from_model(model, DynamicsOptions::FULL, 1.0)?;
     cons.ee_speed = ee_speed;
-    solve_and_emit(model, &joint_path, cons, grid, out)
+    solve_and_emit(model, check, &joint_path, cons, grid, out)
 }

@@ -1,0 +1,438 @@
+//! Collision checks where results are made: `ik --collision-free` (numeric, analytic `--all`,
+//! `--batch`), `ik --secondary collision`, the first colliding sample of `path` and
+//! `traj topp`, and `workspace --collision-free`.
+
+use std::path::PathBuf;
+
+use serde_json::Value;
+
+use crate::common::{arkad, arkad_stdin, exits_with, json};
+
+const PANDA: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../tests/data/robots/example-robot-data/robots/panda_description/urdf/panda.urdf"
+);
+/// Free, the SRDF's default state.
+const HOME: &str = "0,-0.785398,0,-2.35619,0,1.5707,0.785398";
+/// Folded onto the base: the hand meets link 0 or 1.
+const FOLDED: &str = "0,1.7,0,-3.0,0,0,0";
+
+/// `arkad COMMAND PANDA --ee panda_hand_tcp ARGS…` (`args[0]` is the command).
+fn panda(args: &[&str]) -> Vec<String> {
+    panda_after(&args[..1], &args[1..])
+}
+
+/// `arkad WORDS… PANDA --ee panda_hand_tcp ARGS…` (for `path line`, `traj topp`).
+fn panda_after(words: &[&str], args: &[&str]) -> Vec<String> {
+    let mut v: Vec<String> = words.iter().map(|s| s.to_string()).collect();
+    v.extend([PANDA.to_string(), "--ee".into(), "panda_hand_tcp".into()]);
+    v.extend(args.iter().map(|s| s.to_string()));
+    v
+}
+
+fn run(args: &[String]) -> std::process::Output {
+    let a: Vec<&str> = args.iter().map(String::as_str).collect();
+    arkad(&a)
+}
+
+/// A fresh directory for the files of one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("arkad-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The end-effector pose at q as `--matrix` text.
+fn pose_of(q: &str) -> String {
+    let v = json(&run(&panda(&["fk", "--q", q, "--json"])));
+    let m = v["ee_pose"].as_array().unwrap();
+    m.iter()
+        .flat_map(|row| row.as_array().unwrap().iter().map(|x| x.to_string()))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+fn in_collision(q: &[f64]) -> bool {
+    let text: Vec<String> = q.iter().map(f64::to_string).collect();
+    let v = json(&run(&panda(&[
+        "collision",
+        "--q",
+        &text.join(","),
+        "--json",
+    ])));
+    v["in_collision"].as_bool().unwrap()
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn ik_collision_free_restarts_past_a_colliding_seed() {
+    let matrix = pose_of(COLLIDING);
+    let plain = json(&run(&panda(&[
+        "ik", "--matrix", &matrix, "--seed", COLLIDING, "--json",
+    ])));
+    assert_eq!(plain["status"], "converged");
+    assert!(plain.get("collision").is_none());
+    assert!(in_collision(&floats(&plain["q"])));
+    let out = run(&panda(&[
+        "ik",
+        "--matrix",
+        &matrix,
+        "--seed",
+        COLLIDING,
+        "--collision-free",
+        "--timeout-ms",
+        "2000",
+        "--json",
+    ]));
+    let v = json(&out);
+    assert!(out.status.success(), "{v}");
+    assert_eq!(v["status"], "converged");
+    assert_eq!(v["collision"], false);
+    assert_eq!(v["collision_pair"], Value::Null);
+    assert!(!in_collision(&floats(&v["q"])));
+}
+
+/// A colliding configuration whose pose has collision-free solutions too.
+const COLLIDING: &str = "0.3,0.9,0.2,-2.9,1.5,0.4,0.3";
+
+#[test]
+fn ik_collision_free_batch_marks_every_line() {
+    let matrix = pose_of(COLLIDING);
+    let m: Vec<f64> = matrix.split(',').map(|x| x.parse().unwrap()).collect();
+    let rows: Vec<Vec<f64>> = m.chunks(4).map(<[f64]>::to_vec).collect();
+    let seed: Vec<f64> = COLLIDING.split(',').map(|x| x.parse().unwrap()).collect();
+    let line = serde_json::json!({"pose": rows, "seed": seed});
+    let input = format!("{line}\nnot json\n");
+    let mut args = panda(&["ik", "--batch", "--collision-free", "--timeout-ms", "2000"]);
+    args.push("--hull".into());
+    let a: Vec<&str> = args.iter().map(String::as_str).collect();
+    let out = arkad_stdin(&a, &input);
+    assert!(out.status.success());
+    let lines: Vec<Value> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2);
+    assert_eq!(lines[0]["status"], "converged", "{}", lines[0]);
+    assert_eq!(lines[0]["collision"], false);
+    assert!(lines[1]["error"].is_string());
+}
+
+/// A planar 2R arm of two boxes and a ball at the elbow of one of its two solutions: `--all`
+/// marks that one with the pair, the reply is the free one; with the ball at the target
+/// itself every solution collides: `in_collision`, exit 3.
+#[test]
+fn ik_all_marks_analytic_solutions() {
+    let dir = scratch("ik-marks");
+    let urdf = dir.join("two_boxes.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="two_boxes">
+  <link name="base"/>
+  <link name="upper"><collision><origin xyz="0.5 0 0"/><geometry><box size="0.9 0.05 0.05"/></geometry></collision></link>
+  <link name="fore"><collision><origin xyz="0.5 0 0"/><geometry><box size="0.9 0.05 0.05"/></geometry></collision></link>
+  <link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="upper"/><axis xyz="0 0 1"/><limit lower="-3.1" upper="3.1" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="1 0 0"/><axis xyz="0 0 1"/><limit lower="-3.1" upper="3.1" effort="1" velocity="1"/></joint>
+  <joint name="tool" type="fixed"><parent link="fore"/><child link="tip"/><origin xyz="1 0 0"/></joint>
+</robot>"#,
+    )
+    .unwrap();
+    let scene = |name: &str, xyz: [f64; 3]| {
+        let p = dir.join(name);
+        std::fs::write(
+            &p,
+            format!(
+                "[[obstacle]]\nname = \"ball\"\nshape = \"sphere\"\nradius = 0.1\nxyz = [{}, {}, {}]\n",
+                xyz[0], xyz[1], xyz[2]
+            ),
+        )
+        .unwrap();
+        p
+    };
+    // The target of q = (0.3, 1.0); the ball just beyond that solution's elbow.
+    let (q1, q2) = (0.3f64, 1.0f64);
+    let tip = [q1.cos() + (q1 + q2).cos(), q1.sin() + (q1 + q2).sin()];
+    let elbow = scene("elbow.toml", [q1.cos(), q1.sin(), 0.0]);
+    let pose = format!("{},{},0,0,0,{}", tip[0], tip[1], q1 + q2);
+    let urdf = urdf.to_str().unwrap();
+    let v = json(&arkad(&[
+        "ik",
+        urdf,
+        "--ee",
+        "tip",
+        "--pose",
+        &pose,
+        "--seed",
+        "0.3,1.0",
+        "--all",
+        "--collision-free",
+        "--scene",
+        elbow.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!(v["status"], "converged", "{v}");
+    assert_eq!(v["collision"], false);
+    let solutions = v["solutions"].as_array().unwrap();
+    assert_eq!(solutions.len(), 2, "{v}");
+    let blocked: Vec<&Value> = solutions
+        .iter()
+        .filter(|s| s["collision"] == true)
+        .collect();
+    assert_eq!(blocked.len(), 1, "{v}");
+    assert_eq!(
+        blocked[0]["collision_pair"],
+        serde_json::json!(["upper", "ball"])
+    );
+    assert!((floats(&blocked[0]["q"])[0] - q1).abs() < 1e-9);
+    assert!((floats(&v["q"])[0] - q1).abs() > 0.1);
+    let free: Vec<&Value> = solutions
+        .iter()
+        .filter(|s| s["collision"] == false)
+        .collect();
+    assert_eq!(free[0]["collision_pair"], Value::Null);
+
+    let at_tip = scene("tip.toml", [tip[0], tip[1], 0.0]);
+    let out = arkad(&[
+        "ik",
+        urdf,
+        "--ee",
+        "tip",
+        "--pose",
+        &pose,
+        "--collision-free",
+        "--scene",
+        at_tip.to_str().unwrap(),
+    ]);
+    let e = exits_with(&out, 3);
+    assert!(e.contains("collides") && e.contains("ball"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn ik_secondary_collision_moves_away_from_contact() {
+    let matrix = pose_of(NEAR);
+    let distance = |q: &[f64]| {
+        let text: Vec<String> = q.iter().map(f64::to_string).collect();
+        let v = json(&run(&panda(&[
+            "collision",
+            "--q",
+            &text.join(","),
+            "--json",
+        ])));
+        v["min_distance"].as_f64().unwrap()
+    };
+    let near: Vec<f64> = NEAR.split(',').map(|x| x.parse().unwrap()).collect();
+    let v = json(&run(&panda(&[
+        "ik",
+        "--matrix",
+        &matrix,
+        "--seed",
+        NEAR,
+        "--secondary",
+        "collision",
+        "--d0",
+        "0.06",
+        "--timeout-ms",
+        "2000",
+        "--json",
+    ])));
+    assert_eq!(v["status"], "converged", "{v}");
+    let before = distance(&near);
+    let after = distance(&floats(&v["q"]));
+    assert!(after > before + 5e-3, "{before} → {after}");
+    // Limits and manipulability are the other goals; --d0 only with collision.
+    let v = json(&run(&panda(&[
+        "ik",
+        "--matrix",
+        &matrix,
+        "--secondary",
+        "limits",
+        "--json",
+    ])));
+    assert_eq!(v["status"], "converged");
+    let e = exits_with(&run(&panda(&["ik", "--matrix", &matrix, "--d0", "0.1"])), 2);
+    assert!(e.contains("--d0"), "{e}");
+    let e = exits_with(
+        &arkad(&[
+            "ik",
+            "puma560",
+            "--pose",
+            "0.5,0.1,0.3,0,0,0",
+            "--secondary",
+            "limits",
+        ]),
+        2,
+    );
+    assert!(e.contains("--secondary"), "{e}");
+}
+
+/// A free configuration with a pair a few centimetres apart.
+const NEAR: &str = "0,-0.785398,0,-2.35619,0,1.5707,0.785398";
+
+#[test]
+fn ik_collision_errors_are_one_line_exit_2() {
+    let e = exits_with(
+        &arkad(&[
+            "ik",
+            "puma560",
+            "--pose",
+            "0.5,0.1,0.3,0,0,0",
+            "--collision-free",
+        ]),
+        2,
+    );
+    assert!(e.contains("no collision geometry"), "{e}");
+    let e = exits_with(
+        &arkad(&["ik", "puma560", "--pose", "0.5,0.1,0.3,0,0,0", "--hull"]),
+        2,
+    );
+    assert!(e.contains("--collision-free"), "{e}");
+}
+
+#[test]
+fn path_reports_the_first_colliding_sample() {
+    let dir = scratch("path-wall");
+    let wall = dir.join("wall.toml");
+    // A thin wall across the straight line from (0.5, -0.2, 0.5) to (0.5, 0.2, 0.5).
+    std::fs::write(
+        &wall,
+        "[[obstacle]]\nname = \"wall\"\nshape = \"box\"\nsize = [0.4, 0.02, 0.4]\nxyz = [0.5, 0.05, 0.3]\n",
+    )
+    .unwrap();
+    let args = panda_after(
+        &["path", "line"],
+        &[
+            "--points",
+            "0.5,-0.2,0.5;0.5,0.2,0.5",
+            "--rpy-start",
+            "3.14159,0,0",
+            "--law",
+            "poly5",
+            "--duration",
+            "1",
+            "--dt",
+            "0.05",
+            "--json",
+        ],
+    );
+    let free = json(&run(&args));
+    assert_eq!(
+        free["collision_checked"], true,
+        "{}",
+        free["collision_checked"]
+    );
+    assert_eq!(free["first_collision"], Value::Null);
+    let mut walled = args.clone();
+    walled.extend(["--scene".to_string(), wall.to_str().unwrap().to_string()]);
+    let out = run(&walled);
+    assert!(out.status.success());
+    let v = json(&out);
+    let hit = &v["first_collision"];
+    assert!(hit.is_object(), "{v}");
+    let k = hit["sample"].as_u64().unwrap() as usize;
+    assert!(k > 0);
+    assert_eq!(
+        hit["t"].as_f64().unwrap(),
+        v["samples"][k]["t"].as_f64().unwrap()
+    );
+    assert!(hit["a"] == "wall" || hit["b"] == "wall", "{hit}");
+    // Text output: one line.
+    walled.retain(|a| a != "--json");
+    let text = String::from_utf8(run(&walled).stdout).unwrap();
+    let lines: Vec<&str> = text
+        .lines()
+        .filter(|l| l.contains("first collision"))
+        .collect();
+    assert_eq!(lines.len(), 1, "{text}");
+    assert!(lines[0].contains("wall"), "{text}");
+    // A DH robot has no geometry: nothing checked.
+    let v = json(&arkad(&[
+        "path",
+        "line",
+        "puma560",
+        "--points",
+        "0.5,-0.1,0.3;0.5,0.1,0.3",
+        "--law",
+        "poly5",
+        "--duration",
+        "1",
+        "--dt",
+        "0.1",
+        "--json",
+    ]));
+    assert_eq!(v["collision_checked"], false);
+    assert_eq!(v["first_collision"], Value::Null);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn traj_topp_reports_the_first_colliding_sample() {
+    let dir = scratch("topp-fold");
+    let points = dir.join("points.csv");
+    let home: Vec<f64> = HOME.split(',').map(|x| x.parse().unwrap()).collect();
+    let folded: Vec<f64> = FOLDED.split(',').map(|x| x.parse().unwrap()).collect();
+    let mut text = String::from("q1,q2,q3,q4,q5,q6,q7\n");
+    for k in 0..=4 {
+        let s = k as f64 / 4.0;
+        let row: Vec<String> = home
+            .iter()
+            .zip(&folded)
+            .map(|(a, b)| (a + s * (b - a)).to_string())
+            .collect();
+        text.push_str(&row.join(","));
+        text.push('\n');
+    }
+    std::fs::write(&points, text).unwrap();
+    let mut args = panda_after(&["traj", "topp"], &["--json", "--dt", "0.01", "--hull"]);
+    args.extend(["--points".to_string(), points.to_str().unwrap().to_string()]);
+    let v = json(&run(&args));
+    assert_eq!(v["status"], "ok", "{}", v["status"]);
+    assert_eq!(v["collision_checked"], true);
+    let hit = &v["first_collision"];
+    assert!(hit.is_object(), "{hit}");
+    let k = hit["sample"].as_u64().unwrap() as usize;
+    assert!(k > 0);
+    let q = floats(&v["samples"][k]["q"]);
+    assert!(in_collision(&q));
+    assert!(!in_collision(&floats(&v["samples"][k - 1]["q"])));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn workspace_collision_free_drops_samples() {
+    let v = json(&run(&panda(&[
+        "workspace",
+        "--samples",
+        "2000",
+        "--resolution",
+        "10",
+        "--collision-free",
+        "--hull",
+        "--json",
+    ])));
+    assert_eq!(v["collision_free"], true);
+    let dropped = v["dropped_samples"].as_u64().unwrap();
+    assert!(dropped > 0, "{v}");
+    assert_eq!(v["samples"].as_u64().unwrap() + dropped, 2000);
+    let plain = json(&run(&panda(&[
+        "workspace",
+        "--samples",
+        "2000",
+        "--resolution",
+        "10",
+        "--json",
+    ])));
+    assert!(plain.get("dropped_samples").is_none());
+    assert_eq!(plain["samples"], 2000);
+    let e = exits_with(&arkad(&["workspace", "puma560", "--scene", "x.toml"]), 2);
+    assert!(e.contains("--collision-free"), "{e}");
+}
