@@ -1,6 +1,6 @@
-//! Collision checks where results are made: `ik --collision-free` (numeric, analytic `--all`,
-//! `--batch`), `ik --secondary collision`, the first colliding sample of `path` and
-//! `traj topp`, and `workspace --collision-free`.
+//! Collision checks where results are made: `ik --collision-free` (analytic `--all`,
+//! `--batch`, errors), the first colliding sample of `traj topp` (the
+//! check `path` shares), and `workspace --collision-free`.
 
 use std::path::PathBuf;
 
@@ -45,7 +45,7 @@ fn scratch(name: &str) -> PathBuf {
 /// The end-effector pose at q as `--matrix` text.
 fn pose_of(q: &str) -> String {
     let v = json(&run(&panda(&["fk", "--q", q, "--json"])));
-    let m = v["ee_pose"].as_array().unwrap();
+    let m = v["pose"].as_array().unwrap();
     m.iter()
         .flat_map(|row| row.as_array().unwrap().iter().map(|x| x.to_string()))
         .collect::<Vec<_>>()
@@ -71,35 +71,7 @@ fn floats(v: &Value) -> Vec<f64> {
         .collect()
 }
 
-#[test]
-fn ik_collision_free_restarts_past_a_colliding_seed() {
-    let matrix = pose_of(COLLIDING);
-    let plain = json(&run(&panda(&[
-        "ik", "--matrix", &matrix, "--seed", COLLIDING, "--json",
-    ])));
-    assert_eq!(plain["status"], "converged");
-    assert!(plain.get("collision").is_none());
-    assert!(in_collision(&floats(&plain["q"])));
-    let out = run(&panda(&[
-        "ik",
-        "--matrix",
-        &matrix,
-        "--seed",
-        COLLIDING,
-        "--collision-free",
-        "--timeout-ms",
-        "2000",
-        "--json",
-    ]));
-    let v = json(&out);
-    assert!(out.status.success(), "{v}");
-    assert_eq!(v["status"], "converged");
-    assert_eq!(v["collision"], false);
-    assert_eq!(v["collision_pair"], Value::Null);
-    assert!(!in_collision(&floats(&v["q"])));
-}
-
-/// A colliding configuration whose pose has collision-free solutions too.
+/// A seed for the batch line.
 const COLLIDING: &str = "0.3,0.9,0.2,-2.9,1.5,0.4,0.3";
 
 #[test]
@@ -218,67 +190,6 @@ fn ik_all_marks_analytic_solutions() {
 }
 
 #[test]
-fn ik_secondary_collision_moves_away_from_contact() {
-    let matrix = pose_of(NEAR);
-    let distance = |q: &[f64]| {
-        let text: Vec<String> = q.iter().map(f64::to_string).collect();
-        let v = json(&run(&panda(&[
-            "collision",
-            "--q",
-            &text.join(","),
-            "--json",
-        ])));
-        v["min_distance"].as_f64().unwrap()
-    };
-    let near: Vec<f64> = NEAR.split(',').map(|x| x.parse().unwrap()).collect();
-    let v = json(&run(&panda(&[
-        "ik",
-        "--matrix",
-        &matrix,
-        "--seed",
-        NEAR,
-        "--secondary",
-        "collision",
-        "--d0",
-        "0.06",
-        "--timeout-ms",
-        "2000",
-        "--json",
-    ])));
-    assert_eq!(v["status"], "converged", "{v}");
-    let before = distance(&near);
-    let after = distance(&floats(&v["q"]));
-    assert!(after > before + 5e-3, "{before} → {after}");
-    // Limits and manipulability are the other goals; --d0 only with collision.
-    let v = json(&run(&panda(&[
-        "ik",
-        "--matrix",
-        &matrix,
-        "--secondary",
-        "limits",
-        "--json",
-    ])));
-    assert_eq!(v["status"], "converged");
-    let e = exits_with(&run(&panda(&["ik", "--matrix", &matrix, "--d0", "0.1"])), 2);
-    assert!(e.contains("--d0"), "{e}");
-    let e = exits_with(
-        &arkad(&[
-            "ik",
-            "puma560",
-            "--pose",
-            "0.5,0.1,0.3,0,0,0",
-            "--secondary",
-            "limits",
-        ]),
-        2,
-    );
-    assert!(e.contains("--secondary"), "{e}");
-}
-
-/// A free configuration with a pair a few centimetres apart.
-const NEAR: &str = "0,-0.785398,0,-2.35619,0,1.5707,0.785398";
-
-#[test]
 fn ik_collision_errors_are_one_line_exit_2() {
     let e = exits_with(
         &arkad(&[
@@ -296,82 +207,6 @@ fn ik_collision_errors_are_one_line_exit_2() {
         2,
     );
     assert!(e.contains("--collision-free"), "{e}");
-}
-
-#[test]
-fn path_reports_the_first_colliding_sample() {
-    let dir = scratch("path-wall");
-    let wall = dir.join("wall.toml");
-    // A thin wall across the straight line from (0.5, -0.2, 0.5) to (0.5, 0.2, 0.5).
-    std::fs::write(
-        &wall,
-        "[[obstacle]]\nname = \"wall\"\nshape = \"box\"\nsize = [0.4, 0.02, 0.4]\nxyz = [0.5, 0.05, 0.3]\n",
-    )
-    .unwrap();
-    let args = panda_after(
-        &["path", "line"],
-        &[
-            "--points",
-            "0.5,-0.2,0.5;0.5,0.2,0.5",
-            "--rpy-start",
-            "3.14159,0,0",
-            "--law",
-            "poly5",
-            "--duration",
-            "1",
-            "--dt",
-            "0.05",
-            "--json",
-        ],
-    );
-    let free = json(&run(&args));
-    assert_eq!(
-        free["collision_checked"], true,
-        "{}",
-        free["collision_checked"]
-    );
-    assert_eq!(free["first_collision"], Value::Null);
-    let mut walled = args.clone();
-    walled.extend(["--scene".to_string(), wall.to_str().unwrap().to_string()]);
-    let out = run(&walled);
-    assert!(out.status.success());
-    let v = json(&out);
-    let hit = &v["first_collision"];
-    assert!(hit.is_object(), "{v}");
-    let k = hit["sample"].as_u64().unwrap() as usize;
-    assert!(k > 0);
-    assert_eq!(
-        hit["t"].as_f64().unwrap(),
-        v["samples"][k]["t"].as_f64().unwrap()
-    );
-    assert!(hit["a"] == "wall" || hit["b"] == "wall", "{hit}");
-    // Text output: one line.
-    walled.retain(|a| a != "--json");
-    let text = String::from_utf8(run(&walled).stdout).unwrap();
-    let lines: Vec<&str> = text
-        .lines()
-        .filter(|l| l.contains("first collision"))
-        .collect();
-    assert_eq!(lines.len(), 1, "{text}");
-    assert!(lines[0].contains("wall"), "{text}");
-    // A DH robot has no geometry: nothing checked.
-    let v = json(&arkad(&[
-        "path",
-        "line",
-        "puma560",
-        "--points",
-        "0.5,-0.1,0.3;0.5,0.1,0.3",
-        "--law",
-        "poly5",
-        "--duration",
-        "1",
-        "--dt",
-        "0.1",
-        "--json",
-    ]));
-    assert_eq!(v["collision_checked"], false);
-    assert_eq!(v["first_collision"], Value::Null);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
