@@ -193,6 +193,8 @@ impl Refinement {
     /// configurations that are `admissible` (free of collisions, when the IK asks for that);
     /// returns the iterations of the numeric solver spent. On return `ns.q` still meets the
     /// tolerances.
+    // The solver's parts are separate borrows of the IkSolver that owns them.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn run(
         &mut self,
         ns: &mut NumericSolver,
