@@ -166,8 +166,7 @@ fn clik_with_collision_avoidance_holds_the_pose_and_moves_apart() {
     let mut data = model.data();
     let pose = ee_pose(&model, &mut data, &start).unwrap();
     let poses = vec![pose; 80];
-    let mut plain = ClikSettings::default();
-    plain.secondary = None;
+    let plain = ClikSettings::default();
     let mut avoiding = ClikSettings::default();
     let goal =
         SecondaryGoal::collision_avoidance(CollisionAvoidance::new(checker.clone(), d0).unwrap());
@@ -239,7 +238,7 @@ fn collision_free_ik_skips_colliding_solutions() {
     s.budget.max_attempts = 20;
     let mut solver = IkSolver::new(&model, s).unwrap();
     solver.set_collision_checker(&boxed).unwrap();
-    let high = ee_pose(&model, &mut data, &model.neutral().as_slice().to_vec()).unwrap();
+    let high = ee_pose(&model, &mut data, model.neutral().as_slice()).unwrap();
     let report = solver.solve(&high, None).unwrap();
     assert_eq!(report.status, IkStatus::InCollision, "{report:?}");
     assert_eq!(report.collision, Some(true));
@@ -321,8 +320,10 @@ fn ik_refinement_with_collision_avoidance() {
     // A checker of another model is refused.
     let other = arkad::model::robots::builtin("panda-mdh").unwrap();
     let goal = SecondaryGoal::collision_avoidance(CollisionAvoidance::new(checker, d0).unwrap());
-    let mut s = IkSettings::default();
-    s.secondary = Some(goal);
+    let s = IkSettings {
+        secondary: Some(goal),
+        ..IkSettings::default()
+    };
     assert!(IkSolver::new(&other, s).is_err());
 }
 
