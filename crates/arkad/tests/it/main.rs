@@ -19,6 +19,7 @@ mod analytic_jacobian;
 mod batch;
 mod calibration;
 mod collision;
+mod collision_uses;
 mod dynamics_identities;
 mod dynamics_reference;
 mod dynamics_simulation;

@@ -12,6 +12,10 @@
 //! q̇, q̈ and τ against their limits; `--names` heads the CSV's joint columns `q:NAME`, … and
 //! keys the JSON's joint arrays by name. Infeasible: the status (JSON with `--json`), exit 3.
 //!
+//! When the model has collision geometry or `--scene FILE` is given, the samples are checked
+//! for collisions as `arkad path` does (`commands/path.rs`): JSON `"collision_checked"` and
+//! `"first_collision": {"t", "sample", "a", "b"} | null`, one line of text.
+//!
 //! Drives: unless `--rigid`, motor inertia enters m(s) and Coulomb friction the constant
 //! term; viscous friction is bounded conservatively through the path velocity limit when
 //! every joint has a velocity limit, and left out of the plan otherwise (it is in the sampled
@@ -35,6 +39,7 @@ use serde_json::{json, Value};
 
 use super::per_joint;
 use crate::args::RobotArgs;
+use crate::commands::collision::{CheckArgs, SampleCheck};
 use crate::joints::{read_joint_table, JointNames};
 use crate::output::check_output_files;
 use crate::render::topp::{plot, ToppLimits};
@@ -66,6 +71,8 @@ pub struct Args {
     rigid: bool,
     #[command(flatten)]
     out: ToppOutput,
+    #[command(flatten)]
+    check: CheckArgs,
 }
 
 /// Output options of the TOPP commands.
@@ -101,7 +108,8 @@ impl ToppOutput {
 /// Runs `arkad traj topp`.
 pub fn run(a: Args) -> CliResult {
     a.out.check()?;
-    let model = a.robot.load(false)?.model;
+    let model = a.robot.load_for_drawing(false)?.model;
+    let check = SampleCheck::new(&model, &a.robot.robot, &a.check)?;
     let (s, rows) = read_points(&a.points, &model.dof_names())?;
     let path = JointPath::through_waypoints(&rows, s.as_deref())?;
     let dynamics = if a.rigid {
@@ -118,7 +126,7 @@ pub fn run(a: Args) -> CliResult {
     if a.amax.is_some() {
         cons.acceleration = Some(per_joint("--amax", a.amax.as_deref(), n, 0.0)?);
     }
-    solve_and_emit(&model, &path, cons, a.grid, &a.out)
+    solve_and_emit(&model, &check, &path, cons, a.grid, &a.out)
 }
 
 /// The waypoints of a points file: the path parameter of each (its `s` column, when there is
@@ -179,6 +187,7 @@ fn read_points(path: &Path, names: &[&str]) -> Result<Waypoints, CliError> {
 /// The viscous-friction rule of the module docs, then the solve, the samples and the output.
 fn solve_and_emit(
     model: &Model,
+    check: &SampleCheck,
     path: &JointPath,
     mut cons: ToppConstraints,
     grid: usize,
@@ -209,9 +218,10 @@ fn solve_and_emit(
         .map_err(|e| CliError::Input(format!("{e}")))?;
     if let ToppStatus::Infeasible { index, s, cause } = p.status {
         if out.json {
-            let mut answer = to_json(&p, &[]);
-            out.names.apply(model, &mut answer, &JOINT_KEYS);
-            outln!("{answer}")?;
+            let mut json = to_json(&p, &[]);
+            check.report::<Vec<f64>>(&[], |_| 0.0, &mut json)?;
+            out.names.apply(model, &mut json, &JOINT_KEYS);
+            outln!("{json}")?;
         } else {
             outln!("status infeasible at grid point {index} (s = {s}): {cause:?}")?;
         }
@@ -232,12 +242,17 @@ fn solve_and_emit(
     if let Some(file) = &out.csv {
         write_csv(file, out.names.headings(&model.dof_names()), &samples)?;
     }
+    let mut json = to_json(&p, &samples);
+    let q: Vec<&[f64]> = samples.iter().map(|s| s.q.as_slice()).collect();
+    let collision = check.report(&q, |k| samples[k].t, &mut json)?;
     if out.json {
-        let mut answer = to_json(&p, &samples);
-        out.names.apply(model, &mut answer, &JOINT_KEYS);
-        outln!("{answer}")?;
+        out.names.apply(model, &mut json, &JOINT_KEYS);
+        outln!("{json}")?;
     } else if out.csv.is_none() {
         summary(&p, &samples, &limits, grid)?;
+        if let Some(line) = collision {
+            outln!("{line}")?;
+        }
     }
     Ok(())
 }
@@ -329,12 +344,12 @@ fn summary(
 /// `arkad path … --law topp`: IK at `grid + 1` points uniform in arc length (seeded with
 /// `seed`, then with the previous solution), the natural spline through them in
 /// `s = σ/length`, then TOPP under the model's joint limits and, with `ee_speed`, the
-/// end-effector speed limit (m/s). Exit 3 when an IK point fails or the path is infeasible.
-pub fn run_cartesian(
-    model: &Model,
+/// end-effector speed limit (m/s). Exit 3 when an IK point fails or the path is infeasible;
+/// the samples are checked for collisions by `check`.
+pub fn run_cartesian<P: CartesianPath>(
+    (model, check): (&Model, &SampleCheck),
     seed: &[f64],
-    path: &impl CartesianPath,
-    orientation: &OrientationInterp,
+    (path, orientation): (&P, &OrientationInterp),
     ee_speed: Option<f64>,
     grid: usize,
     out: &ToppOutput,
@@ -365,5 +380,5 @@ pub fn run_cartesian(
     let joint_path = JointPath::through_waypoints(&rows, None)?;
     let mut cons = ToppConstraints::from_model(model, DynamicsOptions::FULL, 1.0)?;
     cons.ee_speed = ee_speed;
-    solve_and_emit(model, &joint_path, cons, grid, out)
+    solve_and_emit(model, check, &joint_path, cons, grid, out)
 }
