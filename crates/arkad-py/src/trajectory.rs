@@ -2,7 +2,9 @@
 //! of `arkad traj` (`double_s`, `trapezoid`, `poly`) and cubic splines (`spline`), all
 //! returned as one `Trajectory` type.
 
-use arkad::trajectory::otg::{KinematicState, Otg, OtgInput, OtgStatus, OtgTrajectory};
+use arkad::trajectory::otg::{
+    ControlInterface, KinematicState, Otg, OtgInput, OtgStatus, OtgTrajectory, Synchronization,
+};
 use arkad::trajectory::{
     synchronise, CubicSpline, EndConditions, JointLaws, LawKind, Limits, Move, Point, Reversal,
     SyncOptions,
@@ -143,25 +145,61 @@ fn joints(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<f64>> {
 
 /// Time-optimal jerk-limited motion from the current to the target state (the Ruckig
 /// problem); velocities and accelerations default to 0, limits may be scalars.
+/// `synchronization` is "time" (default), "phase" or "none"; `control_interface` is
+/// "position" (default) or "velocity" (then `target_position` may be left out); `enabled`
+/// lists the joints planned (default all).
 #[pyfunction]
-#[pyo3(signature = (*, current_position, target_position, max_velocity, max_acceleration,
-    max_jerk, current_velocity=None, current_acceleration=None, target_velocity=None,
-    target_acceleration=None, minimum_duration=None))]
+#[pyo3(signature = (*, current_position, max_velocity, max_acceleration, max_jerk,
+    target_position=None, current_velocity=None, current_acceleration=None,
+    target_velocity=None, target_acceleration=None, minimum_duration=None,
+    synchronization="time", control_interface="position", enabled=None))]
 #[allow(clippy::too_many_arguments)]
 fn otg(
     current_position: &Bound<'_, PyAny>,
-    target_position: &Bound<'_, PyAny>,
     max_velocity: &Bound<'_, PyAny>,
     max_acceleration: &Bound<'_, PyAny>,
     max_jerk: &Bound<'_, PyAny>,
+    target_position: Option<&Bound<'_, PyAny>>,
     current_velocity: Option<&Bound<'_, PyAny>>,
     current_acceleration: Option<&Bound<'_, PyAny>>,
     target_velocity: Option<&Bound<'_, PyAny>>,
     target_acceleration: Option<&Bound<'_, PyAny>>,
     minimum_duration: Option<f64>,
+    synchronization: &str,
+    control_interface: &str,
+    enabled: Option<Vec<bool>>,
 ) -> PyResult<Trajectory> {
+    let synchronization = match synchronization {
+        "time" => Synchronization::Time,
+        "phase" => Synchronization::Phase,
+        "none" => Synchronization::None,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "synchronization: '{other}' (expected \"time\", \"phase\" or \"none\")"
+            )))
+        }
+    };
+    let control_interface = match control_interface {
+        "position" => ControlInterface::Position,
+        "velocity" => ControlInterface::Velocity,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "control_interface: '{other}' (expected \"position\" or \"velocity\")"
+            )))
+        }
+    };
     let p0 = joints(current_position, "current_position")?;
     let n = p0.len();
+    let target_position = match target_position {
+        Some(t) => per_joint(Some(t), "target_position", n, 0.0)?,
+        // The velocity interface ignores the target position.
+        None if control_interface == ControlInterface::Velocity => p0.clone(),
+        None => {
+            return Err(PyValueError::new_err(
+                "target_position: required with control_interface=\"position\"",
+            ))
+        }
+    };
     let input = OtgInput {
         current: KinematicState {
             velocity: per_joint(current_velocity, "current_velocity", n, 0.0)?,
@@ -169,7 +207,7 @@ fn otg(
             position: p0,
         },
         target: KinematicState {
-            position: per_joint(Some(target_position), "target_position", n, 0.0)?,
+            position: target_position,
             velocity: per_joint(target_velocity, "target_velocity", n, 0.0)?,
             acceleration: per_joint(target_acceleration, "target_acceleration", n, 0.0)?,
         },
@@ -177,7 +215,9 @@ fn otg(
         max_acceleration: per_joint(Some(max_acceleration), "max_acceleration", n, 0.0)?,
         max_jerk: per_joint(Some(max_jerk), "max_jerk", n, 0.0)?,
         minimum_duration,
-        ..OtgInput::default()
+        synchronization,
+        control_interface,
+        enabled: enabled.unwrap_or_default(),
     };
     let mut traj = OtgTrajectory::new(n);
     match Otg::new(n).calculate(&input, &mut traj).or_py()? {

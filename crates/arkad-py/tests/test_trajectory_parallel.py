@@ -37,6 +37,29 @@ def test_otg_reaches_the_target_in_time():
                   max_velocity=1.0, max_acceleration=1.0, max_jerk=1.0)
 
 
+def test_otg_modes():
+    common = dict(current_position=[0.0, 0.0], max_velocity=1.0, max_acceleration=2.0,
+                  max_jerk=10.0)
+    timed = arkad.otg(target_position=[1.0, 0.5], **common)
+    phase = arkad.otg(target_position=[1.0, 0.5], synchronization="phase", **common)
+    assert phase.duration == pytest.approx(timed.duration, rel=1e-12)
+    # Straight line in joint space: the second joint at half the first's position throughout.
+    p, _, _ = phase.at_time(0.4 * phase.duration)
+    assert p[1] == pytest.approx(0.5 * p[0], abs=1e-12)
+    alone = arkad.otg(target_position=[1.0, 0.5], synchronization="none", **common)
+    assert alone.duration == pytest.approx(timed.duration, rel=1e-12)
+    vel = arkad.otg(target_velocity=[0.5, -0.5], control_interface="velocity", **common)
+    _, v, a = vel.at_time(vel.duration)
+    np.testing.assert_allclose(v, [0.5, -0.5], atol=1e-9)
+    np.testing.assert_allclose(a, 0.0, atol=1e-9)
+    part = arkad.otg(target_position=[1.0, 5.0], enabled=[True, False], **common)
+    assert part.duration == pytest.approx(arkad.otg(target_position=[1.0, 0.0], **common).duration)
+    with pytest.raises(ValueError, match="synchronization"):
+        arkad.otg(target_position=[1.0, 0.5], synchronization="both", **common)
+    with pytest.raises(ValueError, match="target_position"):
+        arkad.otg(**common)
+
+
 def test_double_s_and_laws():
     t = arkad.double_s([0.0, 1.0], [1.0, -2.0], vmax=1.0, amax=2.0, jmax=10.0)
     p, v, _ = t.at_time(t.duration)

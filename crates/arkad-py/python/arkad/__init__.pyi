@@ -171,17 +171,21 @@ class Trajectory:
 def otg(
     *,
     current_position: ArrayLike,
-    target_position: ArrayLike,
     max_velocity: ArrayLike,
     max_acceleration: ArrayLike,
     max_jerk: ArrayLike,
+    target_position: Optional[ArrayLike] = None,
     current_velocity: Optional[ArrayLike] = None,
     current_acceleration: Optional[ArrayLike] = None,
     target_velocity: Optional[ArrayLike] = None,
     target_acceleration: Optional[ArrayLike] = None,
     minimum_duration: Optional[float] = None,
+    synchronization: Literal["time", "phase", "none"] = "time",
+    control_interface: Literal["position", "velocity"] = "position",
+    enabled: Optional[Sequence[bool]] = None,
 ) -> Trajectory:
-    """Time-optimal jerk-limited state to state; (n,) arrays, limits also scalars."""
+    """Time-optimal jerk-limited state to state; (n,) arrays, limits also scalars.
+    target_position is required with control_interface="position"."""
 
 def double_s(q0: ArrayLike, q1: ArrayLike, *, vmax: ArrayLike, amax: ArrayLike, jmax: ArrayLike, v0: Optional[ArrayLike] = None, v1: Optional[ArrayLike] = None, duration: Optional[float] = None, allow_reversal: bool = False) -> Trajectory:
     """Synchronised double-S moves, (n,) each (limits also scalars)."""
