@@ -48,6 +48,7 @@
 
 pub mod compare;
 pub mod models;
+pub mod parallel;
 pub mod paths;
 pub mod random;
 pub mod reference;

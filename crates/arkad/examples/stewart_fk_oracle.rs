@@ -18,43 +18,14 @@ use arkad::parallel::{
     pose_from_xyz_rpy, pose_to_xyz_rpy, robots, stewart_fk_homotopy, stewart_ik, HomotopySettings,
     StewartPlatform,
 };
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::UnitQuaternion;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use arkad_testkit::parallel::dietmaier;
+
 /// Cases per platform.
 const CASES: usize = 1000;
-
-/// P. Dietmaier, "The Stewart-Gough platform of general geometry can have 40 real postures",
-/// *Advances in Robot Kinematics: Analysis and Control*, Kluwer 1998, pp. 7–16, as published
-/// to six decimals (the same data as `tests/it/parallel_homotopy.rs`).
-fn dietmaier() -> (StewartPlatform, [f64; 6]) {
-    let b = [
-        [0.0, 0.0, 0.0],
-        [1.107915, 0.0, 0.0],
-        [0.549094, 0.756063, 0.0],
-        [0.735077, -0.223935, 0.525991],
-        [0.514188, -0.526063, -0.368418],
-        [0.590473, 0.094733, -0.205018],
-    ];
-    let p = [
-        [0.0, 0.0, 0.0],
-        [0.542805, 0.0, 0.0],
-        [0.956919, -0.528915, 0.0],
-        [0.665885, -0.353482, 1.402538],
-        [0.478359, 1.158742, 0.107672],
-        [-0.137087, -0.235121, 0.353913],
-    ];
-    let lengths = [1.0, 0.645275, 1.086284, 1.503439, 1.281933, 0.771071];
-    let platform = StewartPlatform::new(
-        "dietmaier-1998",
-        b.map(Vector3::from),
-        p.map(Vector3::from),
-        [0.1, 3.0],
-    )
-    .expect("valid platform");
-    (platform, lengths)
-}
 
 fn cases(platform: &StewartPlatform, dietmaier_lengths: Option<[f64; 6]>) -> Vec<[f64; 6]> {
     let mut rng = ChaCha8Rng::seed_from_u64(0x57E4_0019);
