@@ -17,7 +17,7 @@
 //! joints to the single call before this kernel runs.
 
 use super::dispatch::{Block, Kernel};
-use super::lane::{Articulated, Force, Inertia, Motion, Vec3, V};
+use super::lane::{self, Articulated, Force, Inertia, Motion, Vec3, V};
 use super::rnea::{add_friction, add_subspace, cross_subspace, subspace_dot, subspace_times};
 use super::{fk, Consts, Io, Subspace};
 use crate::error::Result;
@@ -79,14 +79,8 @@ impl Kernel for Aba {
                 s.a[i] = a;
                 s.out[i] = qdd;
             }
-            for (l, row) in io.out[nq * first..nq * (first + lanes)]
-                .chunks_exact_mut(nq.max(1))
-                .enumerate()
-            {
-                for (o, x) in row.iter_mut().zip(s.out.iter()) {
-                    *o = x.0[l];
-                }
-            }
+            let rows = &mut io.out[nq * first..nq * (first + lanes)];
+            lane::scatter_rows(&s.out, rows, nq);
         }
         Ok(())
     }

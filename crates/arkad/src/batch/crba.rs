@@ -12,7 +12,7 @@
 //! Mimic joints contract the entries, `M[k_i, k_j] += m_i·m_j·S_jᵀ·F`.
 
 use super::dispatch::{Block, Kernel};
-use super::lane::{Inertia, V};
+use super::lane::{self, Inertia, V};
 use super::rnea::{inertia_times_subspace, subspace_dot};
 use super::{fk, Consts, Io};
 use crate::error::Result;
@@ -68,14 +68,8 @@ impl Kernel for Crba {
                     j = k;
                 }
             }
-            for (l, row) in io.out[width * first..width * (first + lanes)]
-                .chunks_exact_mut(width.max(1))
-                .enumerate()
-            {
-                for (o, x) in row.iter_mut().zip(s.out.iter()) {
-                    *o = x.0[l];
-                }
-            }
+            let rows = &mut io.out[width * first..width * (first + lanes)];
+            lane::scatter_rows(&s.out, rows, width);
         }
         Ok(())
     }

@@ -12,7 +12,7 @@
 //! then re-expressed in the frame asked for: local `[Rᵀ·v; Rᵀ·ω]`, world `[v + p × ω; ω]`.
 
 use super::dispatch::{Block, Kernel};
-use super::lane::{Vec3, V};
+use super::lane::{self, Vec3, V};
 use super::{fk, Consts, Io, JointMotion};
 use crate::error::Result;
 use crate::kinematics::ReferenceFrame;
@@ -59,14 +59,8 @@ impl Kernel for Jacobian {
                     }
                 }
             }
-            for (l, out) in io.out[width * first..width * (first + lanes)]
-                .chunks_exact_mut(width.max(1))
-                .enumerate()
-            {
-                for (o, x) in out.iter_mut().zip(cols.iter()) {
-                    *o = x.0[l];
-                }
-            }
+            let rows = &mut io.out[width * first..width * (first + lanes)];
+            lane::scatter_rows(cols, rows, width);
         }
         Ok(())
     }

@@ -22,6 +22,21 @@ use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 #[repr(transparent)]
 pub(crate) struct V<const L: usize, const F: bool>(pub(crate) [f64; L]);
 
+/// Writes lane `l` of `values` into row `l` of `rows` (consecutive rows of `width` values,
+/// one per configuration of the group): the lanes back to the caller's row-major layout.
+#[inline(always)]
+pub(crate) fn scatter_rows<const L: usize, const F: bool>(
+    values: &[V<L, F>],
+    rows: &mut [f64],
+    width: usize,
+) {
+    for (l, row) in rows.chunks_exact_mut(width.max(1)).enumerate() {
+        for (o, x) in row.iter_mut().zip(values) {
+            *o = x.0[l];
+        }
+    }
+}
+
 impl<const L: usize, const F: bool> V<L, F> {
     /// The same value in every lane.
     #[inline(always)]

@@ -15,7 +15,7 @@
 //! and ABA kernels too.
 
 use super::dispatch::{Block, Kernel};
-use super::lane::{Force, Inertia, Motion, Vec3, V};
+use super::lane::{self, Force, Inertia, Motion, Vec3, V};
 use super::{fk, Consts, Io, Subspace};
 use crate::dynamics::joint_friction;
 use crate::dynamics::FrictionModel;
@@ -190,14 +190,8 @@ impl Kernel for Rnea {
                 }
                 out[j.index] = V::splat(j.multiplier).mul_add(t, out[j.index]);
             }
-            for (l, row) in io.out[nq * first..nq * (first + lanes)]
-                .chunks_exact_mut(nq.max(1))
-                .enumerate()
-            {
-                for (o, x) in row.iter_mut().zip(out.iter()) {
-                    *o = x.0[l];
-                }
-            }
+            let rows = &mut io.out[nq * first..nq * (first + lanes)];
+            lane::scatter_rows(out, rows, nq);
         }
         Ok(())
     }
