@@ -386,6 +386,25 @@ pub fn jacobian(
     check_rows(io.out, width, "the Jacobian", &[("q", q)])
 }
 
+/// The checks of a dynamics batch: `batch` made for `model`, valid `options`, three named
+/// `N × nq` inputs with the first one's N, and `out` of `N × nq`; returns `(N, nq)`.
+fn check_states(
+    model: &Model,
+    batch: &BatchData,
+    [(first, x0), (second, x1), (third, x2)]: [(&str, &[f64]); 3],
+    options: &DynamicsOptions,
+    out: &[f64],
+) -> Result<(usize, usize)> {
+    batch.check_model(model)?;
+    options.validate()?;
+    let nq = model.nq();
+    let n = rows(nq, first, x0, None)?;
+    rows(nq, second, x1, Some(n))?;
+    rows(nq, third, x2, Some(n))?;
+    check_out(out, n, nq)?;
+    Ok((n, nq))
+}
+
 /// Inverse dynamics of `N` states, as [`rnea`](crate::dynamics::rnea) (drive terms as
 /// `options` say): `q`, `qd`, `qdd` are `N × nq` row-major; `out` (`N × nq`) gets τ.
 pub fn rnea(
@@ -395,13 +414,13 @@ pub fn rnea(
     options: &DynamicsOptions,
     out: &mut [f64],
 ) -> Result<()> {
-    batch.check_model(model)?;
-    options.validate()?;
-    let nq = model.nq();
-    let n = rows(nq, "q", q, None)?;
-    rows(nq, "qd", qd, Some(n))?;
-    rows(nq, "qdd", qdd, Some(n))?;
-    check_out(out, n, nq)?;
+    let (n, nq) = check_states(
+        model,
+        batch,
+        [("q", q), ("qd", qd), ("qdd", qdd)],
+        options,
+        out,
+    )?;
     let mut io = Io::new(model, n, q, out);
     (io.qd, io.third, io.options) = (qd, qdd, *options);
     batch.run::<rnea::Rnea>(&mut io)?;
@@ -441,13 +460,13 @@ pub fn aba(
     options: &DynamicsOptions,
     out: &mut [f64],
 ) -> Result<()> {
-    batch.check_model(model)?;
-    options.validate()?;
-    let nq = model.nq();
-    let n = rows(nq, "q", q, None)?;
-    rows(nq, "qd", qd, Some(n))?;
-    rows(nq, "tau", tau, Some(n))?;
-    check_out(out, n, nq)?;
+    let (n, nq) = check_states(
+        model,
+        batch,
+        [("q", q), ("qd", qd), ("tau", tau)],
+        options,
+        out,
+    )?;
     if let Some(data) = batch.single.as_deref_mut() {
         for (k, row) in out.chunks_exact_mut(nq.max(1)).enumerate() {
             let r = k * nq..(k + 1) * nq;
