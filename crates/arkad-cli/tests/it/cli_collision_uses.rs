@@ -271,3 +271,266 @@ fn workspace_collision_free_drops_samples() {
     let e = exits_with(&arkad(&["workspace", "puma560", "--scene", "x.toml"]), 2);
     assert!(e.contains("--collision-free"), "{e}");
 }
+
+/// `arkad collision PANDA --q Q --json ARGS…`'s verdict.
+fn in_collision_with(q: &[f64], args: &[&str]) -> bool {
+    let text: Vec<String> = q.iter().map(f64::to_string).collect();
+    let joined = text.join(",");
+    let mut all = vec!["collision", "--q", joined.as_str(), "--json"];
+    all.extend_from_slice(args);
+    let v = json(&run(&panda(&all)));
+    v["in_collision"].as_bool().unwrap()
+}
+
+/// Checks `"first_collision"` of a sampled answer `v` with samples `v["samples"][k]["q"]`,
+/// `["t"]`: the four keys, sample k the first one `arkad collision ARGS…` finds colliding
+/// (k − 1 free), its time, and the pair one of the colliding pairs there. Returns the pair.
+fn check_first_collision(v: &Value, args: &[&str]) -> (String, String) {
+    assert_eq!(v["collision_checked"], true, "{}", v["first_collision"]);
+    let hit = &v["first_collision"];
+    let mut keys: Vec<&str> = hit
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    keys.sort_unstable();
+    assert_eq!(keys, ["a", "b", "sample", "t"]);
+    let k = hit["sample"].as_u64().unwrap() as usize;
+    assert!(k > 0, "the first sample already collides: {hit}");
+    let sample = &v["samples"][k];
+    assert_eq!(hit["t"], sample["t"]);
+    let q = floats(&sample["q"]);
+    assert!(in_collision_with(&q, args), "sample {k} is free: {hit}");
+    assert!(!in_collision_with(&floats(&v["samples"][k - 1]["q"]), args));
+    let text: Vec<String> = q.iter().map(f64::to_string).collect();
+    let joined = text.join(",");
+    let mut all = vec!["collision", "--q", joined.as_str(), "--json"];
+    all.extend_from_slice(args);
+    let there = json(&run(&panda(&all)));
+    let (a, b) = (hit["a"].as_str().unwrap(), hit["b"].as_str().unwrap());
+    assert!(
+        there["pairs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|p| p["a"] == a && p["b"] == b && p["collision"] == true),
+        "{a} – {b} does not collide at sample {k}"
+    );
+    (a.to_string(), b.to_string())
+}
+
+/// A straight move of the tool centre point from HOME's, 0.3 m along y at HOME's
+/// orientation: free of self-collision; with a ball on the line, the hand meets it.
+#[test]
+fn path_reports_the_first_colliding_sample() {
+    let line = |extra: &[&str]| {
+        let mut args = panda_after(
+            &["path", "line"],
+            &[
+                "--seed",
+                HOME,
+                "--points",
+                "0.30687,0,0.48688;0.30687,0.3,0.48688",
+                "--vmax",
+                "0.5",
+                "--amax",
+                "2",
+                "--jmax",
+                "20",
+                "--dt",
+                "0.02",
+                "--json",
+            ],
+        );
+        args.extend(extra.iter().map(|s| s.to_string()));
+        json(&run(&args))
+    };
+    let free = line(&[]);
+    assert_eq!(free["collision_checked"], true);
+    assert_eq!(free["first_collision"], Value::Null);
+    assert!(free["samples"].as_array().unwrap().len() > 10);
+
+    let dir = scratch("path-ball");
+    let scene = dir.join("ball.toml");
+    std::fs::write(
+        &scene,
+        "[[obstacle]]\nname = \"ball\"\nshape = \"sphere\"\nradius = 0.03\nxyz = [0.30687, 0.25, 0.48688]\n",
+    )
+    .unwrap();
+    let scene = scene.to_str().unwrap();
+    let hit = line(&["--scene", scene]);
+    let (a, b) = check_first_collision(&hit, &["--scene", scene]);
+    assert_eq!(b, "ball", "{a} – {b}");
+    // The same joint motion: the ball only adds pairs.
+    assert_eq!(hit["samples"], free["samples"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `traj topp` on exact meshes: a move that folds the arm onto its base reports the first
+/// colliding sample and pair; a small move around HOME reports none.
+#[test]
+fn traj_topp_first_collision_on_exact_meshes() {
+    let dir = scratch("topp-exact");
+    let home: Vec<f64> = HOME.split(',').map(|x| x.parse().unwrap()).collect();
+    let folded: Vec<f64> = FOLDED.split(',').map(|x| x.parse().unwrap()).collect();
+    let topp = |name: &str, to: &[f64]| {
+        let points = dir.join(name);
+        let mut text = String::from("q1,q2,q3,q4,q5,q6,q7\n");
+        for k in 0..=4 {
+            let s = k as f64 / 4.0;
+            let row: Vec<String> = home
+                .iter()
+                .zip(to)
+                .map(|(a, b)| (a + s * (b - a)).to_string())
+                .collect();
+            text.push_str(&row.join(","));
+            text.push('\n');
+        }
+        std::fs::write(&points, text).unwrap();
+        let mut args = panda_after(&["traj", "topp"], &["--json", "--dt", "0.01"]);
+        args.extend(["--points".to_string(), points.to_str().unwrap().to_string()]);
+        let v = json(&run(&args));
+        assert_eq!(v["status"], "ok", "{}", v["status"]);
+        v
+    };
+    let near: Vec<f64> = home
+        .iter()
+        .enumerate()
+        .map(|(i, x)| if i == 0 { x + 0.5 } else { *x })
+        .collect();
+    let free = topp("near.csv", &near);
+    assert_eq!(free["collision_checked"], true);
+    assert_eq!(free["first_collision"], Value::Null);
+    let fold = topp("fold.csv", &folded);
+    check_first_collision(&fold, &[]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Σ max(0, d₀ − d)² over the pairs of `arkad collision` at `q` (the penalty the collision
+/// secondary goal decreases, `arkad::collision::CollisionAvoidance`), and the minimum distance.
+fn penalty(q: &[f64], d0: f64) -> (f64, f64) {
+    let text: Vec<String> = q.iter().map(f64::to_string).collect();
+    let v = json(&run(&panda(&[
+        "collision",
+        "--q",
+        &text.join(","),
+        "--json",
+    ])));
+    let sum = v["pairs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| (d0 - p["distance"].as_f64().unwrap()).max(0.0).powi(2))
+        .sum();
+    (sum, v["min_distance"].as_f64().unwrap())
+}
+
+/// A configuration of the coal reference whose closest pair is 14 mm apart (sample 84).
+const CLOSE: &str = "1.4392,0.3509,0.5467,-2.6965,0.4720,0.7404,-1.1907";
+
+/// `ik --secondary collision`: from a seed that solves the pose with a pair 14 mm apart, the
+/// null-space refinement returns a solution of the same pose (to the solver's tolerance) whose
+/// pairs are farther apart — the penalty Σ max(0, d₀ − d)² strictly smaller, the minimum
+/// distance larger — for the default d₀ (5 cm) and for `--d0 0.1`. The refinement keeps a step
+/// only when the penalty falls, so "no worse" is guaranteed and "better" shows it acted.
+#[test]
+fn ik_secondary_collision_moves_pairs_apart() {
+    let matrix = pose_of(CLOSE);
+    let target: Vec<f64> = matrix.split(',').map(|x| x.parse().unwrap()).collect();
+    let seed: Vec<f64> = CLOSE.split(',').map(|x| x.parse().unwrap()).collect();
+    let plain = json(&run(&panda(&[
+        "ik", "--matrix", &matrix, "--seed", CLOSE, "--json",
+    ])));
+    assert_eq!(plain["status"], "converged");
+    let q_plain = floats(&plain["q"]);
+    for (d0, extra) in [(0.05, None), (0.1, Some("0.1"))] {
+        let mut args = panda(&[
+            "ik",
+            "--matrix",
+            &matrix,
+            "--seed",
+            CLOSE,
+            "--secondary",
+            "collision",
+            "--json",
+        ]);
+        if let Some(d) = extra {
+            args.extend(["--d0".to_string(), d.to_string()]);
+        }
+        let v = json(&run(&args));
+        assert_eq!(v["status"], "converged", "{v}");
+        let q = floats(&v["q"]);
+        assert!(v["residual_pos"].as_f64().unwrap() <= 1e-6, "{v}");
+        assert!(v["residual_rot"].as_f64().unwrap() <= 1e-6, "{v}");
+        // The pose is reached: arkad fk of the answer is the target to 1e-6.
+        let text: Vec<String> = q.iter().map(f64::to_string).collect();
+        let reached: Vec<f64> = pose_of(&text.join(","))
+            .split(',')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        let err = reached
+            .iter()
+            .zip(&target)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(err <= 1e-6, "d0 {d0}: pose error {err}");
+        let (before, min_before) = penalty(&q_plain, d0);
+        let (after, min_after) = penalty(&q, d0);
+        assert!(before > 0.0, "the seed has a pair within d0 = {d0}");
+        assert!(after < before, "d0 {d0}: penalty {before} -> {after}");
+        assert!(
+            min_after > min_before,
+            "d0 {d0}: {min_before} -> {min_after}"
+        );
+        assert!(q.iter().zip(&seed).any(|(a, b)| (a - b).abs() > 1e-3));
+    }
+}
+
+/// `ik --all --collision-free` on the panda (numeric restarts): every solution listed is
+/// marked, the marks are `arkad collision`'s verdicts, and the reply is a free solution;
+/// from a seed folded onto the base every solution found collides: `in_collision`, exit 3.
+#[test]
+fn ik_all_collision_free_on_panda_marks_verified_solutions() {
+    let matrix = pose_of(CLOSE);
+    let v = json(&run(&panda(&[
+        "ik",
+        "--matrix",
+        &matrix,
+        "--seed",
+        CLOSE,
+        "--all",
+        "--collision-free",
+        "--json",
+    ])));
+    assert_eq!(v["status"], "converged");
+    assert_eq!(v["collision"], false);
+    assert!(!in_collision(&floats(&v["q"])));
+    let solutions = v["solutions"].as_array().unwrap();
+    assert!(solutions.len() >= 2, "{v}");
+    for s in solutions {
+        let q = floats(&s["q"]);
+        assert_eq!(s["collision"].as_bool().unwrap(), in_collision(&q), "{s}");
+        if s["collision"] == false {
+            assert_eq!(s["collision_pair"], Value::Null);
+        }
+    }
+    let folded = pose_of(FOLDED);
+    let out = run(&panda(&[
+        "ik",
+        "--matrix",
+        &folded,
+        "--seed",
+        FOLDED,
+        "--all",
+        "--collision-free",
+        "--json",
+    ]));
+    assert_eq!(out.status.code(), Some(3));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "in_collision");
+    assert_eq!(v["collision"], true);
+    let pair = v["collision_pair"].as_array().unwrap();
+    assert!(in_collision(&floats(&v["q"])));
+    assert_eq!(pair.len(), 2);
+}
