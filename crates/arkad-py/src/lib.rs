@@ -7,6 +7,7 @@
 
 mod batch;
 mod calibration;
+mod collision;
 mod convert;
 mod identification;
 mod ik;
@@ -63,6 +64,7 @@ fn _arkad(m: &Bound<'_, PyModule>) -> PyResult<()> {
     parallel::register(m)?;
     identification::register(m)?;
     calibration::register(m)?;
+    collision::register(m)?;
     report::register(m)?;
     Ok(())
 }

@@ -1,5 +1,6 @@
 //! `arkad.Model`: an immutable robot model with one `Data` workspace for the single calls.
 
+use std::collections::BTreeMap;
 use std::ops::{Deref, DerefMut};
 use std::path::Path;
 use std::sync::{Mutex, MutexGuard, TryLockError};
@@ -91,6 +92,31 @@ fn ee_error(e: arkad::Error) -> PyErr {
     })
 }
 
+/// Errors of `Model.load` name its keywords, not the command line's flags (an unknown `ee`
+/// frame, named by the library without a flag, gets `ee: ` as `from_urdf`'s does).
+fn load_error(e: arkad::Error, ee: Option<&str>) -> PyErr {
+    let err = crate::py_err(e);
+    Python::attach(|py| {
+        let mut text = err.value(py).to_string();
+        if ee.is_some_and(|ee| text.contains(&format!("'{ee}'")) && !text.contains("--ee")) {
+            text = format!("ee: {text}");
+        }
+        for (flag, keyword) in [
+            ("--ee", "ee"),
+            ("--group", "group"),
+            ("--srdf", "srdf"),
+            ("--xacro-arg", "xacro_args"),
+        ] {
+            text = text.replace(flag, keyword);
+        }
+        if err.is_instance_of::<crate::ModelError>(py) {
+            crate::ModelError::new_err(text)
+        } else {
+            PyValueError::new_err(text)
+        }
+    })
+}
+
 impl PyModel {
     pub(crate) fn new(model: Model) -> Self {
         let data = Mutex::new(model.data());
@@ -153,6 +179,43 @@ impl PyModel {
     #[pyo3(signature = (path, ee=None))]
     fn from_urdf(path: std::path::PathBuf, ee: Option<&str>) -> PyResult<Self> {
         chain(arkad::model::urdf::from_urdf_file(&path).or_py()?, ee)
+    }
+
+    /// A robot as the `arkad` command takes it (a built-in name, a `.urdf`, `.xacro` or
+    /// `.toml` file), read as the command reads it (`robots::load_with`): the SRDF (`srdf`, or
+    /// `srdf/NAME.srdf` beside the package's `urdf/` folder), the mesh files (`meshes`; what
+    /// the collision checker needs) with package URIs resolved by `package_paths` (name →
+    /// folder) before the environment, a planning `group`'s tip or `ee` as end effector.
+    #[staticmethod]
+    #[pyo3(signature = (robot, ee=None, *, group=None, srdf=None, package_paths=None, meshes=true, xacro_args=None))]
+    #[allow(clippy::too_many_arguments)] // Python's keyword arguments, one per CLI flag.
+    fn load(
+        robot: std::path::PathBuf,
+        ee: Option<String>,
+        group: Option<String>,
+        srdf: Option<std::path::PathBuf>,
+        package_paths: Option<BTreeMap<String, std::path::PathBuf>>,
+        meshes: bool,
+        xacro_args: Option<BTreeMap<String, String>>,
+    ) -> PyResult<Self> {
+        let mut options = robots::LoadOptions::default();
+        options.ee.clone_from(&ee);
+        options.group = group;
+        options.srdf = srdf;
+        options.read_meshes = meshes;
+        options.xacro_args = xacro_args.unwrap_or_default().into_iter().collect();
+        let mut packages =
+            arkad::model::PackageResolver::from_env().map_err(|e| load_error(e, None))?;
+        for (name, dir) in package_paths.unwrap_or_default() {
+            packages = packages.with_package(name, dir);
+        }
+        options.packages = packages;
+        let robot = robot
+            .to_str()
+            .ok_or_else(|| PyValueError::new_err(format!("robot: {robot:?} is not UTF-8")))?;
+        let loaded =
+            robots::load_with(robot, &options).map_err(|e| load_error(e, ee.as_deref()))?;
+        Ok(Self::new(loaded.model))
     }
 
     /// URDF text; `ee` as in `from_urdf`.

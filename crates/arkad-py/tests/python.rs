@@ -98,10 +98,35 @@ fn pytest_suite() {
         "pip install ./crates/arkad-py failed: {}",
         show(&install)
     );
+    // The `arkad` command of the same sources and profile, for the tests that compare the
+    // package's answers with the command's (the outer cargo's binary may not be built).
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let cli = run(Command::new(cargo)
+        .args([
+            "build",
+            "-q",
+            "--profile",
+            "pyext",
+            "-p",
+            "arkad-cli",
+            "--bin",
+            "arkad",
+        ])
+        .current_dir(&root)
+        .env("CARGO_TARGET_DIR", base.join("cargo"))
+        .env_remove("CARGO_BUILD_TARGET_DIR")
+        .env_remove("RUSTFLAGS")
+        .env_remove("CARGO_ENCODED_RUSTFLAGS"));
+    assert!(
+        cli.status.success(),
+        "cargo build of arkad failed: {}",
+        show(&cli)
+    );
     let tests = run(Command::new(&python)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
         .arg(root.join("crates/arkad-py/tests"))
-        .current_dir(&root));
+        .current_dir(&root)
+        .env("ARKAD_BIN", base.join("cargo/pyext/arkad")));
     println!("{}", String::from_utf8_lossy(&tests.stdout));
     assert!(tests.status.success(), "pytest failed: {}", show(&tests));
 }

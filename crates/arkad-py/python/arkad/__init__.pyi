@@ -70,8 +70,11 @@ class Model:
     def builtin(name: str) -> Model:
         """A built-in robot ("panda", "ur5", "iiwa", "puma560", "stanford", "panda-mdh", "kr5", "scara", "gantry", "planar2r", "planar3r")."""
     @staticmethod
+    def load(robot: PathLike, ee: Optional[str] = None, *, group: Optional[str] = None, srdf: Optional[PathLike] = None, package_paths: Optional[dict[str, PathLike]] = None, meshes: bool = True, xacro_args: Optional[dict[str, str]] = None) -> Model:
+        """A robot as the `arkad` command reads it (built-in name, .urdf, .xacro or .toml): its SRDF (`srdf`, or srdf/NAME.srdf beside the package's urdf/ folder), its mesh files (what CollisionChecker needs; package:// URIs by `package_paths` {name: folder}, then ARKAD_PACKAGE_PATH, ROS_PACKAGE_PATH, AMENT_PREFIX_PATH), `group`'s tip or `ee` as end effector. A pickled copy keeps neither meshes nor SRDF."""
+    @staticmethod
     def from_urdf(path: PathLike, ee: Optional[str] = None) -> Model:
-        """A URDF file; the model is the chain from the root to the link `ee`."""
+        """A URDF file; the model is the chain from the root to the link `ee`. Mesh files are not read (see `load`)."""
     @staticmethod
     def from_urdf_string(text: str, ee: Optional[str] = None) -> Model: ...
     @staticmethod
@@ -154,6 +157,29 @@ class Model:
         """Ts (N, 4, 4), q0 (n,) or (N, n)."""
     def to_toml(self) -> str: ...
     def to_urdf(self) -> str: ...
+
+class CollisionChecker:
+    """Self-collision and obstacle checks of a model read with its meshes (`Model.load`): every pair of links on different bodies minus the SRDF's disabled ones, obstacles against every moving link."""
+    def __init__(self, model: Model, scene: Optional[PathLike] = None, hull: bool = False) -> None:
+        """`scene`: a TOML obstacle file (`arkad collision --scene`); `hull`: the meshes' convex hulls (faster, conservative) instead of their triangles."""
+    @property
+    def pairs(self) -> list[tuple[str, str]]:
+        """The pairs tested, URDF link names, in the order of `distances`."""
+    @property
+    def hull(self) -> bool: ...
+    def in_collision(self, q: ArrayLike) -> bool:
+        """q (n,) -> whether any pair intersects (stops at the first)."""
+    def colliding_pairs(self, q: ArrayLike) -> list[tuple[str, str]]:
+        """q (n,) -> the intersecting pairs."""
+    def distances(self, q: ArrayLike) -> list[dict[str, Any]]:
+        """q (n,) -> one dict per pair, the pairs of `arkad collision --json`: "a", "b" (link names), "collision", "distance" (m, 0 when intersecting), "point_a", "point_b" ((3,) witness points, world frame)."""
+    def min_distance(self, q: ArrayLike) -> tuple[float, Array, Optional[tuple[str, str]]]:
+        """q (n,) -> (smallest distance m (0 when intersecting, inf with no pairs), (n,) ∂d/∂q (zero when intersecting), its pair)."""
+    def in_collision_batch(self, Q: ArrayLike) -> npt.NDArray[np.bool_]:
+        """Q (N, n) -> (N,) bool; releases the GIL, all cores."""
+    def min_distance_batch(self, Q: ArrayLike) -> tuple[Array, Array]:
+        """Q (N, n) -> (distances (N,), gradients (N, n)); releases the GIL, all cores."""
+    def __len__(self) -> int: ...
 
 class Trajectory:
     """A multi-joint trajectory of n joints."""
