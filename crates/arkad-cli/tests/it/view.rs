@@ -748,20 +748,7 @@ fn browser_slider_moves_the_robot_and_the_pose_is_arkad_fk() {
     );
     check_drawing(&tab, v.port);
     // As a user would: drag two sliders (the value changes, then input and change fire).
-    for (joint, value) in [("panda_joint2", "0.5"), ("panda_joint4", "-2.1")] {
-        tab.evaluate(
-            &format!(
-                "(() => {{
-                    const s = document.querySelector('input.joint-slider[data-joint=\"{joint}\"]');
-                    s.value = '{value}';
-                    s.dispatchEvent(new Event('input', {{ bubbles: true }}));
-                    s.dispatchEvent(new Event('change', {{ bubbles: true }}));
-                }})()"
-            ),
-            false,
-        )
-        .unwrap();
-    }
+    set_sliders(&tab, &["panda_joint2", "panda_joint4"], &[0.5, -2.1]);
     wait_for(
         &tab,
         "(() => { const q = JSON.parse(document.body.dataset.q || '[]');
@@ -789,7 +776,25 @@ fn browser_slider_moves_the_robot_and_the_pose_is_arkad_fk() {
     std::fs::write(&file, &shot).unwrap();
     println!("screenshot: {}", file.display());
 
-    check_collision_readout(&tab, &q);
+    // Free there: each link in its own colours (panda_link6's first part, its status light,
+    // is red of its own).
+    let free = check_collision_readout(&tab, &q);
+    assert!(free.is_empty(), "{free:?}");
+    let own = link_colours(&tab, v.port);
+    // Folded onto the base (`arkad collision`: the hand and links 5–7 meet links 0 and 1):
+    // exactly the colliding links turn red.
+    let folded = [0.0, 1.7, 0.0, -3.0, 0.0, 0.0, 0.0];
+    set_sliders(&tab, &PANDA_JOINTS, &folded);
+    wait_for(
+        &tab,
+        &format!(
+            "document.body.dataset.q === JSON.stringify({})",
+            json!(folded)
+        ),
+        "the readout of the folded configuration",
+    );
+    let colliding = check_collision_readout(&tab, &folded);
+    check_colliding_red(&own, &link_colours(&tab, v.port), &colliding);
     // Play the trajectory to its end: the page shows its last frame, which is q1.
     tab.evaluate("document.getElementById('traj-play').click()", false)
         .unwrap();
@@ -799,6 +804,82 @@ fn browser_slider_moves_the_robot_and_the_pose_is_arkad_fk() {
         "the end of the playback",
     );
     assert_eq!(check_readouts(&tab), q1);
+    // Free again at the end of the playback: every link back in its own colours.
+    let free = check_collision_readout(&tab, &q1);
+    assert!(free.is_empty(), "{free:?}");
+    assert_eq!(link_colours(&tab, v.port), own);
+}
+
+/// The panda's arm joints, root to tip (the sliders' `data-joint`).
+const PANDA_JOINTS: [&str; 7] = [
+    "panda_joint1",
+    "panda_joint2",
+    "panda_joint3",
+    "panda_joint4",
+    "panda_joint5",
+    "panda_joint6",
+    "panda_joint7",
+];
+
+/// Drags the sliders of `joints` to `values`, as a user would (input, then change).
+fn set_sliders(tab: &headless_chrome::Tab, joints: &[&str], values: &[f64]) {
+    for (joint, value) in joints.iter().zip(values) {
+        tab.evaluate(
+            &format!(
+                "(() => {{
+                    const s = document.querySelector('input.joint-slider[data-joint=\"{joint}\"]');
+                    s.value = '{value}';
+                    s.dispatchEvent(new Event('input', {{ bubbles: true }}));
+                    s.dispatchEvent(new Event('change', {{ bubbles: true }}));
+                }})()"
+            ),
+            false,
+        )
+        .unwrap();
+    }
+}
+
+/// The colour each link of `/api/model` is drawn with (`window.arkadLinkColour`: the material
+/// of its first visual mesh, hex), keyed by link name; null for a link without visuals.
+fn link_colours(tab: &headless_chrome::Tab, port: u16) -> Value {
+    let (_, model) = http(port, "GET", "/api/model", "");
+    let names: Vec<&str> = model["geometry"]["links"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l["link"].as_str().unwrap())
+        .collect();
+    evaluate_json(
+        tab,
+        &format!(
+            "JSON.stringify(Object.fromEntries({}.map((n) => [n, window.arkadLinkColour(n)])))",
+            json!(names)
+        ),
+    )
+}
+
+/// `now` (the colours in a colliding configuration) against `own` (in a free one): the links
+/// of `colliding` in the viewer's colliding-link red (`collidingMaterial` in
+/// `viewer/src/main.js`), every other link in its own colour; and at least one colliding link
+/// whose own colour is not that red, so that the change is seen.
+fn check_colliding_red(own: &Value, now: &Value, colliding: &[String]) {
+    const RED: &str = "ff0000";
+    assert!(!colliding.is_empty());
+    let links = own.as_object().unwrap();
+    for name in colliding {
+        assert_eq!(now[name.as_str()], RED, "{name} collides: {now}");
+    }
+    for (name, colour) in links {
+        if !colliding.contains(name) {
+            assert_eq!(&now[name.as_str()], colour, "{name} is free: {now}");
+        }
+    }
+    assert!(
+        colliding
+            .iter()
+            .any(|n| own[n.as_str()].is_string() && own[n.as_str()] != RED),
+        "no colliding link changes colour: own {own}, colliding {colliding:?}"
+    );
 }
 
 /// Reads the configuration and the readouts the page shows, checks them against `arkad fk`
