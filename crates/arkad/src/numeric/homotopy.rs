@@ -178,77 +178,78 @@ impl<const N: usize> Eval<N> {
     }
 }
 
-fn norm<const N: usize>(v: &SVector<C64, N>) -> f64 {
+pub(crate) fn norm<const N: usize>(v: &SVector<C64, N>) -> f64 {
     v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt()
 }
 
 /// An LU factorisation with partial pivoting, `P·A = L·U`, `L` unit lower triangular and both
-/// stored in one matrix (Golub & Van Loan, *Matrix Computations*, 4th ed., Alg. 3.4.1).
-struct Lu<const N: usize> {
-    lu: SMatrix<C64, N, N>,
+/// stored in one matrix (Golub & Van Loan, *Matrix Computations*, 4th ed., Alg. 3.4.1). Rows
+/// are stored contiguously (row-major), so that a row swap is one move and the elimination
+/// sweeps along rows.
+pub(crate) struct Lu<const N: usize> {
+    rows: [[C64; N]; N],
     pivots: [usize; N],
 }
 
 impl<const N: usize> Lu<N> {
     /// `None` when a pivot vanishes.
-    fn new(a: &SMatrix<C64, N, N>) -> Option<Self> {
-        let mut m = *a;
+    pub(crate) fn new(a: &SMatrix<C64, N, N>) -> Option<Self> {
+        let mut m: [[C64; N]; N] = std::array::from_fn(|r| std::array::from_fn(|c| a[(r, c)]));
         let mut pivots = [0; N];
         for col in 0..N {
-            let (p, size) = (col..N)
-                .map(|r| (r, m[(r, col)].norm_sqr()))
-                .fold((col, -1.0), |best, c| if c.1 > best.1 { c } else { best });
+            let (mut p, mut size) = (col, -1.0);
+            for (r, row) in m.iter().enumerate().skip(col) {
+                let s = row[col].norm_sqr();
+                if s > size {
+                    (p, size) = (r, s);
+                }
+            }
             if !(size > 0.0) {
                 return None;
             }
             pivots[col] = p;
-            if p != col {
-                m.swap_rows(p, col);
-            }
-            let inv = C64::new(1.0, 0.0) / m[(col, col)];
-            for r in col + 1..N {
-                let f = m[(r, col)] * inv;
-                m[(r, col)] = f;
+            m.swap(p, col);
+            let pivot_row = m[col];
+            let inv = C64::new(1.0, 0.0) / pivot_row[col];
+            for row in m.iter_mut().skip(col + 1) {
+                let f = row[col] * inv;
+                row[col] = f;
                 if f.re == 0.0 && f.im == 0.0 {
                     continue;
                 }
-                for c in col + 1..N {
-                    let v = m[(col, c)];
-                    m[(r, c)] -= f * v;
+                for (v, &u) in row.iter_mut().zip(&pivot_row).skip(col + 1) {
+                    *v -= f * u;
                 }
             }
         }
-        Some(Self { lu: m, pivots })
+        Some(Self { rows: m, pivots })
     }
 
     /// `A⁻¹·b`; `None` when the result is not finite.
-    fn solve(&self, b: &SVector<C64, N>) -> Option<SVector<C64, N>> {
-        let m = &self.lu;
-        let mut x = *b;
+    pub(crate) fn solve(&self, b: &SVector<C64, N>) -> Option<SVector<C64, N>> {
+        let m = &self.rows;
+        let mut x: [C64; N] = std::array::from_fn(|k| b[k]);
         // P·b first (the rows of L were swapped with the later pivots), then L·y = P·b.
         for col in 0..N {
-            let p = self.pivots[col];
-            if p != col {
-                x.swap_rows(p, col);
-            }
+            x.swap(self.pivots[col], col);
         }
         for col in 0..N {
             let v = x[col];
             for r in col + 1..N {
-                let f = m[(r, col)];
+                let f = m[r][col];
                 x[r] -= f * v;
             }
         }
         for col in (0..N).rev() {
             let mut s = x[col];
             for c in col + 1..N {
-                s -= m[(col, c)] * x[c];
+                s -= m[col][c] * x[c];
             }
-            x[col] = s / m[(col, col)];
+            x[col] = s / m[col][col];
         }
         x.iter()
             .all(|z| z.re.is_finite() && z.im.is_finite())
-            .then_some(x)
+            .then(|| SVector::from(x))
     }
 }
 
@@ -259,7 +260,7 @@ fn solve<const N: usize>(a: &SMatrix<C64, N, N>, b: &SVector<C64, N>) -> Option<
 }
 
 /// The Frobenius-norm condition number `‖A‖·‖A⁻¹‖`, ∞ when `A` is singular.
-fn condition<const N: usize>(a: &SMatrix<C64, N, N>) -> f64 {
+pub(crate) fn condition<const N: usize>(a: &SMatrix<C64, N, N>) -> f64 {
     let Some(lu) = Lu::new(a) else {
         return f64::INFINITY;
     };

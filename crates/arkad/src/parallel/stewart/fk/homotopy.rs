@@ -79,8 +79,8 @@ pub const SAME_SOLUTION_TOLERANCE: f64 = 1e-7;
 /// is not a pose (it lies on the degenerate set `e = 0`, or has no finite rotation).
 pub const DEGENERATE_TOLERANCE: f64 = 1e-6;
 
-type V8 = SVector<C64, 8>;
-type M8 = SMatrix<C64, 8, 8>;
+pub(super) type V8 = SVector<C64, 8>;
+pub(super) type M8 = SMatrix<C64, 8, 8>;
 
 /// Settings of [`stewart_fk_homotopy`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -141,8 +141,8 @@ fn split(x: &V8) -> (Quat, Quat) {
 // ---------------------------------------------------------------------------------------------
 // Parameters: per leg b (3), p (3), ℓ = L² (1).
 
-const PER_LEG: usize = 7;
-type Params = [C64; 6 * PER_LEG];
+pub(super) const PER_LEG: usize = 7;
+pub(super) type Params = [C64; 6 * PER_LEG];
 
 fn leg_of(params: &Params, i: usize) -> ([C64; 3], [C64; 3], C64) {
     let o = i * PER_LEG;
@@ -166,7 +166,7 @@ fn leg_equation(x: &V8, b: &[C64; 3], p: &[C64; 3], l: C64) -> C64 {
 
 /// The symmetric matrix `Q` with `xᵀQx` = equation (1), by polarisation:
 /// `Q_jj = F(e_j)`, `Q_jk = (F(e_j + e_k) − F(e_j) − F(e_k)) / 2`.
-fn leg_quadric(b: &[C64; 3], p: &[C64; 3], l: C64) -> M8 {
+pub(super) fn leg_quadric(b: &[C64; 3], p: &[C64; 3], l: C64) -> M8 {
     let unit = |j: usize| {
         let mut v = V8::zeros();
         v[j] = C64::new(1.0, 0.0);
@@ -198,7 +198,7 @@ fn quadrics(params: &Params) -> [M8; 6] {
 /// Each leg's matrix has the block form `Q = [[E, G], [Gᵀ, 4I]]` in `x = (e, g)`: the `gg` block
 /// comes from `N(2g) = 4N(g)` alone and does not depend on the parameters, so only `E` and `G`
 /// are stored, as pencils `E(φ) = E₀ + φE₁ + φ²E₂` (and the same for `G`).
-struct StudyHomotopy {
+pub(super) struct StudyHomotopy {
     patch: V8,
     ee: [[M4; 3]; 6],
     eg: [[M4; 3]; 6],
@@ -209,7 +209,7 @@ type M4 = SMatrix<C64, 4, 4>;
 type V4 = SVector<C64, 4>;
 
 impl StudyHomotopy {
-    fn new(from: &Params, to: &Params, gamma: Option<C64>, patch: V8) -> Self {
+    pub(super) fn new(from: &Params, to: &Params, gamma: Option<C64>, patch: V8) -> Self {
         // Q is quadratic in the parameters: with D = from − to,
         // Q(to + φD) = Q(to) + φ·(Q(to + D) − Q(to − D))/2 + φ²·((Q(to + D) + Q(to − D))/2 − Q(to)).
         let back: Params = std::array::from_fn(|k| to[k] * 2.0 - from[k]);
@@ -293,7 +293,7 @@ impl Homotopy<8> for StudyHomotopy {
 // reproducible.
 
 /// A standard complex Gaussian: real and imaginary parts independent `N(0, ½)`, so `E|z|² = 1`.
-fn complex_normal(rng: &mut ChaCha8Rng) -> C64 {
+pub(super) fn complex_normal(rng: &mut ChaCha8Rng) -> C64 {
     let re: f64 = rng.sample(StandardNormal);
     let im: f64 = rng.sample(StandardNormal);
     C64::new(re, im) * std::f64::consts::FRAC_1_SQRT_2
@@ -303,10 +303,10 @@ fn complex_normal(rng: &mut ChaCha8Rng) -> C64 {
 // The start system.
 
 /// A generic complex platform and its solutions (all 40 once monodromy has completed).
-struct StartSystem {
-    params: Params,
-    patch: V8,
-    solutions: Vec<V8>,
+pub(super) struct StartSystem {
+    pub(super) params: Params,
+    pub(super) patch: V8,
+    pub(super) solutions: Vec<V8>,
 }
 
 /// Seed of the start system's random data.
@@ -315,11 +315,11 @@ const START_SEED: u64 = 0x5EED_57E4_A127;
 /// Most monodromy loops (each tracks every known solution around one triangle of parameters).
 const MONODROMY_LOOPS: usize = 60;
 
-fn same_point(x: &V8, y: &V8) -> bool {
+pub(super) fn same_point(x: &V8, y: &V8) -> bool {
     (x - y).norm() <= SAME_SOLUTION_TOLERANCE * (1.0 + x.norm())
 }
 
-fn start_system() -> &'static StartSystem {
+pub(super) fn start_system() -> &'static StartSystem {
     static START: OnceLock<StartSystem> = OnceLock::new();
     START.get_or_init(|| build_start_system(START_SEED))
 }
@@ -451,7 +451,9 @@ pub fn stewart_fk_homotopy(
         Some(gamma(settings.gamma_seed)),
         start.patch,
     );
-    let ends = track_all(&hom, &start.solutions, &settings.tracker);
+    let ends = track_all(&start.solutions, &settings.tracker, |x, tr| {
+        track(&hom, x, tr)
+    });
     Ok(assemblies_from_ends(
         platform,
         lengths,
@@ -462,7 +464,7 @@ pub fn stewart_fk_homotopy(
 }
 
 /// The parameters of `platform` with leg lengths `lengths`, in units of `scale`.
-fn scaled_params(platform: &StewartPlatform, lengths: &[f64; 6], scale: f64) -> Params {
+pub(super) fn scaled_params(platform: &StewartPlatform, lengths: &[f64; 6], scale: f64) -> Params {
     let mut params: Params = [C64::new(0.0, 0.0); 6 * PER_LEG];
     for i in 0..6 {
         let o = i * PER_LEG;
@@ -476,16 +478,20 @@ fn scaled_params(platform: &StewartPlatform, lengths: &[f64; 6], scale: f64) -> 
 }
 
 /// The γ of the gamma trick for `seed`: a random point of the unit circle.
-fn gamma(seed: u64) -> C64 {
+pub(super) fn gamma(seed: u64) -> C64 {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let angle = std::f64::consts::TAU * rng.random::<f64>();
     C64::new(angle.cos(), angle.sin())
 }
 
-/// Tracks every path of `hom` from `starts`. Two paths at one nonsingular endpoint means one
-/// of them jumped: both are tracked again, cautiously (twice at most).
-fn track_all(hom: &StudyHomotopy, starts: &[V8], tracker: &TrackerSettings) -> Vec<PathResult<8>> {
-    let mut ends: Vec<PathResult<8>> = starts.iter().map(|s| track(hom, s, tracker)).collect();
+/// Tracks every path from `starts` with `track`. Two paths at one nonsingular endpoint means
+/// one of them jumped: both are tracked again, cautiously (twice at most).
+pub(super) fn track_all(
+    starts: &[V8],
+    tracker: &TrackerSettings,
+    track: impl Fn(&V8, &TrackerSettings) -> PathResult<8>,
+) -> Vec<PathResult<8>> {
+    let mut ends: Vec<PathResult<8>> = starts.iter().map(|s| track(s, tracker)).collect();
     let refined = tracker.refined();
     for _ in 0..2 {
         let dup: Vec<usize> = (0..ends.len())
@@ -502,14 +508,14 @@ fn track_all(hom: &StudyHomotopy, starts: &[V8], tracker: &TrackerSettings) -> V
             break;
         }
         for i in dup {
-            ends[i] = track(hom, &starts[i], &refined);
+            ends[i] = track(&starts[i], &refined);
         }
     }
     ends
 }
 
 /// The distinct finite endpoints among `ends`.
-fn finite_endpoints(ends: &[PathResult<8>]) -> Vec<V8> {
+pub(super) fn finite_endpoints(ends: &[PathResult<8>]) -> Vec<V8> {
     let mut finite: Vec<V8> = Vec::new();
     for end in ends {
         if end.status == PathStatus::Success
@@ -524,7 +530,7 @@ fn finite_endpoints(ends: &[PathResult<8>]) -> Vec<V8> {
 
 /// The real assemblies among the endpoints `ends` of a system in units of `scale`, polished
 /// by Newton's method on the true leg lengths.
-fn assemblies_from_ends(
+pub(super) fn assemblies_from_ends(
     platform: &StewartPlatform,
     lengths: &[f64; 6],
     scale: f64,
@@ -558,108 +564,5 @@ fn assemblies_from_ends(
         method: AllSolutionsMethod::Continuation,
         paths: ends.len(),
         failed: ends.len() - finite.len(),
-    }
-}
-
-/// Seed of the random complex leg lengths of a [`StewartAssemblySolver`]'s start system.
-const GEOMETRY_START_SEED: u64 = 0x5EED_1E65_0006;
-
-/// Every assembly of one platform for any leg lengths, fast: the start system of the
-/// platform's own geometry is solved once, by [`stewart_fk_homotopy`]'s continuation, and each
-/// solve then tracks only its solutions (40 for a general 6-6 platform) while the leg lengths
-/// move.
-///
-/// # Method
-///
-/// A parameter homotopy (Morgan & Sommese 1989, as in the module docs) in the six squared leg
-/// lengths alone. The start system is the platform with random complex `ℓᵢ` (drawn from a
-/// fixed seed, of the size of the platform squared), whose isolated solutions are
-/// found once by the general homotopy from the generic start system: for almost every such
-/// `ℓ` they number the generic count `N` of this geometry (40 for a general 6-6 platform, 16
-/// for a 6-3 one). By the parameter-homotopy theorem, the `N` paths from there to any real
-/// `ℓ*` end at every isolated solution of the target. Equations (1) are affine in `ℓᵢ`, so
-/// the paths are short and smooth: ~50 times less work than the general homotopy, whose 40
-/// paths move all 42 parameters.
-///
-/// ```
-/// use arkad::parallel::{pose_from_xyz_rpy, robots, stewart_ik, HomotopySettings, StewartAssemblySolver};
-///
-/// let hexapod = robots::stewart("stewart-6-6").unwrap();
-/// let solver = StewartAssemblySolver::new(&hexapod, &HomotopySettings::default()).unwrap();
-/// assert_eq!(solver.start_solutions(), 28); // a special geometry: 28 solutions, not 40
-/// let pose = pose_from_xyz_rpy([0.01, 0.0, 0.37, 0.0, 0.04, 0.1]);
-/// let lengths = stewart_ik(&hexapod, &pose).unwrap().lengths;
-/// let all = solver.solve(&lengths).unwrap();
-/// assert!(all.assemblies.iter().any(|a| (a.pose.to_homogeneous() - pose.to_homogeneous()).amax() < 1e-9));
-/// ```
-#[derive(Debug, Clone)]
-pub struct StewartAssemblySolver {
-    platform: StewartPlatform,
-    settings: HomotopySettings,
-    scale: f64,
-    params: Params,
-    patch: V8,
-    solutions: Vec<V8>,
-}
-
-impl StewartAssemblySolver {
-    /// Solves the start system of `platform` (about the cost of one [`stewart_fk_homotopy`]).
-    /// Errors: invalid settings.
-    pub fn new(platform: &StewartPlatform, settings: &HomotopySettings) -> Result<Self> {
-        settings.validate()?;
-        let scale = platform.scale();
-        // Legs of the platform's own size (ℓ = 1 in units of its scale), made generic by a
-        // random complex factor.
-        let mut params = scaled_params(platform, &[scale; 6], scale);
-        let mut rng = ChaCha8Rng::seed_from_u64(GEOMETRY_START_SEED);
-        for i in 0..6 {
-            params[i * PER_LEG + 6] = C64::new(1.0, 0.0) + complex_normal(&mut rng) * 0.5;
-        }
-        let start = start_system();
-        let hom = StudyHomotopy::new(
-            &start.params,
-            &params,
-            Some(gamma(settings.gamma_seed)),
-            start.patch,
-        );
-        let ends = track_all(&hom, &start.solutions, &settings.tracker);
-        Ok(Self {
-            platform: platform.clone(),
-            settings: *settings,
-            scale,
-            params,
-            patch: start.patch,
-            solutions: finite_endpoints(&ends),
-        })
-    }
-
-    /// The number of isolated solutions of the start system: the paths each solve tracks (40
-    /// for a general 6-6 platform).
-    pub fn start_solutions(&self) -> usize {
-        self.solutions.len()
-    }
-
-    /// The platform.
-    pub fn platform(&self) -> &StewartPlatform {
-        &self.platform
-    }
-
-    /// Every real assembly for `lengths`, as [`stewart_fk_homotopy`] returns them (`paths`
-    /// is [`StewartAssemblySolver::start_solutions`]). Errors: leg lengths that are not finite
-    /// and positive. Allocates the result.
-    pub fn solve(&self, lengths: &[f64; 6]) -> Result<StewartAssemblies> {
-        check_leg_lengths(lengths)?;
-        let target = scaled_params(&self.platform, lengths, self.scale);
-        // The start's leg lengths are random complex numbers, so the straight segment to the
-        // real target already avoids the discriminant with probability one (no gamma arc).
-        let hom = StudyHomotopy::new(&self.params, &target, None, self.patch);
-        let ends = track_all(&hom, &self.solutions, &self.settings.tracker);
-        Ok(assemblies_from_ends(
-            &self.platform,
-            lengths,
-            self.scale,
-            &ends,
-            &self.settings.newton,
-        ))
     }
 }

@@ -5,12 +5,14 @@
 //! | [`newton`] | Newton-Raphson from a guess: one assembly, real time |
 //! | [`elimination`] | all 16 assemblies of a 6-3 platform from a degree-16 polynomial |
 //! | [`homotopy`] | all 40 assemblies of a general platform by a parameter homotopy |
+//! | [`assembly_solver`] | all assemblies of one platform, fast: one start system per geometry, paths in the leg lengths |
 //! | [`assemblies`] | the all-solutions result, and the choice between the two methods |
 //!
 //! The methods are compared in the [`crate::parallel`] module docs. All three take the leg
 //! lengths the same way and reject them the same way (`check_leg_lengths` in this file).
 
 pub mod assemblies;
+pub mod assembly_solver;
 pub mod elimination;
 pub mod homotopy;
 pub mod newton;
@@ -19,8 +21,9 @@ pub use crate::numeric::homotopy::TrackerSettings;
 pub use assemblies::{
     stewart_fk_all, AllSolutionsMethod, AllSolutionsSettings, Assembly, StewartAssemblies,
 };
+pub use assembly_solver::StewartAssemblySolver;
 pub use elimination::{stewart_fk_elimination, EliminationSettings};
-pub use homotopy::{stewart_fk_homotopy, HomotopySettings, StewartAssemblySolver};
+pub use homotopy::{stewart_fk_homotopy, HomotopySettings};
 pub use newton::{stewart_fk_newton, NewtonFk, NewtonFkSettings, NewtonFkStatus};
 
 use crate::error::{check_finite, Error, Result};
