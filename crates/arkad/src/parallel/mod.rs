@@ -9,6 +9,7 @@
 //! | [`stewart::fk`] | direct kinematics: the leg-length check the solvers share ([`stewart::fk`]'s module root) |
 //! | [`stewart::fk::newton`] | by Newton-Raphson from a guess (real time) |
 //! | [`stewart::fk::homotopy`] | all 40 assemblies of a general platform by a parameter homotopy |
+//! | [`stewart::fk::assembly_solver`] | all assemblies of one platform, fast: one start system per geometry, paths in the leg lengths |
 //! | [`stewart::fk::elimination`] | all 16 assemblies of a 6-3 platform from a degree-16 polynomial |
 //! | [`stewart::fk::assemblies`] | the all-solutions result, and the choice between the two methods |
 //! | [`stewart::jacobian`] | `L̇ = J·(v, ω)`, statics `w = Jᵀτ` |
@@ -42,6 +43,7 @@
 //! | Newton-Raphson | [`stewart::fk::newton`] | 1.4–2.8 µs (3–4 iterations from a guess 3 mm and 1° away) | no: one assembly, the one whose basin holds the guess | no | yes: bounded cost, and the previous cycle's pose is a good guess |
 //! | elimination (6-3) | [`stewart::fk::elimination`] | ≈ 0.14 ms (32 determinant evaluations, 16 roots, back-substitution, Newton polish of each real one) | yes, 16 | no, but the degree is known | yes for special geometries; the eliminant must be derived per architecture |
 //! | continuation (6-6) | [`stewart::fk::homotopy`] | ≈ 130–170 ms (40 paths), plus the start system once per process | yes, 40 with probability one | no (path jumping is guarded against, not excluded) | no; off-line analysis, design, all-solutions checks |
+//! | continuation, one platform | [`stewart::fk::assembly_solver`] | median 1.3 ms (built-in, 28 paths) and 10–12.5 ms (Dietmaier's, 40 paths) per solve at load 13 (example `stewart_assemblies_timing`; ≈ 25 M instructions), plus one general continuation per geometry | yes, every isolated solution with probability one | no (as above) | near: bounded work, tens of ms on a loaded machine |
 //! | Gröbner bases | not implemented | seconds and up with exact arithmetic (Faugère & Lazard, "Combinatorial classes of parallel manipulators", *Mech. Mach. Theory* 30(6), 1995; Rouillier 1995) | yes | yes (exact) | no |
 //! | interval analysis | not implemented | milliseconds to seconds, real solutions only (Merlet, "Solving the forward kinematics of a Gough-type parallel manipulator with interval analysis", *IJRR* 23(3), 2004) | yes within a box | yes | with a bounded search region, close to it |
 //!

@@ -24,8 +24,9 @@
 //!
 //! (Study row: `Σ_{a=1}^{k−1} e_a·g_{k−a}`; chart row: 0), so every Taylor coefficient of the
 //! path costs a few dot products and one solve with the factorisation already made for
-//! Newton's method. The paths are tracked by [`crate::numeric::series_tracker`] (order-4
-//! Taylor predictor).
+//! Newton's method. The paths are tracked by the crate's series tracker
+//! (`numeric/series_tracker.rs`: an order-4 Taylor predictor, the step chosen from the series
+//! and from the size of the correction, a contracting Newton corrector).
 //!
 //! # Start system
 //!
@@ -281,9 +282,9 @@ impl StewartAssemblySolver {
     }
 }
 
-/// Order of the Taylor predictor. Measured (callgrind, 10 cases of each oracle platform, all
-/// agreeing): orders 3, 4, 6 and 8 at the predictor tolerance below took 497, 487, 542 and
-/// 623 M instructions — higher orders take fewer steps but each costs more.
+/// Order of the Taylor predictor. Measured (callgrind, test profile, 10 cases of each oracle
+/// platform, all agreeing): orders 3, 4, 6 and 8 at the predictor tolerance below took 497,
+/// 487, 542 and 623 M instructions — higher orders take fewer steps but each costs more.
 const SERIES_ORDER: usize = 4;
 
 /// The series tracker's settings from the general ones: the same corrector and endpoint
