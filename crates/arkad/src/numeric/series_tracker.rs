@@ -217,3 +217,64 @@ pub(crate) fn track_series<H: SeriesHomotopy<N>, const N: usize, const K: usize>
         condition,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `x² − (4 − 3t) = 0`: from `x = 1` at `t = 1` to `x = 2` at `t = 0`. Along
+    /// `x(t₀ − s) = Σ xₖsᵏ` the coefficient of `sᵏ` is `2x₀xₖ + Σ_{a=1}^{k−1} x_a x_{k−a}`,
+    /// less 3 for `k = 1`.
+    struct Square;
+
+    impl SeriesHomotopy<1> for Square {
+        fn evaluate(
+            &self,
+            x: &SVector<C64, 1>,
+            t: f64,
+            h: &mut SVector<C64, 1>,
+            hx: &mut SMatrix<C64, 1, 1>,
+        ) {
+            h[0] = x[0] * x[0] - C64::new(4.0 - 3.0 * t, 0.0);
+            hx[(0, 0)] = x[0] * 2.0;
+        }
+
+        fn series<const K: usize>(
+            &self,
+            _t: f64,
+            coeffs: &mut [SVector<C64, 1>; K],
+            solve: impl Fn(&SVector<C64, 1>) -> Option<SVector<C64, 1>>,
+        ) -> bool {
+            for k in 1..K {
+                let mut r = if k == 1 {
+                    C64::new(-3.0, 0.0)
+                } else {
+                    C64::new(0.0, 0.0)
+                };
+                for a in 1..k {
+                    r += coeffs[a][0] * coeffs[k - a][0];
+                }
+                match solve(&SVector::from([-r])) {
+                    Some(xk) => coeffs[k] = xk,
+                    None => return false,
+                }
+            }
+            true
+        }
+    }
+
+    #[test]
+    fn square_root_path_is_tracked_in_few_steps() {
+        let settings = TrackerSettings {
+            initial_step: 1.0,
+            max_step: 1.0,
+            ..TrackerSettings::default()
+        };
+        let end = track_series::<_, 1, 5>(&Square, &SVector::from([C64::new(1.0, 0.0)]), &settings);
+        assert_eq!(end.status, PathStatus::Success);
+        assert!((end.x[0] - C64::new(2.0, 0.0)).norm() < 1e-13);
+        // x = √(4 − 3t) is analytic on [0, 1] (branch point at t = 4/3): the series predictor
+        // needs far fewer steps than the 0.1-capped Runge-Kutta tracker's ten.
+        assert!(end.steps < 10, "{} steps", end.steps);
+    }
+}
