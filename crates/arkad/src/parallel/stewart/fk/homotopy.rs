@@ -45,8 +45,8 @@
 //! # Cost
 //!
 //! 40 paths of some 20–60 steps, each step four Runge-Kutta stages and up to three Newton
-//! corrections on an 8×8 complex system: a few milliseconds per solve (see
-//! `parallel/mod.rs`). Real solutions are then polished by [`super::newton`].
+//! corrections on an 8×8 complex system: about 130–170 ms per solve (see `parallel/mod.rs`);
+//! [`super::assembly_solver`] tracks only one platform's paths and is the fast route. Real solutions are then polished by [`super::newton`].
 
 use std::sync::OnceLock;
 
