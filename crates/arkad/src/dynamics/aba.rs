@@ -78,19 +78,20 @@ pub fn aba<'a>(
             None => (x, Motion::zero()),
         };
         (joint_values[i], parent_from_joint[i], world_from_joint[i]) = (qi, x, world);
-        let vj = c.s[i] * qd[i];
-        let v = vp + vj;
+        let (s, axis) = (&c.s[i], c.axis[i]);
+        let mut v = vp;
+        axis.add_scaled(s, qd[i], &mut v);
         let inertia = &c.inertia[i];
         b.x[i] = x;
         b.v[i] = v;
-        ab.c[i] = v.cross(&vj);
+        ab.c[i] = axis.cross_scaled(&v, s, qd[i]);
         ab.ia[i] = ArticulatedInertia::from_rigid(inertia);
         ab.pa[i] = v.cross_force(&inertia.mul_motion(&v));
         ab.u[i] = tau[i] - joint_friction(&j.drive, qd[i], options.friction);
     });
     for (i, j) in joints.iter().enumerate().rev() {
         let s = &c.s[i];
-        let u_force = ab.ia[i].mul_motion(s);
+        let u_force = c.axis[i].articulated_times(&ab.ia[i], s);
         let dd = c.axis[i].dot(s, &u_force)
             + if options.motor_inertia {
                 c.armature[i]
@@ -120,7 +121,9 @@ pub fn aba<'a>(
         };
         let a = ap.inverse_transform(&b.x[i]) + ab.c[i];
         let qdd = (ab.u[i] - a.dot(&ab.u_force[i])) / ab.d[i];
-        b.a[i] = a + c.s[i] * qdd;
+        let mut a = a;
+        c.axis[i].add_scaled(&c.s[i], qdd, &mut a);
+        b.a[i] = a;
         d.qdd[i] = qdd;
     }
     super::check_result(model, "q̈", d.qdd.as_slice(), &[("qd", qd), ("tau", tau)])?;

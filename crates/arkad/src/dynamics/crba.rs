@@ -206,7 +206,7 @@ pub(crate) fn world_bodies_from_q(model: &Model, data: &mut Data, q: &[f64]) {
         joint_values[i] = qi;
         parent_from_joint[i] = x;
         world_from_joint[i] = world;
-        w.s[i] = c.s[i].transform(&world);
+        w.s[i] = c.axis[i].transform(&c.s[i], &world);
         w.inertia[i] = c.inertia[i].transform(&world);
     });
 }

@@ -235,6 +235,63 @@ impl AxisSubspace {
         }
     }
 
+    /// `m += s·k`, with `s` the subspace this classifies: one entry for a frame axis.
+    #[inline(always)]
+    pub(crate) fn add_scaled(self, s: &Motion, k: f64, m: &mut Motion) {
+        match self {
+            Self::Linear(i) => m.linear[i] += k,
+            Self::Angular(i) => m.angular[i] += k,
+            Self::General => *m += *s * k,
+        }
+    }
+
+    /// `m × (s·k)` (Featherstone eq. 2.31), with `s` the subspace this classifies. For a frame
+    /// axis, with (i, a, b) cyclic, `u × e_i = u[b]·e_a − u[a]·e_b`: four products, not
+    /// eighteen.
+    #[inline(always)]
+    pub(crate) fn cross_scaled(self, m: &Motion, s: &Motion, k: f64) -> Motion {
+        let across = |u: &Vector3<f64>, i: usize| {
+            let (a, b) = cyclic(i);
+            let mut out = Vector3::zeros();
+            out[a] = u[b] * k;
+            out[b] = -(u[a] * k);
+            out
+        };
+        match self {
+            Self::Linear(i) => Motion::new(across(&m.angular, i), Vector3::zeros()),
+            Self::Angular(i) => Motion::new(across(&m.linear, i), across(&m.angular, i)),
+            Self::General => m.cross(&(*s * k)),
+        }
+    }
+
+    /// `s` in frame A, given `a_from_b` (s is in B; [`Motion::transform`]): for a frame axis
+    /// the rotated axis is a column of the rotation.
+    #[inline(always)]
+    pub(crate) fn transform(self, s: &Motion, a_from_b: &Transform) -> Motion {
+        let r = a_from_b.rotation.matrix();
+        match self {
+            Self::Linear(i) => Motion::new(r.column(i).into_owned(), Vector3::zeros()),
+            Self::Angular(i) => {
+                let angular = r.column(i).into_owned();
+                Motion::new(a_from_b.translation.vector.cross(&angular), angular)
+            }
+            Self::General => s.transform(a_from_b),
+        }
+    }
+
+    /// `IA·s`, with `s` the subspace this classifies: for a frame axis, a column of `IA`.
+    #[inline(always)]
+    pub(crate) fn articulated_times(self, ia: &ArticulatedInertia, s: &Motion) -> Force {
+        match self {
+            // [A, B; Bᵀ, D]·[e_i; 0] = [A·e_i; Bᵀ·e_i], and Bᵀ·e_i is row i of B.
+            Self::Linear(i) => Force::new(ia.a.column(i).into_owned(), ia.b.row(i).transpose()),
+            Self::Angular(i) => {
+                Force::new(ia.b.column(i).into_owned(), ia.d.column(i).into_owned())
+            }
+            Self::General => ia.mul_motion(s),
+        }
+    }
+
     /// `I·s = [m·v + ω × h; Ī·ω + h × v]`, with `s` the subspace this classifies.
     #[inline(always)]
     pub(crate) fn inertia_times(self, i: &SpatialInertia, s: &Motion) -> Force {

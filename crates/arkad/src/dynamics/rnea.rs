@@ -159,7 +159,7 @@ pub fn gravity<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a D
     }
     for i in (0..model.njoints()).rev() {
         let (mass, h) = (w.inertia[i].mass, w.inertia[i].first_moment);
-        let s = c.s[i].transform(&world_from_joint[i]);
+        let s = c.axis[i].transform(&c.s[i], &world_from_joint[i]);
         d.joint.tau[i] = s.dot(&Force::new(-g * mass, g.cross(&h)));
         if let Some(p) = model.joints()[i].parent {
             w.inertia[p].mass += mass;
@@ -225,7 +225,7 @@ pub(crate) fn forward_pass<const VEL: bool, const ACC: bool>(
     } = d;
     let a0 = Motion::new(-model.gravity(), Vector3::zeros());
     for_each_parent_from_child(model, q, |i, j, _, x| {
-        let s = consts.s[i];
+        let (s, axis) = (&consts.s[i], consts.axis[i]);
         let (mut v, mut a) = match j.parent {
             Some(p) => (
                 if VEL {
@@ -238,12 +238,12 @@ pub(crate) fn forward_pass<const VEL: bool, const ACC: bool>(
             None => (Motion::zero(), a0.inverse_transform(&x)),
         };
         if VEL {
-            let vj = s * joint.qd[i];
-            v += vj;
-            a += v.cross(&vj);
+            let qd = joint.qd[i];
+            axis.add_scaled(s, qd, &mut v);
+            a += axis.cross_scaled(&v, s, qd);
         }
         if ACC {
-            a += s * joint.qdd[i];
+            axis.add_scaled(s, joint.qdd[i], &mut a);
         }
         let inertia = &consts.inertia[i];
         let mut f = inertia.mul_motion(&a);
@@ -260,10 +260,10 @@ pub(crate) fn forward_pass<const VEL: bool, const ACC: bool>(
 /// Equation (4): joint torques into `d.joint.tau`, forces accumulated towards the root.
 #[inline]
 pub(crate) fn backward_pass(model: &Model, d: &mut DynamicsData) {
-    let (body, joint, s) = (&mut d.body, &mut d.joint, &d.consts.s);
+    let (body, joint, c) = (&mut d.body, &mut d.joint, &d.consts);
     for (i, j) in model.joints().iter().enumerate().rev() {
         let f = body.f[i];
-        joint.tau[i] = s[i].dot(&f);
+        joint.tau[i] = c.axis[i].dot(&c.s[i], &f);
         if let Some(p) = j.parent {
             body.f[p] += f.transform(&body.x[i]);
         }

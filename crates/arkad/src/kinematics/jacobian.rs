@@ -186,10 +186,13 @@ struct Velocities<'a> {
 #[inline]
 fn axis_and_origin(model: &Model, poses: &[Transform], i: usize) -> (Vector3<f64>, Vector3<f64>) {
     let pose = &poses[i];
-    (
-        pose.rotation * model.joints()[i].axis().as_ref(),
-        pose.translation.vector,
-    )
+    let joint = &model.joints()[i];
+    // A frame axis is a column of the world rotation (the same values as the product).
+    let axis = match joint.frame_axis() {
+        Some(k) => pose.rotation.matrix().column(k).into_owned(),
+        None => pose.rotation * joint.axis().as_ref(),
+    };
+    (axis, pose.translation.vector)
 }
 
 /// Adds the world-aligned columns of the joints from `body` to the root for the world point
@@ -203,18 +206,23 @@ fn add_point_columns(
     out: &mut Matrix6xX<f64>,
 ) {
     let joints = model.joints();
+    let columns = out.as_mut_slice();
     let mut next = Some(body);
     while let Some(i) = next {
         let joint = &joints[i];
         let (a, o) = axis_and_origin(model, poses, i);
         let m = joint.coupling.multiplier;
-        let mut col = out.fixed_view_mut::<6, 1>(0, joint.coupling.index);
-        match joint.kind {
-            JointKind::Revolute => {
-                col.fixed_rows_mut::<3>(0).axpy(m, &a.cross(&(p - o)), 1.0);
-                col.fixed_rows_mut::<3>(3).axpy(m, &a, 1.0);
-            }
-            JointKind::Prismatic => col.fixed_rows_mut::<3>(0).axpy(m, &a, 1.0),
+        let index = 6 * joint.coupling.index;
+        let col: &mut [f64; 6] = (&mut columns[index..index + 6])
+            .try_into()
+            .expect("a Jacobian column has six rows");
+        let (linear, angular) = match joint.kind {
+            JointKind::Revolute => (a.cross(&(p - o)), a),
+            JointKind::Prismatic => (a, Vector3::zeros()),
+        };
+        for k in 0..3 {
+            col[k] += m * linear[k];
+            col[k + 3] += m * angular[k];
         }
         next = joint.parent;
     }
@@ -385,7 +393,14 @@ pub fn compute_ee_jacobian<'a>(
         let p = (data.world_from_joint[b] * local).coords;
         add_point_columns(model, &data.world_from_joint, b, &p, out);
     }
-    check_result(Some(model), "Jacobian", out.iter().copied(), &[("q", q)])?;
+    // The slice, not the matrix iterator (whose per-entry index arithmetic cost more than the
+    // columns themselves).
+    check_result(
+        Some(model),
+        "Jacobian",
+        out.as_slice().iter().copied(),
+        &[("q", q)],
+    )?;
     Ok(out)
 }
 
@@ -801,11 +816,16 @@ pub fn compute_ee_jacobian_dot<'a>(
         ee_dot,
     );
     let inputs: [(&str, &[f64]); 2] = [("q", q), ("qd", qd)];
-    check_result(Some(model), "Jacobian", ee.iter().copied(), &inputs)?;
+    check_result(
+        Some(model),
+        "Jacobian",
+        ee.as_slice().iter().copied(),
+        &inputs,
+    )?;
     check_result(
         Some(model),
         "Jacobian derivative",
-        ee_dot.iter().copied(),
+        ee_dot.as_slice().iter().copied(),
         &inputs,
     )?;
     Ok(ee_dot)

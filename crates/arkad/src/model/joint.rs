@@ -215,6 +215,18 @@ impl Joint {
         &self.axis
     }
 
+    /// The frame axis (0, 1 or 2) when the axis is exactly one, else `None`: the world axis of
+    /// such a joint is a column of its world rotation, read off rather than multiplied out.
+    #[inline(always)]
+    pub(crate) fn frame_axis(&self) -> Option<usize> {
+        match self.fast_axis {
+            Axis::X => Some(0),
+            Axis::Y => Some(1),
+            Axis::Z => Some(2),
+            Axis::General(_) => None,
+        }
+    }
+
     /// The joint's own value, `multiplier·q[index] + offset`, read from the configuration q.
     pub fn value(&self, q: &[f64]) -> f64 {
         self.coupling.multiplier * q[self.coupling.index] + self.coupling.offset
