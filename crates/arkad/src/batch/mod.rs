@@ -16,6 +16,7 @@
 //! | `rnea.rs`, [`rnea()`](rnea) | inverse dynamics τ | [`rnea`](crate::dynamics::rnea) |
 //! | `crba.rs`, [`crba()`](crba) | the joint-space inertia M | [`crba`](crate::dynamics::crba) |
 //! | `aba.rs`, [`aba()`](aba) | forward dynamics q̈ | [`aba`](crate::dynamics::aba) |
+//! | `regressor.rs`, [`regressor()`](regressor()) | the dynamic regressor Y | [`Regressor::compute`](crate::identification::Regressor::compute) |
 //!
 //! Each follows the single call's algorithm and formulas (the same source, cited there) on
 //! lanes, so the results agree with it to round-off: the sines and cosines are the single
@@ -52,9 +53,11 @@ pub(crate) mod dispatch;
 pub(crate) mod fk;
 pub(crate) mod jacobian;
 pub(crate) mod lane;
+pub(crate) mod regressor;
 pub(crate) mod rnea;
 
 pub use dispatch::Isa;
+pub use regressor::regressor;
 
 use nalgebra::Vector3;
 

@@ -44,7 +44,7 @@ use super::consistency::{
 };
 use super::data::Samples;
 use super::params::{ParameterSet, DRIVE_PARAMETERS, LINK_PARAMETERS};
-use super::regressor::Regressor;
+use super::regressor::LogRegressors;
 use crate::dynamics::DynamicsOptions;
 use crate::error::{check_len, Error, Result};
 use crate::model::Model;
@@ -173,7 +173,8 @@ impl Observations {
                 format!("{min_velocity} must be finite and non-negative"),
             ));
         }
-        let mut reg = Regressor::new(model, options)?;
+        let mut log = LogRegressors::new(model, options)?;
+        let reg = log.regressor();
         let (nq, p, n) = (model.nq(), reg.n_params(), samples.len());
         let drop_slow = reg.parameter_set().has_drives()
             && options.friction != crate::dynamics::FrictionModel::Off
@@ -189,15 +190,12 @@ impl Observations {
         let step = (n / 100).max(1);
         for s in 0..n {
             check_len("sample tau", samples.tau[s].len(), nq)?;
-            let ys = reg.compute(
-                model,
-                samples.q[s].as_slice(),
-                samples.qd[s].as_slice(),
-                samples.qdd[s].as_slice(),
-            )?;
+            let ys = log.sample(s, [&samples.q, &samples.qd, &samples.qdd])?;
             for j in 0..nq {
                 if keep(s, j) {
-                    y.row_mut(r).copy_from(&ys.row(j));
+                    for (c, x) in ys[j * p..(j + 1) * p].iter().enumerate() {
+                        y[(r, c)] = *x;
+                    }
                     tau[r] = samples.tau[s][j];
                     joint.push(j);
                     r += 1;

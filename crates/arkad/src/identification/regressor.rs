@@ -21,7 +21,7 @@
 //! `Y·π` reproduces [`rnea`](crate::dynamics::rnea) to round-off. Mimic joints contribute
 //! `m_i·τ_i` to their configuration variable, as in RNEA. Cost O(n·depth); no allocation.
 
-use nalgebra::{DMatrix, Vector3};
+use nalgebra::{DMatrix, DVector, Vector3};
 
 use super::params::{ParameterSet, DRIVE_PARAMETERS, LINK_PARAMETERS};
 use crate::dynamics::{DynamicsOptions, FrictionModel};
@@ -111,11 +111,7 @@ impl Regressor {
         qd: &[f64],
         qdd: &[f64],
     ) -> Result<&DMatrix<f64>> {
-        model.check_q("q", q)?;
-        for (what, v) in [("qd", qd), ("qdd", qdd)] {
-            check_len(what, v.len(), model.nq())?;
-            check_finite(what, v)?;
-        }
+        check_sample(model, q, qd, qdd)?;
         check_len("regressor joints", self.x.len(), model.njoints())?;
         self.forward_pass(model, q, qd, qdd);
         self.y.fill(0.0);
@@ -181,25 +177,32 @@ impl Regressor {
             if self.options.motor_inertia {
                 self.y[(k, c)] += m * qdd;
             }
-            let (viscous, positive, negative) = match self.options.friction {
-                FrictionModel::Off => (0.0, 0.0, 0.0),
-                FrictionModel::Exact => (
-                    qd,
-                    f64::from(u8::from(qd > 0.0)),
-                    f64::from(u8::from(qd < 0.0)),
-                ),
-                FrictionModel::Smooth { epsilon } => {
-                    let t = (qd / epsilon).tanh();
-                    if qd >= 0.0 {
-                        (qd, t, 0.0)
-                    } else {
-                        (qd, 0.0, -t)
-                    }
-                }
-            };
+            let [viscous, positive, negative] = friction_columns(qd, self.options.friction);
             self.y[(k, c + 1)] += m * viscous;
             self.y[(k, c + 2)] += m * positive;
             self.y[(k, c + 3)] += m * negative;
+        }
+    }
+}
+
+/// The friction columns `[q̇, [q̇ > 0], [q̇ < 0]]` of one joint at joint rate `qd` (with
+/// [`FrictionModel::Smooth`], `tanh(q̇/ε)` on each side instead of the step; zeros when
+/// friction is off). Shared with the batched regressor.
+pub(crate) fn friction_columns(qd: f64, friction: FrictionModel) -> [f64; 3] {
+    match friction {
+        FrictionModel::Off => [0.0; 3],
+        FrictionModel::Exact => [
+            qd,
+            f64::from(u8::from(qd > 0.0)),
+            f64::from(u8::from(qd < 0.0)),
+        ],
+        FrictionModel::Smooth { epsilon } => {
+            let t = (qd / epsilon).tanh();
+            if qd >= 0.0 {
+                [qd, t, 0.0]
+            } else {
+                [qd, 0.0, -t]
+            }
         }
     }
 }
@@ -251,4 +254,137 @@ pub fn regressor(
 ) -> Result<DMatrix<f64>> {
     let mut r = Regressor::new(model, options)?;
     Ok(r.compute(model, q, qd, qdd)?.clone())
+}
+
+/// Samples per call of the batched regressor when a log's regressors are stacked.
+const LOG_CHUNK: usize = 64;
+
+/// Doubles of regressor blocks held at once (8 MB): a robot so large that fewer blocks than
+/// lanes fit takes the single call, sample by sample.
+const LOG_BUDGET: usize = 1 << 20;
+
+/// The regressors of a whole log, a chunk of samples at a time through the batched kernel
+/// ([`batch::regressor`](crate::batch::regressor), the samples in SIMD lanes), each sample's
+/// `nq × n_params` block row-major. Inputs are checked as [`Regressor::compute`] checks them,
+/// sample by sample in order, so that a bad sample is reported as the single call reports it.
+pub(crate) struct LogRegressors<'a> {
+    model: &'a Model,
+    single: Regressor,
+    batch: Option<crate::batch::BatchData>,
+    /// Stacked `q`, `qd`, `qdd` of the current chunk.
+    inputs: [Vec<f64>; 3],
+    /// The chunk's blocks.
+    out: Vec<f64>,
+    /// The chunk's first sample and its count.
+    first: usize,
+    count: usize,
+    chunk: usize,
+}
+
+impl<'a> LogRegressors<'a> {
+    /// The stacker for `model` under `options` (the columns of [`Regressor::new`]).
+    pub(crate) fn new(model: &'a Model, options: DynamicsOptions) -> Result<Self> {
+        let single = Regressor::new(model, options)?;
+        let block = model.nq() * single.n_params();
+        let chunk = (LOG_BUDGET / block.max(1)).min(LOG_CHUNK);
+        let batch = crate::batch::BatchData::new(model);
+        let batch = (model.nq() > 0 && chunk >= batch.lanes()).then_some(batch);
+        Ok(Self {
+            model,
+            single,
+            batch,
+            inputs: Default::default(),
+            out: Vec::new(),
+            first: 0,
+            count: 0,
+            chunk,
+        })
+    }
+
+    /// The single regressor (its parameter set and size).
+    pub(crate) fn regressor(&self) -> &Regressor {
+        &self.single
+    }
+
+    /// `Y` of sample `s` of `(q, q̇, q̈)`, row-major `nq × n_params`. Samples are meant to be
+    /// asked for in order: asking past the current chunk computes the next one from `s`.
+    pub(crate) fn sample(
+        &mut self,
+        s: usize,
+        [q, qd, qdd]: [&[DVector<f64>]; 3],
+    ) -> Result<&[f64]> {
+        let (nq, p) = (self.model.nq(), self.single.n_params());
+        let Some(batch) = self.batch.as_mut() else {
+            return self.one(s, [q, qd, qdd]);
+        };
+        if !(self.first..self.first + self.count).contains(&s) {
+            // The valid samples from s on; the first invalid one starts a later chunk, which
+            // reports it.
+            check_sample(
+                self.model,
+                q[s].as_slice(),
+                qd[s].as_slice(),
+                qdd[s].as_slice(),
+            )?;
+            let end = (s + self.chunk).min(q.len());
+            let mut count = 1;
+            while s + count < end {
+                let k = s + count;
+                let ok = check_sample(
+                    self.model,
+                    q[k].as_slice(),
+                    qd[k].as_slice(),
+                    qdd[k].as_slice(),
+                );
+                if ok.is_err() {
+                    break;
+                }
+                count += 1;
+            }
+            for (buf, x) in self.inputs.iter_mut().zip([q, qd, qdd]) {
+                buf.clear();
+                buf.extend(x[s..s + count].iter().flat_map(|v| v.iter().copied()));
+            }
+            self.out.resize(count * nq * p, 0.0);
+            let [a, b, c] = &self.inputs;
+            let options = *self.single.options();
+            if crate::batch::regressor(self.model, batch, [a, b, c], &options, &mut self.out)
+                .is_err()
+            {
+                // Inputs so large that some block overflows: the single call, which leaves
+                // the overflow to the fit as it always did.
+                self.count = 0;
+                return self.one(s, [q, qd, qdd]);
+            }
+            (self.first, self.count) = (s, count);
+        }
+        let k = s - self.first;
+        Ok(&self.out[k * nq * p..(k + 1) * nq * p])
+    }
+
+    /// Sample `s` by the single call, into the buffer of blocks.
+    fn one(&mut self, s: usize, [q, qd, qdd]: [&[DVector<f64>]; 3]) -> Result<&[f64]> {
+        let (nq, p) = (self.model.nq(), self.single.n_params());
+        let y = self.single.compute(
+            self.model,
+            q[s].as_slice(),
+            qd[s].as_slice(),
+            qdd[s].as_slice(),
+        )?;
+        self.out.clear();
+        self.out
+            .extend((0..nq).flat_map(|k| (0..p).map(move |c| y[(k, c)])));
+        self.count = 0;
+        Ok(&self.out)
+    }
+}
+
+/// The input checks of [`Regressor::compute`].
+fn check_sample(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<()> {
+    model.check_q("q", q)?;
+    for (what, v) in [("qd", qd), ("qdd", qdd)] {
+        check_len(what, v.len(), model.nq())?;
+        check_finite(what, v)?;
+    }
+    Ok(())
 }

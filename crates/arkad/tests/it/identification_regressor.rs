@@ -180,3 +180,163 @@ fn base_regressor_reproduces_the_torques_at_new_states() {
         }
     }
 }
+
+/// The batched regressor (`arkad::batch::regressor`) against the single one, sample by
+/// sample, on every instruction set of this machine, for sample counts around the lane counts.
+/// Tolerance `‖ΔY‖∞ ≤ 1e-13·max(1, ‖Y‖∞)` per sample: the batch follows the single call's
+/// passes with the same sines and cosines; fused multiply-adds on the AVX paths and the
+/// subspaces read off as frame axes change the rounding by a few ulps per operation, grown
+/// along the chain.
+fn check_batch(model: &Model, options: DynamicsOptions, seed: u64) {
+    use arkad::batch::{self, BatchData, Isa};
+    let mut reg = Regressor::new(model, options).unwrap();
+    let (nq, p) = (model.nq(), reg.n_params());
+    let mut r = rng(seed);
+    let (lo, hi) = model.position_limits();
+    for isa in Isa::supported() {
+        let mut b = BatchData::with_isa(model, isa).unwrap();
+        for n in [1, 3, 4, 9, 17] {
+            let mut rows = [Vec::new(), Vec::new(), Vec::new()];
+            for s in 0..n {
+                rows[0].extend(random_in_limits(&mut r, lo.as_slice(), hi.as_slice()).iter());
+                let mut qd = random_vector(&mut r, nq, -2.0, 2.0);
+                if s % 3 == 0 {
+                    qd[0] = 0.0; // the Coulomb columns at rest
+                }
+                rows[1].extend(qd.iter());
+                rows[2].extend(random_vector(&mut r, nq, -3.0, 3.0).iter());
+            }
+            let mut out = vec![f64::NAN; n * nq * p];
+            batch::regressor(
+                model,
+                &mut b,
+                [&rows[0], &rows[1], &rows[2]],
+                &options,
+                &mut out,
+            )
+            .unwrap();
+            for (s, got) in out.chunks_exact(nq * p).enumerate() {
+                let x = |k: usize| &rows[k][s * nq..(s + 1) * nq];
+                let y = reg.compute(model, x(0), x(1), x(2)).unwrap();
+                let (mut err, mut size) = (0.0f64, 1.0f64);
+                for k in 0..nq {
+                    for c in 0..p {
+                        err = err.max((got[k * p + c] - y[(k, c)]).abs());
+                        size = size.max(y[(k, c)].abs());
+                    }
+                }
+                assert!(
+                    err <= 1e-13 * size,
+                    "{} {options:?} {isa:?} sample {s} of {n}: ‖ΔY‖∞ = {err:e}, ‖Y‖∞ = {size:e}",
+                    model.name()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn batched_regressor_equals_the_single_one() {
+    for (k, b) in BUILTINS.iter().enumerate() {
+        let model = robots::builtin(b.name).unwrap();
+        check_batch(&model, DynamicsOptions::FULL, 200 + k as u64);
+        check_batch(&model, DynamicsOptions::RIGID, 300 + k as u64);
+    }
+    let puma = robots::builtin("puma560").unwrap();
+    let smooth = DynamicsOptions {
+        motor_inertia: true,
+        friction: FrictionModel::Smooth { epsilon: 0.05 },
+    };
+    check_batch(&puma, smooth, 5);
+    // Mimic fingers, general axes and a prismatic joint; a tree with locked branches.
+    let panda = robots::find("panda").unwrap().full_model().unwrap();
+    check_batch(&panda, DynamicsOptions::FULL, 6);
+    let mobile = Model::from_urdf(arkad_testkit::urdf_path("mobile_arm")).unwrap();
+    check_batch(&mobile, DynamicsOptions::FULL, 7);
+}
+
+#[test]
+fn batched_regressor_rejects_bad_input() {
+    use arkad::batch::{self, BatchData};
+    let model = robots::builtin("planar2r").unwrap();
+    let mut b = BatchData::new(&model);
+    let p = Regressor::new(&model, DynamicsOptions::FULL)
+        .unwrap()
+        .n_params();
+    let (q, qd) = ([0.0; 4], [0.0, 0.0, f64::NAN, 0.0]);
+    let mut out = vec![0.0; 2 * 2 * p];
+    let e = batch::regressor(
+        &model,
+        &mut b,
+        [&q, &qd, &q],
+        &DynamicsOptions::FULL,
+        &mut out,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("configuration 1") && e.contains("qd"), "{e}");
+    let e = batch::regressor(
+        &model,
+        &mut b,
+        [&q, &q, &q],
+        &DynamicsOptions::FULL,
+        &mut out[1..],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("output"), "{e}");
+}
+
+/// The stacked observations of a log (built through the batched regressor, 64 samples a call)
+/// hold each sample's single regressor rows, slow joints dropped, to `1e-13·max(1, ‖Y‖∞)`;
+/// a bad sample in the middle of a chunk is reported as the single call reports it.
+#[test]
+fn observations_stack_the_single_regressor_of_every_sample() {
+    use arkad::identification::{Observations, Samples};
+    let model = robots::builtin("puma560").unwrap();
+    let options = DynamicsOptions::FULL;
+    let mut r = rng(11);
+    let (lo, hi) = model.position_limits();
+    let n = 150;
+    let vectors = |r: &mut _, lim: f64| -> Vec<DVector<f64>> {
+        (0..n).map(|_| random_vector(r, 6, -lim, lim)).collect()
+    };
+    let mut samples = Samples {
+        t: (0..n).map(|k| k as f64 * 1e-3).collect(),
+        q: (0..n)
+            .map(|_| random_in_limits(&mut r, lo.as_slice(), hi.as_slice()))
+            .collect(),
+        qd: vectors(&mut r, 2.0),
+        qdd: vectors(&mut r, 3.0),
+        tau: vectors(&mut r, 10.0),
+    };
+    let min_velocity = 0.3;
+    let obs = Observations::build(&model, options, &samples, min_velocity, |_, _| {}).unwrap();
+    let mut reg = Regressor::new(&model, options).unwrap();
+    let mut row = 0;
+    for s in 0..n {
+        let (q, qd, qdd) = (&samples.q[s], &samples.qd[s], &samples.qdd[s]);
+        let y = reg
+            .compute(&model, q.as_slice(), qd.as_slice(), qdd.as_slice())
+            .unwrap();
+        let size = y.amax().max(1.0);
+        for j in (0..6).filter(|&j| qd[j].abs() >= min_velocity) {
+            let err = (obs.y.row(row) - y.row(j)).amax();
+            assert!(err <= 1e-13 * size, "sample {s} joint {j}: {err:e}");
+            assert_eq!((obs.joint[row], obs.tau[row]), (j, samples.tau[s][j]));
+            row += 1;
+        }
+    }
+    assert_eq!(row, obs.rows());
+    samples.qdd[70][2] = f64::NAN;
+    let e = Observations::build(&model, options, &samples, 0.0, |_, _| {}).unwrap_err();
+    let single = reg
+        .compute(
+            &model,
+            samples.q[70].as_slice(),
+            samples.qd[70].as_slice(),
+            samples.qdd[70].as_slice(),
+        )
+        .unwrap_err();
+    assert_eq!(e.to_string(), single.to_string());
+}
