@@ -101,6 +101,37 @@ fn hot_paths_do_not_allocate() {
         let mut fresh = model.data();
         dynamics_does_not_allocate(&model, &mut fresh, q, Warm::Up);
         batch_kernels_do_not_allocate(&model, q);
+        batch_regressor_does_not_allocate(&model, q);
+    }
+}
+
+/// The batched dynamic regressor, on every instruction set, from its first call (it needs
+/// no sizing): groups of lanes and a padded remainder (11 samples).
+fn batch_regressor_does_not_allocate(model: &arkad::Model, q: &[f64]) {
+    use arkad::batch::{self, BatchData, Isa};
+    use arkad::dynamics::DynamicsOptions;
+    use arkad::identification::ParameterSet;
+    const N: usize = 11;
+    let nq = model.nq();
+    let q: Vec<f64> = q.iter().copied().cycle().take(N * nq).collect();
+    let (qd, qdd) = (vec![0.4; N * nq], vec![-0.2; N * nq]);
+    let mut y = vec![0.0; N * nq * ParameterSet::Full.count(model)];
+    for isa in Isa::supported() {
+        let mut b = BatchData::with_isa(model, isa).unwrap();
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        for o in [DynamicsOptions::FULL, DynamicsOptions::RIGID] {
+            let width = nq * ParameterSet::for_options(&o).count(model);
+            let out = &mut y[..N * width];
+            batch::regressor(model, &mut b, [&q, &qd, &qdd], &o, out).unwrap();
+        }
+        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        assert_eq!(
+            after - before,
+            0,
+            "{}: the batched regressor on {} allocated",
+            model.name(),
+            isa.name()
+        );
     }
 }
 
