@@ -4,7 +4,7 @@
 //! [`MAX_LINE_BYTES`] gets an error record `{"error": "…"}` like any other bad line, and the
 //! stream goes on. Lines are read as bytes, so no input ends the stream early.
 
-use std::io::{BufRead, BufWriter, Read, Write};
+use std::io::{BufRead, BufReader, BufWriter, Read, Write};
 
 use serde_json::{json, Value};
 
@@ -93,6 +93,92 @@ fn without_end_of_line(line: &[u8]) -> &[u8] {
     line.strip_suffix(b"\r").unwrap_or(line)
 }
 
+/// The error message of a line over [`MAX_LINE_BYTES`].
+fn too_long() -> String {
+    format!("the line is longer than {MAX_LINE_BYTES} bytes")
+}
+
+/// An input that can tell, without reading, whether a whole line is already in its buffer:
+/// what [`answer_groups`] gathers into one group.
+pub trait Buffered: BufRead {
+    /// Whether the next line is already read (reading it will not wait for more input).
+    fn has_line(&self) -> bool;
+}
+
+impl<R: Read> Buffered for BufReader<R> {
+    fn has_line(&self) -> bool {
+        self.buffer().contains(&b'\n')
+    }
+}
+
+impl Buffered for &[u8] {
+    fn has_line(&self) -> bool {
+        !self.is_empty()
+    }
+}
+
+/// One line of a group: its bytes (without the end of line), or the error record's message
+/// of a line too long to hold.
+pub type GroupLine<'a> = Result<&'a [u8], String>;
+
+/// Answers every line of `input`, a group at a time: one line read (waiting for it if need
+/// be), then the lines after it that are already read ([`Buffered::has_line`]), up to `max`;
+/// `answer` gives one JSON answer per line of the group, in order; the answers are written
+/// one JSON line each on `out` and flushed before the next group is read. A pipe fed line by
+/// line so gets each answer before it writes the next line; a file or a fast pipe is
+/// answered in groups.
+pub fn answer_groups(
+    mut input: impl Buffered,
+    out: impl Write,
+    max: usize,
+    mut answer: impl FnMut(&[GroupLine]) -> Vec<Value>,
+) -> CliResult {
+    let mut out = BufWriter::new(out);
+    let (mut lines, mut long): (Vec<Vec<u8>>, Vec<bool>) = (Vec::new(), Vec::new());
+    let mut ended = false;
+    while !ended {
+        let mut n = 0;
+        loop {
+            if n == lines.len() {
+                lines.push(Vec::new());
+                long.push(false);
+            }
+            match read_line(&mut input, &mut lines[n])? {
+                LineRead::End => {
+                    ended = true;
+                    break;
+                }
+                LineRead::Line => long[n] = false,
+                LineRead::TooLong => long[n] = true,
+            }
+            n += 1;
+            if n >= max || !input.has_line() {
+                break;
+            }
+        }
+        if n == 0 {
+            break;
+        }
+        let group: Vec<GroupLine> = lines[..n]
+            .iter()
+            .zip(&long)
+            .map(|(line, &long)| {
+                if long {
+                    Err(too_long())
+                } else {
+                    Ok(without_end_of_line(line))
+                }
+            })
+            .collect();
+        for reply in answer(&group) {
+            serde_json::to_writer(&mut out, &reply).map_err(|e| CliError::Output(e.to_string()))?;
+            writeln!(out)?;
+        }
+        out.flush()?;
+    }
+    Ok(())
+}
+
 /// Answers every line of `input` with `answer` (given the line's bytes, without the end of
 /// line), one JSON line each on `out`, in order.
 pub fn answer_lines(
@@ -106,9 +192,7 @@ pub fn answer_lines(
         let reply = match read_line(&mut input, &mut line)? {
             LineRead::End => break,
             LineRead::Line => answer(without_end_of_line(&line)),
-            LineRead::TooLong => {
-                error_record(format!("the line is longer than {MAX_LINE_BYTES} bytes"))
-            }
+            LineRead::TooLong => error_record(too_long()),
         };
         serde_json::to_writer(&mut out, &reply).map_err(|e| CliError::Output(e.to_string()))?;
         writeln!(out)?;
@@ -133,6 +217,51 @@ mod tests {
             .lines()
             .map(|l| serde_json::from_str(l).unwrap())
             .collect()
+    }
+
+    /// The groups `answer_groups` makes of `input` (their sizes) and the answers.
+    fn groups(input: impl Buffered, max: usize) -> (Vec<usize>, Vec<Value>) {
+        let (mut sizes, mut out) = (Vec::new(), Vec::new());
+        answer_groups(input, &mut out, max, |lines| {
+            sizes.push(lines.len());
+            lines
+                .iter()
+                .map(
+                    |l| match l.clone().and_then(|l| line_text(l).map(str::to_owned)) {
+                        Ok(text) => json!({ "echo": text }),
+                        Err(e) => error_record(e),
+                    },
+                )
+                .collect()
+        })
+        .unwrap();
+        let answers = String::from_utf8(out)
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+        (sizes, answers)
+    }
+
+    #[test]
+    fn groups_hold_the_lines_already_read() {
+        // All of a slice is read: groups of `max`.
+        let (sizes, a) = groups(&b"a\nb\n\nc\nd"[..], 2);
+        assert_eq!(sizes, [2, 2, 1]);
+        assert_eq!(a.len(), 5);
+        assert_eq!((&a[0]["echo"], &a[4]["echo"]), (&json!("a"), &json!("d")));
+        assert!(a[2]["error"].as_str().unwrap().starts_with("empty line"));
+        // A buffer of 4 bytes holds "a\nb\n", then "cc\nd", then "d\n": a group ends where
+        // the buffer has no whole line.
+        let reader = BufReader::with_capacity(4, &b"a\nb\ncc\ndd\n"[..]);
+        let (sizes, a) = groups(reader, 64);
+        assert_eq!(sizes, [2, 1, 1]);
+        assert_eq!(a[3]["echo"], "dd");
+        let mut input = vec![b'x'; MAX_LINE_BYTES + 1];
+        input.extend_from_slice(b"\nnext\n");
+        let (_, a) = groups(&input[..], 64);
+        assert!(a[0]["error"].as_str().unwrap().contains("longer than"));
+        assert_eq!(a[1]["echo"], "next");
     }
 
     #[test]

@@ -14,6 +14,7 @@ pub mod dynamics;
 pub mod ik;
 pub mod otg;
 pub mod parallel;
+pub mod regressor;
 pub mod serial;
 pub mod topp;
 pub mod trajectory;

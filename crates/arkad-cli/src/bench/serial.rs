@@ -109,6 +109,9 @@ pub fn measure(model: &Model, iters: usize, reps: usize) -> Result<Timings, CliE
         iters,
         reps,
     ));
+    if has_dynamics {
+        results.extend(super::regressor::measure(model, &states, iters, reps));
+    }
     let ik_targets = super::ik::targets(model, &pool)?;
     if let Some(analytic) = AnalyticSolver::detect(model) {
         let seed: Vec<f64> = model.neutral().iter().copied().collect();

@@ -13,6 +13,7 @@ mod cli;
 mod cli_calibrate;
 mod cli_collision;
 mod cli_collision_uses;
+mod cli_eval_batch;
 mod cli_geometry;
 mod cli_hardening;
 mod cli_ik_algebraic;

@@ -195,7 +195,8 @@ pub fn run(args: Args) -> CliResult {
 
 /// The dynamics keys of one `arkad eval` request: `M`, `g`, `rnea` and `h`, `C`, `friction`
 /// (needs qd, qdd as listed), `aba` (needs qd, tau). `friction` is −τ_f, the torque friction
-/// exerts on the joints.
+/// exerts on the joints. `pre` holds what the group's batched calls computed for this line
+/// (M, h, τ, q̈); the rest, and what they did not compute, come from the single calls.
 #[allow(clippy::too_many_arguments)]
 pub fn eval_keys(
     model: &Model,
@@ -205,21 +206,24 @@ pub fn eval_keys(
     qdd: Option<&[f64]>,
     tau: Option<&[f64]>,
     rigid: bool,
+    pre: &crate::commands::eval::Batched,
     reply: &mut Map<String, Value>,
 ) -> Result<(), String> {
     let o = options(rigid);
     let e = |e: arkad::Error| e.to_string();
     let v = |x: &DVector<f64>| json!(x.as_slice());
-    reply.insert(
-        "M".into(),
-        json!(matrix_rows(crba(model, data, q, &o).map_err(e)?)),
-    );
+    let m = match pre.m {
+        Some(m) => json!(m.chunks_exact(model.nq().max(1)).collect::<Vec<_>>()),
+        None => json!(matrix_rows(crba(model, data, q, &o).map_err(e)?)),
+    };
+    reply.insert("M".into(), m);
     reply.insert("g".into(), v(gravity(model, data, q).map_err(e)?));
     if let Some(qd) = qd {
-        reply.insert(
-            "h".into(),
-            v(nonlinear_effects(model, data, q, qd).map_err(e)?),
-        );
+        let h = match pre.h {
+            Some(h) => json!(h),
+            None => v(nonlinear_effects(model, data, q, qd).map_err(e)?),
+        };
+        reply.insert("h".into(), h);
         reply.insert(
             "C".into(),
             json!(matrix_rows(coriolis(model, data, q, qd).map_err(e)?)),
@@ -231,16 +235,18 @@ pub fn eval_keys(
                 .clone()),
         );
         if let Some(qdd) = qdd {
-            reply.insert(
-                "rnea".into(),
-                v(rnea(model, data, q, qd, qdd, &o).map_err(e)?),
-            );
+            let tau = match pre.rnea {
+                Some(t) => json!(t),
+                None => v(rnea(model, data, q, qd, qdd, &o).map_err(e)?),
+            };
+            reply.insert("rnea".into(), tau);
         }
         if let Some(tau) = tau {
-            reply.insert(
-                "aba".into(),
-                v(aba(model, data, q, qd, tau, &o).map_err(e)?),
-            );
+            let qdd = match pre.aba {
+                Some(a) => json!(a),
+                None => v(aba(model, data, q, qd, tau, &o).map_err(e)?),
+            };
+            reply.insert("aba".into(), qdd);
         }
     }
     Ok(())

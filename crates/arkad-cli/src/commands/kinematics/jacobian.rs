@@ -158,21 +158,32 @@ pub fn run(args: Args) -> CliResult {
 
 /// The differential-kinematics keys of `arkad eval` at `q` (and `qd`, `qdd` when given):
 /// `jacobian`, `manipulability`, `singular_values`, and with `qd` `jacobian_dot`, `ee_twist`,
-/// and with both `ee_acceleration`. Matrices are row-major nested lists.
+/// and with both `ee_acceleration`. Matrices are row-major nested lists. `batched` is the
+/// Jacobian (6 × nq, row-major) when the group's batched call computed it (lines without
+/// `qd`: with it, J comes with J̇).
 pub fn eval_keys(
     model: &Model,
     data: &mut Data,
     q: &[f64],
     qd: Option<&[f64]>,
     qdd: Option<&[f64]>,
+    batched: Option<&[f64]>,
     reply: &mut Map<String, Value>,
 ) -> Result<(), String> {
     let err = |e: arkad::Error| e.to_string();
-    match qd {
-        Some(qd) => {
+    match (qd, batched) {
+        (Some(qd), _) => {
             compute_ee_jacobian_dot(model, data, q, qd).map_err(err)?;
         }
-        None => {
+        (None, Some(rows)) => {
+            let j = &mut data.jacobian.ee;
+            for (r, row) in rows.chunks_exact(j.ncols().max(1)).enumerate() {
+                for (c, x) in row.iter().enumerate() {
+                    j[(r, c)] = *x;
+                }
+            }
+        }
+        (None, None) => {
             compute_ee_jacobian(model, data, q).map_err(err)?;
         }
     }
