@@ -23,10 +23,10 @@
 //! Appl. 309, Thm. 5; Dedieu & Tisseur 2003 for the homogeneous form; Frobenius norms). It is
 //! infinite at a double root — two solutions merging at a singular configuration.
 
-use nalgebra::{Matrix6, Vector3, Vector6};
+use nalgebra::{Matrix6, SVector, Vector3, Vector6};
 
 use super::chain::DhChain;
-use super::elimination::{sigma_at, sigma_at_derivative, Elimination, Matrix12};
+use super::elimination::{sigma_at, Elimination, Matrix12};
 use super::equations::{phi, phi2, Coefficients, EQUATIONS};
 use crate::spatial::{log_so3, Transform};
 
@@ -37,6 +37,11 @@ const NEWTON_TOLERANCE: f64 = 1e-15;
 /// A Newton step longer than this (rad) means the start was not near a solution.
 const NEWTON_MAX_STEP: f64 = 0.5;
 
+/// Inverse-iteration steps for each null vector: from a start with a component along the null
+/// vector, each step multiplies the error by `σ₁₂/σ₁₁` (about 1e-8 at a root computed to 10
+/// digits), so two reach round-off.
+const INVERSE_ITERATIONS: usize = 2;
+
 /// All six DH angles of one root, before the final check.
 #[derive(Debug, Clone, Copy)]
 pub struct Candidate {
@@ -44,14 +49,37 @@ pub struct Candidate {
     pub theta: [f64; 6],
     /// κ of the module docs (rad per unit relative perturbation).
     pub condition: f64,
-    /// Second smallest over largest singular value of `Σ̃(θ₃)`: near 0 when two solutions share
-    /// θ₃ and the null vector is not unique.
-    pub gap: f64,
 }
 
-/// Condition and gap of `Σ̃` at the half angle `half` (also used by tests on the generating
-/// configuration).
-pub fn conditioning(sigma: &[Matrix12; 3], half: f64) -> (f64, f64, nalgebra::SVector<f64, 12>) {
+/// The Frobenius norms of `Σ₀, Σ₁, Σ₂`, for κ.
+pub fn norms(sigma: &[Matrix12; 3]) -> [f64; 3] {
+    std::array::from_fn(|k| sigma[k].norm())
+}
+
+/// κ of the module docs for unit left and right null vectors `u`, `v` of `Σ̃(half)`.
+fn condition_number(
+    sigma: &[Matrix12; 3],
+    norms: &[f64; 3],
+    half: f64,
+    u: &SVector<f64, 12>,
+    v: &SVector<f64, 12>,
+) -> f64 {
+    let (sn, cs) = half.sin_cos();
+    let scale = norms[2] * sn * sn + norms[1] * (sn * cs).abs() + norms[0] * cs * cs;
+    // uᵀ·Σ̃′(h)·v without forming Σ̃′.
+    let d = (2.0 * sn * cs * u.dot(&(sigma[2] * v)) + (cs * cs - sn * sn) * u.dot(&(sigma[1] * v))
+        - 2.0 * sn * cs * u.dot(&(sigma[0] * v)))
+    .abs();
+    if d > 0.0 {
+        2.0 * scale / d
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Condition and gap of `Σ̃` at the half angle `half` by its singular value decomposition (the
+/// reference measure, for tests on the generating configuration).
+pub fn conditioning(sigma: &[Matrix12; 3], half: f64) -> (f64, f64, SVector<f64, 12>) {
     let m = sigma_at(sigma, half);
     let svd = m.svd(true, true);
     let sv = svd.singular_values;
@@ -61,31 +89,133 @@ pub fn conditioning(sigma: &[Matrix12; 3], half: f64) -> (f64, f64, nalgebra::SV
     let smax = sv[order[11]];
     let u = svd.u.expect("requested").column(kmin).into_owned();
     let v = svd.v_t.expect("requested").row(kmin).transpose();
-    let (sn, cs) = half.sin_cos();
-    let scale =
-        sigma[2].norm() * sn * sn + sigma[1].norm() * (sn * cs).abs() + sigma[0].norm() * cs * cs;
-    let d = (u.transpose() * sigma_at_derivative(sigma, half) * v)[(0, 0)].abs();
-    let condition = if d > 0.0 {
-        2.0 * scale / d
-    } else {
-        f64::INFINITY
-    };
+    let condition = condition_number(sigma, &norms(sigma), half, &u, &v);
     let gap = if smax > 0.0 { sv[k2] / smax } else { 0.0 };
     (condition, gap, v)
 }
 
+/// The LU factors of a 12 × 12 matrix with partial pivoting (Golub & Van Loan 2013, Alg.
+/// 3.4.1); an exactly zero pivot is replaced by `ε·max|m_ij|`, so that the nearly singular
+/// matrices of inverse iteration always factor.
+struct Lu12 {
+    lu: [[f64; 12]; 12],
+    /// Row i of the factors is row `perm[i]` of the matrix.
+    perm: [usize; 12],
+}
+
+impl Lu12 {
+    fn new(m: &Matrix12) -> Self {
+        let mut lu = [[0.0; 12]; 12];
+        let mut big = 0.0_f64;
+        for (i, row) in lu.iter_mut().enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = m[(i, j)];
+                big = big.max(x.abs());
+            }
+        }
+        let tiny = f64::EPSILON * big.max(f64::MIN_POSITIVE);
+        let mut perm: [usize; 12] = std::array::from_fn(|i| i);
+        for k in 0..12 {
+            let p = (k..12)
+                .max_by(|&a, &b| lu[a][k].abs().total_cmp(&lu[b][k].abs()))
+                .expect("nonempty");
+            lu.swap(k, p);
+            perm.swap(k, p);
+            if lu[k][k] == 0.0 {
+                lu[k][k] = tiny;
+            }
+            let pivot = lu[k][k];
+            let (upper, lower) = lu.split_at_mut(k + 1);
+            let row_k = &upper[k];
+            for row in lower.iter_mut() {
+                let l = row[k] / pivot;
+                row[k] = l;
+                for j in k + 1..12 {
+                    row[j] -= l * row_k[j];
+                }
+            }
+        }
+        Self { lu, perm }
+    }
+
+    /// x with `M·x = b`.
+    fn solve(&self, b: &SVector<f64, 12>) -> SVector<f64, 12> {
+        let mut x = SVector::<f64, 12>::from_fn(|i, _| b[self.perm[i]]);
+        for i in 0..12 {
+            let mut s = x[i];
+            for j in 0..i {
+                s -= self.lu[i][j] * x[j];
+            }
+            x[i] = s;
+        }
+        for i in (0..12).rev() {
+            let mut s = x[i];
+            for j in i + 1..12 {
+                s -= self.lu[i][j] * x[j];
+            }
+            x[i] = s / self.lu[i][i];
+        }
+        x
+    }
+
+    /// x with `Mᵀ·x = b`.
+    fn solve_transpose(&self, b: &SVector<f64, 12>) -> SVector<f64, 12> {
+        let mut w = *b;
+        for i in 0..12 {
+            let mut s = w[i];
+            for j in 0..i {
+                s -= self.lu[j][i] * w[j];
+            }
+            w[i] = s / self.lu[i][i];
+        }
+        for i in (0..12).rev() {
+            let mut s = w[i];
+            for j in i + 1..12 {
+                s -= self.lu[j][i] * w[j];
+            }
+            w[i] = s;
+        }
+        let mut x = SVector::<f64, 12>::zeros();
+        for i in 0..12 {
+            x[self.perm[i]] = w[i];
+        }
+        x
+    }
+}
+
+/// Unit right and left null vectors `(v, u)` of `Σ̃(half)` by inverse iteration on its LU
+/// factors (Golub & Van Loan 2013, §7.6.1), from a fixed start: a dozen triangular solves
+/// instead of a singular value decomposition.
+fn null_vectors(sigma: &[Matrix12; 3], half: f64) -> (SVector<f64, 12>, SVector<f64, 12>) {
+    let lu = Lu12::new(&sigma_at(sigma, half));
+    // Any start not orthogonal to the null vectors; an irregular one avoids the equations'
+    // symmetries.
+    let start = SVector::<f64, 12>::from_fn(|i, _| 0.5 + (0.618_034 * (i + 1) as f64).fract());
+    let (mut v, mut u) = (start.normalize(), start.normalize());
+    for _ in 0..INVERSE_ITERATIONS {
+        v = lu.solve(&v);
+        v /= v.norm();
+        u = lu.solve_transpose(&u);
+        u /= u.norm();
+    }
+    (v, u)
+}
+
 /// The six angles for the root `half = θ₃/2`, refined; `None` when Newton's method does not
-/// converge from the back-substituted start.
+/// converge from the back-substituted start. `norms` are [`norms`] of `sigma`.
+#[allow(clippy::too_many_arguments)]
 pub fn back_substitute(
     chain: &DhChain,
     hand: &Transform,
     sigma: &[Matrix12; 3],
+    norms: &[f64; 3],
     lhs: &[Coefficients; 3],
     rhs: &Coefficients,
     elim: &Elimination,
     half: f64,
 ) -> Option<Candidate> {
-    let (condition, gap, v) = conditioning(sigma, half);
+    let (v, u) = null_vectors(sigma, half);
+    let condition = condition_number(sigma, norms, half, &u, &v);
     let theta3 = 2.0 * half;
     // θ₄ from ratios v[3(i+1)+j] / v[3i+j], θ₅ from v[3i+j+1] / v[3i+j].
     let mut best4 = (0.0, 0.0, -1.0);
@@ -130,11 +260,7 @@ pub fn back_substitute(
     let t15 = (0..5).fold(Transform::identity(), |t, i| t * chain.link(i, theta[i]));
     let r6 = (t15.inverse() * hand * chain.link(5, 0.0).inverse()).rotation;
     theta[5] = r6[(1, 0)].atan2(r6[(0, 0)]);
-    refine(chain, hand, &mut theta).then_some(Candidate {
-        theta,
-        condition,
-        gap,
-    })
+    refine(chain, hand, &mut theta).then_some(Candidate { theta, condition })
 }
 
 /// Newton-Raphson on `A₁⋯A₆ = H` (module docs, step 4); false when it diverges.

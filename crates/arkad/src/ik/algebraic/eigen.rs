@@ -17,11 +17,11 @@
 //! ```
 //!
 //! (Gohberg, Lancaster & Rodman, *Matrix Polynomials*, 1982, §1.1; Manocha & Canny 1994,
-//! eq. 15), computed by the real Schur form (Francis QR iterations, nalgebra's `Schur`).
-
-use nalgebra::{Complex, SMatrix};
+//! eq. 15), computed by Francis QR iterations on its Hessenberg form, eigenvalues only
+//! ([`francis`](super::francis)).
 
 use super::elimination::{sigma_at, Matrix12};
+use super::francis;
 
 /// The most real roots (the degree of `det Σ` is 24).
 pub const MAX_ROOTS: usize = 24;
@@ -68,62 +68,63 @@ fn norm1(m: &Matrix12) -> f64 {
 
 /// The real roots θ₃/2 of `det Σ = 0` (see the module docs).
 pub fn roots(sigma: &[Matrix12; 3]) -> Result<Roots, RootFailure> {
+    // (rcond, h₀, N₀⁻¹) of the best shift so far.
     let mut best: Option<(f64, f64, Matrix12)> = None;
     for &h0 in &SHIFTS {
         let n0 = sigma_at(sigma, h0);
-        let rcond = match n0.try_inverse() {
+        let (rcond, inv) = match n0.try_inverse() {
             Some(inv) => {
                 let n = norm1(&n0) * norm1(&inv);
                 if n.is_finite() && n > 0.0 {
-                    1.0 / n
+                    (1.0 / n, inv)
                 } else {
-                    0.0
+                    (0.0, inv)
                 }
             }
-            None => 0.0,
+            None => (0.0, Matrix12::zeros()),
         };
         if best.as_ref().is_none_or(|b| rcond > b.0) {
-            best = Some((rcond, h0, n0));
+            best = Some((rcond, h0, inv));
         }
         if rcond >= GOOD_RCOND {
             break;
         }
     }
-    let (rcond, h0, n0) = best.expect("at least one shift");
+    let (rcond, h0, inv) = best.expect("at least one shift");
     if !(rcond >= SINGULAR_RCOND) {
         return Err(RootFailure::SingularPencil(rcond));
     }
     let quarter = std::f64::consts::FRAC_PI_4;
+    let n0 = sigma_at(sigma, h0);
     let n2 = sigma_at(sigma, h0 + 2.0 * quarter);
     let n1 = sigma_at(sigma, h0 + quarter) * 2.0 - n0 - n2;
-    let lu = n0.lu();
-    let (Some(a), Some(b)) = (lu.solve(&n2), lu.solve(&n1)) else {
-        return Err(RootFailure::SingularPencil(rcond));
-    };
-    let mut c = SMatrix::<f64, 24, 24>::zeros();
+    let a = inv * n2;
+    let b = inv * n1;
+    let mut c = [[0.0; 24]; 24];
     for i in 0..12 {
-        c[(i, 12 + i)] = 1.0;
+        c[i][12 + i] = 1.0;
+        for j in 0..12 {
+            c[12 + i][j] = -a[(i, j)];
+            c[12 + i][12 + j] = -b[(i, j)];
+        }
     }
-    c.fixed_view_mut::<12, 12>(12, 0).copy_from(&(-a));
-    c.fixed_view_mut::<12, 12>(12, 12).copy_from(&(-b));
-    let schur = nalgebra::linalg::Schur::try_new(c, f64::EPSILON, 10_000)
-        .ok_or(RootFailure::NoConvergence)?;
-    let eig = schur.complex_eigenvalues();
+    let mut eig = [(0.0, 0.0); 24];
+    francis::eigenvalues(&mut c, &mut eig).map_err(|_| RootFailure::NoConvergence)?;
     let mut out = Roots {
         half: [0.0; MAX_ROOTS],
         len: 0,
         leading_rcond: rcond,
     };
-    for y in eig.iter() {
-        if is_real(y) {
+    for &(re, im) in &eig {
+        if is_real(re, im) {
             // ψ = arccot y in (0, π).
-            out.half[out.len] = h0 + 1.0_f64.atan2(y.re);
+            out.half[out.len] = h0 + 1.0_f64.atan2(re);
             out.len += 1;
         }
     }
     Ok(out)
 }
 
-fn is_real(y: &Complex<f64>) -> bool {
-    y.im >= 0.0 && y.im <= REAL_TOLERANCE * (1.0 + y.norm())
+fn is_real(re: f64, im: f64) -> bool {
+    im >= 0.0 && im <= REAL_TOLERANCE * (1.0 + re.hypot(im))
 }

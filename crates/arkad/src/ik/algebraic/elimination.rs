@@ -122,9 +122,3 @@ pub fn sigma_at(s: &[Matrix12; 3], half: f64) -> Matrix12 {
     let (sn, cs) = half.sin_cos();
     s[2] * (sn * sn) + s[1] * (sn * cs) + s[0] * (cs * cs)
 }
-
-/// The derivative of [`sigma_at`] with respect to the half angle.
-pub fn sigma_at_derivative(s: &[Matrix12; 3], half: f64) -> Matrix12 {
-    let (sn, cs) = half.sin_cos();
-    s[2] * (2.0 * sn * cs) + s[1] * (cs * cs - sn * sn) - s[0] * (2.0 * sn * cs)
-}

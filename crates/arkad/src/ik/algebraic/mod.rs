@@ -7,7 +7,8 @@
 //! | the arm as a standard DH chain | [`chain`] | Denavit & Hartenberg 1955 |
 //! | the 14 Raghavan-Roth equations, coefficients by exact trigonometric interpolation | [`equations`] | Raghavan & Roth 1993, eqs. 9–14 |
 //! | elimination of θ₁, θ₂, half-angle substitution, the 12 × 12 quadratic `Σ(x₃)` | [`elimination`] | Manocha & Canny 1994, eqs. 4–5, 14 |
-//! | shifted half angle, 24 × 24 companion matrix, real Schur form | [`eigen`] | Manocha & Canny 1994, eqs. 15–17 |
+//! | shifted half angle, 24 × 24 companion matrix | [`eigen`] | Manocha & Canny 1994, eqs. 15–17 |
+//! | its eigenvalues: Hessenberg form, Francis double-shift QR | [`francis`] | Golub & Van Loan 2013, Alg. 7.4.2, 7.5.1–7.5.2 |
 //! | θ₄, θ₅ from the null vector, θ₁, θ₂ by least squares, θ₆, Newton steps | [`backsubstitute`] | Manocha & Canny 1994, §V |
 //!
 //! Every candidate is then checked by the model's own forward kinematics: only configurations
@@ -44,6 +45,7 @@ pub mod chain;
 pub mod eigen;
 pub mod elimination;
 pub mod equations;
+pub mod francis;
 
 use std::fmt;
 
@@ -258,6 +260,8 @@ struct System {
     rhs: Coefficients,
     elim: elimination::Elimination,
     sigma: [Matrix12; 3],
+    /// Frobenius norms of `sigma`, for the roots' condition numbers.
+    norms: [f64; 3],
 }
 
 impl AlgebraicSolver {
@@ -299,6 +303,7 @@ impl AlgebraicSolver {
             hand,
             rhs,
             elim,
+            norms: backsubstitute::norms(&sigma),
             sigma,
         }
     }
@@ -366,6 +371,7 @@ impl AlgebraicSolver {
                 &self.chain,
                 &sys.hand,
                 &sys.sigma,
+                &sys.norms,
                 &self.lhs,
                 &sys.rhs,
                 &sys.elim,
