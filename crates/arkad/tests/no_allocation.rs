@@ -76,6 +76,7 @@ fn hot_paths_do_not_allocate() {
     parallel_hot_paths_do_not_allocate();
     collision_queries_do_not_allocate();
     otg_does_not_allocate();
+    algebraic_ik_does_not_allocate();
     for b in BUILTINS {
         let model = builtin(b.name).unwrap();
         let mut data = model.data();
@@ -401,6 +402,28 @@ fn ik_does_not_allocate(model: &arkad::Model, data: &mut arkad::Data, neutral: &
         let after = ALLOCATIONS.load(Ordering::SeqCst);
         assert_eq!(after - before, 0, "{} {method}: IK allocated", model.name());
     }
+}
+
+/// The algebraic IK of a general 6R arm: elimination, eigenvalues, back-substitution, Newton
+/// steps and the forward-kinematics check, all on the stack or in `Data`.
+fn algebraic_ik_does_not_allocate() {
+    use arkad::ik::algebraic::{AlgebraicSolutions, AlgebraicSolver, AlgebraicStatus};
+    let model = builtin("manocha-canny").unwrap();
+    let mut data = model.data();
+    data.reserve_all();
+    let q = [0.3, -0.7, 1.1, 0.4, -1.3, 0.9];
+    let target = arkad::kinematics::ee_pose(&model, &mut data, &q).unwrap();
+    let solver = AlgebraicSolver::new(&model).unwrap();
+    let mut out = AlgebraicSolutions::new();
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for _ in 0..3 {
+        solver
+            .solve(&model, &mut data, &target, &[0.0; 6], &mut out)
+            .unwrap();
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert_eq!(out.status(), AlgebraicStatus::Solved);
+    assert_eq!(after - before, 0, "the algebraic IK allocated");
 }
 
 /// The parallel robots' hot paths: inverse kinematics, Newton's direct kinematics, the

@@ -165,20 +165,30 @@ fn random_arms_return_the_generating_configuration() {
             .unwrap();
         check_residuals(&model, &target, &out, &format!("case {case}"));
         total_solutions += out.len();
-        let hit = out.iter().any(|s| wrapped_equal(s.q(), &q, 1e-6));
+        let hit = out.iter().find(|s| wrapped_equal(s.q(), &q, 1e-6));
         let c = solver.conditioning(&target, &q).unwrap();
         if well_conditioned(&c) {
+            let Some(hit) = hit else {
+                panic!(
+                    "case {case}: q = {q:?} missing; {:?}; {:?}; {} solutions",
+                    c,
+                    out.diagnostics(),
+                    out.len()
+                );
+            };
+            // The solve's κ (null vectors by inverse iteration at the computed root) is the
+            // reference's (singular vectors at the exact root) to first order: 1e-3 relative
+            // leaves room for the root's error times κ's derivative.
             assert!(
-                hit,
-                "case {case}: q = {q:?} missing; {:?}; {:?}; {} solutions",
-                c,
-                out.diagnostics(),
-                out.len()
+                (hit.condition - c.condition).abs() <= 1e-3 * c.condition,
+                "case {case}: κ {} vs {}",
+                hit.condition,
+                c.condition
             );
         } else {
             ill += 1;
         }
-        found += usize::from(hit);
+        found += usize::from(hit.is_some());
         assert!(
             out.len() <= 16 && out.len().is_multiple_of(2) || !well_conditioned(&c),
             "case {case}: {} solutions",

@@ -116,22 +116,25 @@ impl Lu12 {
         let tiny = f64::EPSILON * big.max(f64::MIN_POSITIVE);
         let mut perm: [usize; 12] = std::array::from_fn(|i| i);
         for k in 0..12 {
-            let p = (k..12)
-                .max_by(|&a, &b| lu[a][k].abs().total_cmp(&lu[b][k].abs()))
-                .expect("nonempty");
+            let mut p = k;
+            for i in k + 1..12 {
+                if lu[i][k].abs() > lu[p][k].abs() {
+                    p = i;
+                }
+            }
             lu.swap(k, p);
             perm.swap(k, p);
             if lu[k][k] == 0.0 {
                 lu[k][k] = tiny;
             }
-            let pivot = lu[k][k];
             let (upper, lower) = lu.split_at_mut(k + 1);
             let row_k = &upper[k];
+            let pivot = row_k[k];
             for row in lower.iter_mut() {
                 let l = row[k] / pivot;
                 row[k] = l;
-                for j in k + 1..12 {
-                    row[j] -= l * row_k[j];
+                for (x, y) in row[k + 1..].iter_mut().zip(&row_k[k + 1..]) {
+                    *x -= l * y;
                 }
             }
         }

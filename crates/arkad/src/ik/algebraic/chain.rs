@@ -42,6 +42,8 @@ pub struct DhChain {
     pub world_from_base: Transform,
     /// `frame6_from_ee`: the end effector in DH frame 6, translation in metres.
     pub frame6_from_ee: Transform,
+    /// `(sin α_i, cos α_i)`, computed once: every solve evaluates hundreds of link transforms.
+    twist_sin_cos: [(f64, f64); 6],
 }
 
 impl DhChain {
@@ -95,6 +97,7 @@ impl DhChain {
         }
         let world_from_frame6 = frame(&x_prev, &z[5], &o_prev);
         Ok(Self {
+            twist_sin_cos: alpha.map(f64::sin_cos),
             a,
             alpha,
             d,
@@ -107,7 +110,7 @@ impl DhChain {
 
     /// `A_i(θ)` (i = 0…5 here), translation in units of the scale.
     pub fn link(&self, i: usize, theta: f64) -> Transform {
-        dh_transform(theta, self.d[i], self.a[i], self.alpha[i])
+        dh_transform_sin_cos(theta, self.d[i], self.a[i], self.twist_sin_cos[i])
     }
 
     /// `A₁(θ₁)⋯A₆(θ₆)` (frame 0 to frame 6), translation in units of the scale.
@@ -130,8 +133,12 @@ impl DhChain {
 
 /// `Rz(θ)·Tz(d)·Tx(a)·Rx(α)`.
 pub fn dh_transform(theta: f64, d: f64, a: f64, alpha: f64) -> Transform {
+    dh_transform_sin_cos(theta, d, a, alpha.sin_cos())
+}
+
+/// [`dh_transform`] with the twist given by `(sin α, cos α)`.
+fn dh_transform_sin_cos(theta: f64, d: f64, a: f64, (sa, ca): (f64, f64)) -> Transform {
     let (s, c) = theta.sin_cos();
-    let (sa, ca) = alpha.sin_cos();
     // Siciliano et al. 2009, eq. 2.52.
     let r = Matrix3::new(c, -s * ca, s * sa, s, c * ca, -c * sa, 0.0, sa, ca);
     Transform::from_parts(

@@ -41,26 +41,27 @@ pub fn hessenberg<const N: usize>(a: &mut [[f64; N]; N]) {
         for row in a.iter_mut().skip(k + 2) {
             row[k] = 0.0;
         }
-        // A ← P·A on rows k+1.., columns k+1..
-        for j in k + 1..N {
-            let mut s = 0.0;
-            for i in k + 1..N {
-                s += v[i] * a[i][j];
+        // A ← P·A on rows k+1.., columns k+1..: w = vᵀA, then A −= β·v·w, both along rows
+        // (contiguous in memory).
+        let mut w = [0.0; N];
+        for (row, &vi) in a[k + 1..].iter().zip(&v[k + 1..]) {
+            for (wj, x) in w[k + 1..].iter_mut().zip(&row[k + 1..]) {
+                *wj += vi * x;
             }
-            s *= beta;
-            for i in k + 1..N {
-                a[i][j] -= s * v[i];
+        }
+        for (row, &vi) in a[k + 1..].iter_mut().zip(&v[k + 1..]) {
+            let bv = beta * vi;
+            for (x, wj) in row[k + 1..].iter_mut().zip(&w[k + 1..]) {
+                *x -= bv * wj;
             }
         }
         // A ← A·P on columns k+1.., every row.
+        let vk = &v[k + 1..];
         for row in a.iter_mut() {
-            let mut s = 0.0;
-            for j in k + 1..N {
-                s += row[j] * v[j];
-            }
-            s *= beta;
-            for j in k + 1..N {
-                row[j] -= s * v[j];
+            let tail = &mut row[k + 1..];
+            let s = beta * tail.iter().zip(vk).map(|(x, y)| x * y).sum::<f64>();
+            for (x, y) in tail.iter_mut().zip(vk) {
+                *x -= s * y;
             }
         }
     }
@@ -118,29 +119,36 @@ fn francis_step<const N: usize>(h: &mut [[f64; N]; N], lo: usize, hi: usize, tra
         }
         if let Some((beta, v1, v2)) = reflector3(x, y, z) {
             let first = if k > lo { k - 1 } else { lo };
+            let (top, rest) = h.split_at_mut(k + 1);
+            let r0 = &mut top[k][first..=hi];
+            let (r1, rest) = rest.split_first_mut().expect("k < hi");
+            let r1 = &mut r1[first..=hi];
             if three {
-                for j in first..=hi {
-                    let s = beta * (h[k][j] + v1 * h[k + 1][j] + v2 * h[k + 2][j]);
-                    h[k][j] -= s;
-                    h[k + 1][j] -= s * v1;
-                    h[k + 2][j] -= s * v2;
+                let r2 = &mut rest[0][first..=hi];
+                for ((a, b), c) in r0.iter_mut().zip(r1.iter_mut()).zip(r2.iter_mut()) {
+                    let s = beta * (*a + v1 * *b + v2 * *c);
+                    *a -= s;
+                    *b -= s * v1;
+                    *c -= s * v2;
                 }
                 for row in h.iter_mut().take((k + 3).min(hi) + 1).skip(lo) {
-                    let s = beta * (row[k] + v1 * row[k + 1] + v2 * row[k + 2]);
-                    row[k] -= s;
-                    row[k + 1] -= s * v1;
-                    row[k + 2] -= s * v2;
+                    let r = &mut row[k..k + 3];
+                    let s = beta * (r[0] + v1 * r[1] + v2 * r[2]);
+                    r[0] -= s;
+                    r[1] -= s * v1;
+                    r[2] -= s * v2;
                 }
             } else {
-                for j in first..=hi {
-                    let s = beta * (h[k][j] + v1 * h[k + 1][j]);
-                    h[k][j] -= s;
-                    h[k + 1][j] -= s * v1;
+                for (a, b) in r0.iter_mut().zip(r1.iter_mut()) {
+                    let s = beta * (*a + v1 * *b);
+                    *a -= s;
+                    *b -= s * v1;
                 }
                 for row in h.iter_mut().take(hi + 1).skip(lo) {
-                    let s = beta * (row[k] + v1 * row[k + 1]);
-                    row[k] -= s;
-                    row[k + 1] -= s * v1;
+                    let r = &mut row[k..k + 2];
+                    let s = beta * (r[0] + v1 * r[1]);
+                    r[0] -= s;
+                    r[1] -= s * v1;
                 }
             }
             // The bulge's column below the subdiagonal is zero by construction.
