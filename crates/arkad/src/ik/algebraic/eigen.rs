@@ -18,7 +18,7 @@
 //!
 //! (Gohberg, Lancaster & Rodman, *Matrix Polynomials*, 1982, §1.1; Manocha & Canny 1994,
 //! eq. 15), computed by Francis QR iterations on its Hessenberg form, eigenvalues only
-//! ([`francis`](super::francis)).
+//! ([`francis`]).
 
 use super::elimination::{sigma_at, Matrix12};
 use super::francis;
