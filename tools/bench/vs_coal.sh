@@ -6,6 +6,10 @@
 #
 #   bash tools/bench/vs_coal.sh                  # 5 rounds
 #   ROUNDS=7 ITERS=20000 bash tools/bench/vs_coal.sh
+#   ARKAD=target/debug/arkad bash tools/bench/vs_coal.sh   # another arkad binary (default:
+#                                                          # target/release/arkad, built if absent)
+#
+# Also REPS (timed loops per figure, 3), PIN_CPU (the core, 1), COAL_VENV, BUILD_DIR, CXX.
 #
 # The same work on both sides: the panda of example-robot-data (tests/data/robots), chain to
 # panda_hand_tcp with the fingers locked at 0, its exact collision meshes (coal: BVHModel<OBBRSS>
@@ -28,6 +32,10 @@ ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 VENV=${COAL_VENV:-$ROOT/target/coal-venv}
 BUILD=${BUILD_DIR:-$ROOT/target/coal}
 ROUNDS=${ROUNDS:-5}
+if [ "$ROUNDS" -lt 1 ]; then
+  echo "ROUNDS must be at least 1 (got $ROUNDS)" >&2
+  exit 2
+fi
 ITERS=${ITERS:-20000}
 REPS=${REPS:-3}
 CPU=${PIN_CPU:-1}

@@ -5,9 +5,13 @@ use std::ops::Range;
 use nalgebra::{DVector, Matrix6xX, Point3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::math::{Pose, Vector};
+use parry3d_f64::query::details::{
+    closest_points_support_map_support_map, intersection_test_support_map_support_map,
+};
 use parry3d_f64::query::{ClosestPoints, DefaultQueryDispatcher, PointQuery, QueryDispatcher};
-use parry3d_f64::shape::{Shape, SharedShape};
+use parry3d_f64::shape::{SharedShape, SupportMap};
 
+use super::hull::{Hull, HullSupport};
 use super::scene::Scene;
 use super::shapes::{element_shape, to_point, to_pose, MeshMode};
 use crate::error::{Error, Result};
@@ -58,15 +62,13 @@ struct PlacedShape {
     /// For an exact mesh, the convex hull of its vertices: a convex solid that contains the
     /// mesh, tested first (module documentation, "How a query runs"). `None` for a convex
     /// shape, which is its own bound.
-    hull: Option<SharedShape>,
+    hull: Option<Hull>,
     frame_from_shape: Pose,
 }
 
 impl PlacedShape {
     fn new(shape: SharedShape, frame_from_shape: Pose) -> Self {
-        let hull = shape
-            .as_trimesh()
-            .and_then(|m| SharedShape::convex_hull(m.vertices()));
+        let hull = shape.as_trimesh().and_then(|m| Hull::new(m.vertices()));
         Self {
             shape,
             hull,
@@ -74,22 +76,66 @@ impl PlacedShape {
         }
     }
 
-    /// The convex shape that bounds this one: its hull, or itself.
-    fn bound(&self) -> &dyn Shape {
-        self.hull.as_ref().unwrap_or(&self.shape).as_ref()
-    }
-
-    /// `p` (shape frame, on the bound's surface) if it lies on this shape's surface too, to
-    /// [`ON_SURFACE`]: then its projection onto the mesh; a convex shape's bound is the
-    /// shape itself, so `p` is.
-    fn on_surface(&self, p: Vector) -> Option<Vector> {
-        match self.shape.as_trimesh() {
-            Some(mesh) if self.hull.is_some() => mesh
-                .project_local_point_with_max_dist(p, false, ON_SURFACE)
-                .map(|proj| proj.point),
-            _ => Some(p),
+    /// The convex shape that bounds this one, for one query: its hull, or itself when it is
+    /// convex; `None` for a mesh without a 3-D hull (flat).
+    fn bound(&self) -> Option<Bound<'_>> {
+        match &self.hull {
+            Some(hull) => Some(Bound::Hull(hull.support())),
+            None => self.shape.as_support_map().map(Bound::Convex),
         }
     }
+
+    /// `p` (shape frame, on the bound's surface) projected onto this shape's surface, and
+    /// whether it lay on it to [`ON_SURFACE`]; a convex shape's bound is the shape itself,
+    /// so `p` is on it.
+    fn project(&self, p: Vector) -> (Vector, bool) {
+        match self.shape.as_trimesh() {
+            Some(mesh) if self.hull.is_some() => {
+                let proj = mesh.project_local_point(p, false).point;
+                (proj, proj.distance(p) <= ON_SURFACE)
+            }
+            _ => (p, true),
+        }
+    }
+}
+
+/// A shape's convex bound as one support map for parry's GJK.
+enum Bound<'a> {
+    /// A mesh's hull, walked by hill climbing.
+    Hull(HullSupport<'a>),
+    /// A convex shape, its own bound.
+    Convex(&'a dyn SupportMap),
+}
+
+impl SupportMap for Bound<'_> {
+    fn local_support_point(&self, dir: Vector) -> Vector {
+        match self {
+            Bound::Hull(h) => h.local_support_point(dir),
+            Bound::Convex(s) => s.local_support_point(dir),
+        }
+    }
+
+    fn local_support_point_toward(&self, dir: Vector) -> Vector {
+        match self {
+            Bound::Hull(h) => h.local_support_point_toward(dir),
+            Bound::Convex(s) => s.local_support_point_toward(dir),
+        }
+    }
+}
+
+/// What the convex bounds of two shapes say of their distance.
+enum Bounded {
+    /// The shapes' distance: the bounds are apart and both witness points lie on the shapes.
+    Distance(PairDistance),
+    /// The bounds are apart, so the shapes are, but a witness point is off its mesh (a
+    /// concave part): the exact distance is needed, and it is at most the distance of the
+    /// witnesses' projections onto the meshes (two points of the meshes), given here.
+    Apart(f64),
+    /// The bounds meet: the shapes may or may not.
+    Meet,
+    /// No bound decides anything: two convex shapes (whose exact query is the bounds' own),
+    /// or a mesh without a hull.
+    Undecided,
 }
 
 /// How far (m) a witness point on a mesh's hull may be from the mesh for the hulls' closest
@@ -298,21 +344,32 @@ impl CollisionChecker {
                 }
                 let (si, sj) = (&self.shapes[i], &self.shapes[j]);
                 let pos12 = d.world[i].inv_mul(&d.world[j]);
-                let test = |a: &dyn Shape, b: &dyn Shape| {
-                    DefaultQueryDispatcher
-                        .intersection_test(&pos12, a, b)
-                        .is_ok_and(|h| h.intersecting)
-                };
                 let bounded = si.hull.is_some() || sj.hull.is_some();
-                if bounded && !test(si.bound(), sj.bound()) {
-                    continue;
+                if bounded {
+                    if let (Some(a), Some(b)) = (si.bound(), sj.bound()) {
+                        if !intersection_test_support_map_support_map(&pos12, &a, &b) {
+                            continue;
+                        }
+                    }
                 }
-                if test(si.shape.as_ref(), sj.shape.as_ref()) {
+                if self.shapes_intersect(&pos12, i, j) {
                     return true;
                 }
             }
         }
         false
+    }
+
+    /// Whether shapes `i` and `j` intersect, `pos12` the pose of `j` in `i`'s frame: the
+    /// shapes themselves (triangles of a mesh in its hierarchy).
+    fn shapes_intersect(&self, pos12: &Pose, i: usize, j: usize) -> bool {
+        DefaultQueryDispatcher
+            .intersection_test(
+                pos12,
+                self.shapes[i].shape.as_ref(),
+                self.shapes[j].shape.as_ref(),
+            )
+            .is_ok_and(|h| h.intersecting)
     }
 
     /// Whether any pair intersects at `q`; stops at the first that does. Allocates nothing.
@@ -347,7 +404,8 @@ impl CollisionChecker {
     /// The closest shapes of pair `k`, with the shapes placed. Shape pairs whose world boxes
     /// are already farther apart than the best so far are skipped; each other one is
     /// answered by its convex bounds where their witness points lie on the meshes, else by
-    /// the meshes themselves.
+    /// the meshes themselves: where the bounds meet, an intersection test of the meshes
+    /// first (a hit ends the pair), and the closest points only for meshes found apart.
     fn pair_distance(&self, d: &CollisionData, k: usize) -> PairDistance {
         let p = &self.pairs[k];
         let mut best = PairDistance::default();
@@ -356,9 +414,23 @@ impl CollisionChecker {
                 if aabb_distance(&d.aabbs[i], &d.aabbs[j]) >= best.distance {
                     continue;
                 }
-                let found = self
-                    .bounded_distance(d, i, j)
-                    .or_else(|| self.exact_distance(d, i, j, best.distance));
+                let found = match self.bounded_distance(d, i, j) {
+                    Bounded::Distance(found) => Some(found),
+                    Bounded::Meet
+                        if self.shapes_intersect(&d.world[i].inv_mul(&d.world[j]), i, j) =>
+                    {
+                        Some(self.overlap(d, i, j))
+                    }
+                    // The projections' distance bounds the search; the slack covers rounding
+                    // where the projections are the closest points themselves.
+                    Bounded::Apart(upper) => {
+                        let margin = upper * (1.0 + 1e-9) + 1e-12;
+                        self.exact_distance(d, i, j, margin.min(best.distance))
+                    }
+                    Bounded::Meet | Bounded::Undecided => {
+                        self.exact_distance(d, i, j, best.distance)
+                    }
+                };
                 match found {
                     Some(found) if found.collision => return found,
                     Some(found) if found.distance < best.distance => best = found,
@@ -369,33 +441,52 @@ impl CollisionChecker {
         best
     }
 
-    /// The distance of shapes `i` and `j` from their convex bounds, when that is theirs: the
-    /// bounds are apart and each witness point lies on its mesh. A mesh lies inside its hull,
-    /// so the hulls' distance is a lower bound of the meshes', and two points on the meshes
-    /// that far apart make it an upper bound too. `None` when the bounds meet or a witness
-    /// is off its mesh (a concave part) — and for two convex shapes, whose exact query is the
-    /// same one.
-    fn bounded_distance(&self, d: &CollisionData, i: usize, j: usize) -> Option<PairDistance> {
+    /// What the convex bounds of shapes `i` and `j` say ([`Bounded`]). A mesh lies inside
+    /// its hull, so the hulls' distance is a lower bound of the meshes', and two points on
+    /// the meshes that far apart make it an upper bound too: then it is theirs.
+    fn bounded_distance(&self, d: &CollisionData, i: usize, j: usize) -> Bounded {
         let (si, sj) = (&self.shapes[i], &self.shapes[j]);
         if si.hull.is_none() && sj.hull.is_none() {
-            return None;
+            return Bounded::Undecided;
         }
+        let (Some(a), Some(b)) = (si.bound(), sj.bound()) else {
+            return Bounded::Undecided;
+        };
         let pos12 = d.world[i].inv_mul(&d.world[j]);
-        let points =
-            DefaultQueryDispatcher.closest_points(&pos12, si.bound(), sj.bound(), f64::MAX);
-        let Ok(ClosestPoints::WithinMargin(pa, pb)) = points else {
-            return None;
+        let (pa, pb) = match closest_points_support_map_support_map(&pos12, &a, &b, f64::MAX) {
+            ClosestPoints::WithinMargin(pa, pb) => (pa, pb),
+            ClosestPoints::Intersecting => return Bounded::Meet,
+            // Not returned for an unbounded margin; the exact query settles it.
+            ClosestPoints::Disjoint => return Bounded::Undecided,
         };
         // Each point comes in its own shape's frame.
-        let pa = si.on_surface(pa)?;
-        let pb = sj.on_surface(pb)?;
+        let ((pa, on_a), (pb, on_b)) = (si.project(pa), sj.project(pb));
         let (pa, pb) = (d.world[i] * pa, d.world[j] * pb);
-        Some(PairDistance {
+        if !(on_a && on_b) {
+            return Bounded::Apart(pa.distance(pb));
+        }
+        Bounded::Distance(PairDistance {
             collision: false,
             distance: pa.distance(pb),
             point_a: to_point(pa),
             point_b: to_point(pb),
         })
+    }
+
+    /// The answer for intersecting shapes `i` and `j`: distance 0 and both witness points at
+    /// the centre of the overlap of their world boxes (module documentation).
+    fn overlap(&self, d: &CollisionData, i: usize, j: usize) -> PairDistance {
+        let c = to_point(
+            d.aabbs[i]
+                .intersection(&d.aabbs[j])
+                .map_or_else(|| d.aabbs[i].center(), |o| o.center()),
+        );
+        PairDistance {
+            collision: true,
+            distance: 0.0,
+            point_a: c,
+            point_b: c,
+        }
     }
 
     /// The distance of shapes `i` and `j` from the shapes themselves, when below `bound`
@@ -425,19 +516,7 @@ impl CollisionChecker {
                     point_b: to_point(pb),
                 })
             }
-            Ok(ClosestPoints::Intersecting) => {
-                let c = to_point(
-                    d.aabbs[i]
-                        .intersection(&d.aabbs[j])
-                        .map_or_else(|| d.aabbs[i].center(), |o| o.center()),
-                );
-                Some(PairDistance {
-                    collision: true,
-                    distance: 0.0,
-                    point_a: c,
-                    point_b: c,
-                })
-            }
+            Ok(ClosestPoints::Intersecting) => Some(self.overlap(d, i, j)),
             // Farther than `bound`, or a pair of shapes parry cannot answer (none built here).
             Ok(ClosestPoints::Disjoint) | Err(_) => None,
         }

@@ -24,14 +24,17 @@
 //!
 //! 1. world boxes apart: no collision; for distances, boxes farther apart than the best
 //!    distance of the pair so far are skipped (a lower bound);
-//! 2. convex bounds (an exact mesh's convex hull, computed once; a convex shape is its own):
-//!    hulls apart means meshes apart. For a distance, the hulls' closest points (GJK) give
-//!    a lower bound of the meshes' distance — a mesh lies inside its hull — and where both
-//!    witness points lie on the meshes themselves (within 1e-10 m, checked by projecting
-//!    them) they are two points of the meshes that far apart, so the distance is the meshes'
-//!    and the projected points are its witnesses;
-//! 3. otherwise (hulls that meet, a witness in a concavity) the meshes' triangles in their
-//!    bounding-volume hierarchies, a distance pruned by the best one so far.
+//! 2. convex bounds (an exact mesh's convex hull with its vertex adjacency, computed once,
+//!    whose GJK support points come from hill climbing, `hull.rs`; a convex shape is its own
+//!    bound): hulls apart means meshes apart. For a distance, the hulls' closest points
+//!    (GJK) give a lower bound of the meshes' distance — a mesh lies inside its hull — and
+//!    where both witness points lie on the meshes themselves (within 1e-10 m, checked by
+//!    projecting them) they are two points of the meshes that far apart, so the distance is
+//!    the meshes' and the projected points are its witnesses;
+//! 3. hulls that meet: the meshes' triangles are tested for intersection in their
+//!    bounding-volume hierarchies first, and a hit settles the pair;
+//! 4. otherwise (meshes apart, a witness in a concavity) the meshes' closest triangles in
+//!    their hierarchies, a distance pruned by the best one so far.
 //!
 //! # What a distance means
 //!
@@ -49,6 +52,7 @@ pub(crate) mod avoidance;
 pub(crate) mod checker;
 pub(crate) mod first_collision;
 pub(crate) mod gradient;
+pub(crate) mod hull;
 pub(crate) mod scene;
 pub(crate) mod shapes;
 
