@@ -32,6 +32,11 @@ pub struct IkStats {
     pub median_us: f64,
     pub p99_us: f64,
     pub max_us: f64,
+    /// Numeric iterations per solve (all attempts): median, p99, max — the load-independent
+    /// measure of the tail (0 for the closed forms).
+    pub iterations: [usize; 3],
+    /// Numeric attempts per solve: median, p99, max.
+    pub attempts: [usize; 3],
 }
 
 impl IkStats {
@@ -49,12 +54,14 @@ impl IkStats {
             "median_us": self.median_us,
             "p99_us": self.p99_us,
             "max_us": self.max_us,
+            "iterations": {"median": self.iterations[0], "p99": self.iterations[1], "max": self.iterations[2]},
+            "attempts": {"median": self.attempts[0], "p99": self.attempts[1], "max": self.attempts[2]},
         })
     }
 
     pub fn to_text(&self) -> String {
         format!(
-            "ik {:<9} {} targets: solve rate {:.2} % ({} unsolved), mean {:.1} µs, median {:.1} µs, p99 {:.1} µs, max {:.0} µs",
+            "ik {:<9} {} targets: solve rate {:.2} % ({} unsolved), mean {:.1} µs, median {:.1} µs, p99 {:.1} µs, max {:.0} µs; iterations median {} p99 {} max {}, attempts median {} p99 {} max {}",
             self.method,
             self.targets,
             100.0 * self.rate(),
@@ -62,7 +69,13 @@ impl IkStats {
             self.mean_us,
             self.median_us,
             self.p99_us,
-            self.max_us
+            self.max_us,
+            self.iterations[0],
+            self.iterations[1],
+            self.iterations[2],
+            self.attempts[0],
+            self.attempts[1],
+            self.attempts[2]
         )
     }
 }
@@ -83,10 +96,14 @@ pub fn stats(model: &Model, targets: &[Transform], method: Method) -> Result<IkS
     let mut data = model.data();
     let mut times = Vec::with_capacity(targets.len());
     let mut solved = 0;
+    let mut iterations = Vec::with_capacity(targets.len());
+    let mut attempts = Vec::with_capacity(targets.len());
     for target in targets {
         let start = Instant::now();
         let report = solver.solve(target, Some(&seed))?;
         times.push(start.elapsed().as_secs_f64() * 1e6);
+        iterations.push(report.iterations);
+        attempts.push(report.attempts);
         black_box(report);
         let pose = ee_pose(model, &mut data, solver.q())?;
         let (p, r) = task.residuals(&pose, target);
@@ -106,6 +123,8 @@ pub fn stats(model: &Model, targets: &[Transform], method: Method) -> Result<IkS
             .unwrap_or(0.0)
     };
     Ok(IkStats {
+        iterations: quantiles(&mut iterations),
+        attempts: quantiles(&mut attempts),
         method: match method {
             Method::Analytic => "analytic",
             Method::Algebraic => "algebraic",
@@ -118,6 +137,17 @@ pub fn stats(model: &Model, targets: &[Transform], method: Method) -> Result<IkS
         p99_us: at(0.99),
         max_us: times.last().copied().unwrap_or(0.0),
     })
+}
+
+/// Median, p99 and max of `v` (sorted here; zeros when empty), at the same ranks as the times.
+fn quantiles(v: &mut [usize]) -> [usize; 3] {
+    v.sort_unstable();
+    let at = |f: f64| {
+        v.get(((v.len() as f64 * f) as usize).min(v.len().saturating_sub(1)))
+            .copied()
+            .unwrap_or(0)
+    };
+    [at(0.5), at(0.99), v.last().copied().unwrap_or(0)]
 }
 
 /// `n` configurations uniform within the limits (`Model::random_configurations`), seeded.

@@ -55,6 +55,7 @@ pub use clik::{clik, ClikReport, ClikSettings, ClikVariant};
 pub use nullspace::{SecondaryData, SecondaryGoal, SecondaryObjective};
 pub use numeric::{
     Attempt, NumericSolver, MAX_RELATIVE_DAMPING, MIN_RELATIVE_DAMPING, NEWTON_RANK_TOLERANCE,
+    STALL_DECREASE,
 };
 pub use numeric::{Damping, LimitHandling, NumericMethod, NumericSettings, TransposeStep};
 pub use pose_error::{

@@ -59,6 +59,10 @@ pub const MIN_RELATIVE_DAMPING: f64 = 1e-12;
 /// (a local minimum, or a target out of reach).
 pub const MAX_RELATIVE_DAMPING: f64 = 1e12;
 
+/// A step of adaptive damped least squares that lowers the cost by less than this fraction
+/// counts towards [`NumericSettings::stall_steps`].
+pub const STALL_DECREASE: f64 = 1e-2;
+
 /// The numeric method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum NumericMethod {
@@ -138,6 +142,13 @@ pub struct NumericSettings {
     /// An attempt stops early when the cost has fallen by less than 0.1 % over this many
     /// iterations (default 12): the attempt is stuck and a restart is cheaper.
     pub stall_window: usize,
+    /// Adaptive damped least squares also stops after this many accepted steps in a row that
+    /// each lowered the cost by less than [`STALL_DECREASE`] (default 2; 0 never): the attempt
+    /// is creeping into a local minimum, in practice one at a joint limit. Rejected steps
+    /// (the damping rising) neither count nor break the run. On 2000 panda attempts (issue
+    /// 19), this stopped the failing ones after 16 iterations instead of 29 and only 2 of
+    /// 1369 that would have converged.
+    pub stall_steps: usize,
 }
 
 impl Default for NumericSettings {
@@ -155,6 +166,7 @@ impl Default for NumericSettings {
             limits: LimitHandling::Enforce,
             transpose_step: TransposeStep::Optimal,
             stall_window: 12,
+            stall_steps: 2,
         }
     }
 }
@@ -367,6 +379,7 @@ impl NumericSolver {
         let window = self.history.len() - 1;
         let mut mu = 0.0;
         let mut nu = 2.0;
+        let mut creeping = 0;
         for it in 1..=settings.max_iterations {
             attempt.iterations = it;
             let accepted = match settings.method {
@@ -392,6 +405,11 @@ impl NumericSolver {
                         if !fixed {
                             mu *= (1.0 / 3.0f64).max(1.0 - (2.0 * rho - 1.0).powi(3));
                             nu = 2.0;
+                            creeping = if c > (1.0 - STALL_DECREASE) * cost {
+                                creeping + 1
+                            } else {
+                                0
+                            };
                         }
                         self.accept();
                         (pos, rot, cost) = (p, r, c);
@@ -424,7 +442,7 @@ impl NumericSolver {
                 attempt.converged = true;
                 return attempt;
             }
-            if !cost.is_finite() {
+            if !cost.is_finite() || (settings.stall_steps > 0 && creeping >= settings.stall_steps) {
                 break;
             }
             // Stall detection over the last `window` iterations.
@@ -440,14 +458,18 @@ impl NumericSolver {
 
     /// `H = J_eᵀKJ_e`, `g = J_eᵀK·e`; returns `max diag H` (the damping scale).
     fn normal_equations(&mut self, settings: &NumericSettings) -> f64 {
-        self.jk.copy_from(&self.jt);
-        for r in 0..6 {
-            let w = settings.weights[r];
-            if w != 1.0 {
-                self.jk.row_mut(r).scale_mut(w);
+        if settings.weights.iter().all(|&w| w == 1.0) {
+            self.h.gemm_tr(1.0, &self.jt, &self.jt, 0.0);
+        } else {
+            self.jk.copy_from(&self.jt);
+            for r in 0..6 {
+                let w = settings.weights[r];
+                if w != 1.0 {
+                    self.jk.row_mut(r).scale_mut(w);
+                }
             }
+            self.h.gemm_tr(1.0, &self.jk, &self.jt, 0.0);
         }
-        self.h.gemm_tr(1.0, &self.jk, &self.jt, 0.0);
         self.g.gemv_tr(
             1.0,
             &self.jt,

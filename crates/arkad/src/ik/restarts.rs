@@ -26,8 +26,11 @@
 //! ChaCha8 generator re-seeded with [`IkSettings::random_seed`] at the start of every solve.
 //! Before them, [`IkSettings::table_restarts`] attempts start from the entries of a seed
 //! table (`seed_table.rs`: [`IkSettings::seed_table`] configurations drawn the same way, once
-//! per solver, from a generator seeded with `random_seed` too) whose end-effector poses are
-//! nearest the target: most targets the seed misses are solved from the first of them.
+//! per solver by [`IkSolver::new`], from a generator seeded with `random_seed` too) whose
+//! end-effector poses are nearest the target: most targets the seed misses are solved from the
+//! first of them. A failing attempt costs little — damped least squares stops as soon as it
+//! creeps ([`NumericSettings::stall_steps`]) — so trying many table entries is cheaper than a
+//! few long attempts.
 //!
 //! # Collisions
 //!
@@ -72,9 +75,9 @@ pub const DEFAULT_MAX_ATTEMPTS: usize = 100;
 pub const DEFAULT_MAX_ITERATIONS: usize = 5_000;
 
 /// Configurations in the seed table by default.
-pub const DEFAULT_SEED_TABLE: usize = 1024;
+pub const DEFAULT_SEED_TABLE: usize = 4096;
 /// Restarts from the nearest table entries by default.
-pub const DEFAULT_TABLE_RESTARTS: usize = 8;
+pub const DEFAULT_TABLE_RESTARTS: usize = 32;
 /// The table's generator is seeded with [`IkSettings::random_seed`] XOR this, so that it does
 /// not repeat the random restarts' sequence.
 const TABLE_SEED_SALT: u64 = 0x7AB1_E5EE_D000_0001;
@@ -124,8 +127,8 @@ pub struct IkSettings {
     /// revolute differences taken modulo 2π; default 1e-6).
     pub distinct_tolerance: f64,
     /// Configurations in the seed table of the numeric restarts (default
-    /// [`DEFAULT_SEED_TABLE`]; 0 for none): built on the first solve that needs a restart,
-    /// once per solver (module docs).
+    /// [`DEFAULT_SEED_TABLE`]; 0 for none): built once by [`IkSolver::new`] when the solver's
+    /// method is numeric (module docs).
     pub seed_table: usize,
     /// Restarts from the table entries nearest the target, after the seed and before the
     /// random restarts (default [`DEFAULT_TABLE_RESTARTS`]).
@@ -330,9 +333,9 @@ impl Reach {
     }
 }
 
-/// The IK front end for one model (see the module docs). Holds every buffer: a solve allocates
-/// nothing (except [`IkSolver::solve_all`], which returns owned solutions, and the first solve
-/// that restarts, which builds the seed table once).
+/// The IK front end for one model (see the module docs). Holds every buffer, and the seed
+/// table of a numeric method: a solve allocates nothing (except [`IkSolver::solve_all`], which
+/// returns owned solutions).
 #[derive(Debug, Clone)]
 pub struct IkSolver<'m> {
     model: &'m Model,
@@ -396,7 +399,7 @@ impl<'m> IkSolver<'m> {
         let n = model.nq();
         let numeric = NumericSolver::new(model, &settings.numeric)?;
         let (lower, upper) = model.position_limits();
-        Ok(Self {
+        let mut solver = Self {
             neutral: model.neutral(),
             lower,
             upper,
@@ -418,7 +421,14 @@ impl<'m> IkSolver<'m> {
             analytic,
             settings,
             model,
-        })
+        };
+        // The table is built here rather than in the first solve that restarts, so that no
+        // solve pays for it (about a millisecond for 4096 entries).
+        let numeric_method = solver.analytic.is_none() && solver.algebraic.is_none();
+        if numeric_method && solver.settings.seed_table > 0 && solver.settings.table_restarts > 0 {
+            solver.build_table()?;
+        }
+        Ok(solver)
     }
 
     /// From now on, solutions must be free of collisions under `checker` (module
@@ -747,16 +757,22 @@ impl<'m> IkSolver<'m> {
         Ok(())
     }
 
+    /// Builds the seed table from its own generator (module docs).
+    fn build_table(&mut self) -> Result<()> {
+        let mut rng = ChaCha8Rng::seed_from_u64(self.settings.random_seed ^ TABLE_SEED_SALT);
+        self.table = Some(SeedTable::build(
+            self.model,
+            &mut self.data,
+            self.settings.seed_table,
+            &mut rng,
+        )?);
+        Ok(())
+    }
+
     /// Ranks the seed table (built on first use) for `target`: its `count` nearest entries.
     fn rank_table(&mut self, target: &Transform, count: usize) -> Result<()> {
         if self.table.is_none() {
-            let mut rng = ChaCha8Rng::seed_from_u64(self.settings.random_seed ^ TABLE_SEED_SALT);
-            self.table = Some(SeedTable::build(
-                self.model,
-                &mut self.data,
-                self.settings.seed_table,
-                &mut rng,
-            )?);
+            self.build_table()?;
         }
         let task = *self.numeric.task();
         let table = self.table.as_mut().expect("built above");

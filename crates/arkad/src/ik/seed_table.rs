@@ -80,37 +80,49 @@ impl SeedTable {
         self.poses.len()
     }
 
-    /// Orders the `count` entries nearest `target` (module docs), the nearest first, for
-    /// [`SeedTable::ranked`]. Allocates nothing.
+    /// Orders the `count` entries nearest `target` (module docs), the nearest first (ties by
+    /// index), for [`SeedTable::ranked`]. One pass keeping the `count` best in order by
+    /// insertion; for a pose task an entry whose position term alone already exceeds the
+    /// `count`-th best distance is skipped before its rotation term. Allocates nothing.
     pub(crate) fn rank(&mut self, task: &Task, target: &Transform, count: usize) {
+        let count = count.min(self.order.len());
+        self.nearest = 0;
+        if count == 0 {
+            return;
+        }
         let r_target = target.rotation.matrix();
         let p_target = target.translation.vector;
+        let before =
+            |a: &(f64, u32), b: &(f64, u32)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).is_lt();
+        let mut len = 0;
         for (k, pose) in self.poses.iter().enumerate() {
+            let worst = (len == count).then(|| self.order[count - 1]);
             let d = match task {
                 Task::Pose => {
-                    let r = pose.rotation.matrix();
-                    let trace = r.dot(r_target);
-                    (pose.translation.vector - p_target).norm_squared() * self.inv_length2
-                        + (3.0 - trace)
+                    let dp = (pose.translation.vector - p_target).norm_squared() * self.inv_length2;
+                    if worst.is_some_and(|w| dp > w.0) {
+                        continue;
+                    }
+                    dp + (3.0 - pose.rotation.matrix().dot(r_target)).max(0.0)
                 }
                 _ => {
                     let (p, r) = task.residuals(pose, target);
                     p * p * self.inv_length2 + r * r
                 }
             };
-            self.order[k] = (d, k as u32);
+            let item = (d, k as u32);
+            if worst.is_some_and(|w| !before(&item, &w)) {
+                continue;
+            }
+            let mut i = len.min(count - 1);
+            while i > 0 && before(&item, &self.order[i - 1]) {
+                self.order[i] = self.order[i - 1];
+                i -= 1;
+            }
+            self.order[i] = item;
+            len = (len + 1).min(count);
         }
-        let count = count.min(self.order.len());
-        if count == 0 {
-            self.nearest = 0;
-            return;
-        }
-        if count < self.order.len() {
-            self.order
-                .select_nth_unstable_by(count - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        }
-        self.order[..count].sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        self.nearest = count;
+        self.nearest = len;
     }
 
     /// The configuration of the `i`-th nearest entry of the last [`SeedTable::rank`], if it

@@ -73,6 +73,9 @@ impl BoxQp {
                 _ => 0.0,
             };
         }
+        if self.state.iter().all(|&s| s == 0) && self.unconstrained_inside(h, g, lower, upper, x) {
+            return 1;
+        }
         for it in 0..4 * n.max(1) {
             // Equality-constrained minimiser on the free set: H_FF·x_F = g_F − H_FW·x_W.
             self.free.clear();
@@ -140,6 +143,35 @@ impl BoxQp {
             }
         }
         4 * n.max(1)
+    }
+
+    /// The fast path of most damped-least-squares steps: the unconstrained minimiser `H⁻¹g`
+    /// (one Cholesky solve of the whole matrix, no index lists) into `x` when it lies inside
+    /// the bounds — then it is the QP's solution; false (x untouched) otherwise.
+    fn unconstrained_inside(
+        &mut self,
+        h: &DMatrix<f64>,
+        g: &DVector<f64>,
+        lower: &DVector<f64>,
+        upper: &DVector<f64>,
+        x: &mut DVector<f64>,
+    ) -> bool {
+        let n = self.n;
+        // H is symmetric, so its column-major storage is also its row-major one.
+        self.chol.copy_from_slice(h.as_slice());
+        self.rhs.copy_from_slice(g.as_slice());
+        if !cholesky_solve(&mut self.chol, n, &mut self.rhs) {
+            return false;
+        }
+        let inside = self
+            .rhs
+            .iter()
+            .zip(lower.iter().zip(upper.iter()))
+            .all(|(v, (lo, hi))| v >= lo && v <= hi);
+        if inside {
+            x.copy_from_slice(&self.rhs);
+        }
+        inside
     }
 }
 

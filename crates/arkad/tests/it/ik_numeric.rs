@@ -9,7 +9,7 @@
 
 use arkad::ik::{
     clik, Budget, ClikSettings, ClikVariant, IkSettings, IkSolver, IkStatus, LimitHandling, Method,
-    OrientationError, SecondaryGoal, Task,
+    NumericSettings, NumericSolver, OrientationError, SecondaryGoal, Task,
 };
 use arkad::kinematics::ee_pose;
 use arkad::model::robots::builtin;
@@ -171,7 +171,10 @@ fn unreachable_targets_are_not_reported_converged() {
 
 #[test]
 fn dls_converges_from_singular_seeds() {
-    // One attempt, no restart: damped least squares must leave the singular seed itself.
+    // One attempt, no restart: damped least squares must leave the singular seed itself —
+    // with the creeping test off, since a target on two limits (panda case 2) is reached by
+    // slow steps along them; with the defaults (creeping test and restarts) every case is
+    // solved too.
     use std::f64::consts::FRAC_PI_2;
     let cases: [(&str, Vec<f64>); 4] = [
         // UR5 at zero: arm stretched (q3 = 0, elbow singularity) and q5 = 0 (axes 4 and 6
@@ -189,7 +192,10 @@ fn dls_converges_from_singular_seeds() {
         let mut data = model.data();
         let (lo, hi) = limits(&model);
         let mut r = rng(13);
-        let mut solver = IkSolver::new(&model, settings(Method::Dls, 1)).unwrap();
+        let mut one = settings(Method::Dls, 1);
+        one.numeric.stall_steps = 0;
+        let mut solver = IkSolver::new(&model, one).unwrap();
+        let mut defaults = IkSolver::new(&model, IkSettings::with_method(Method::Dls)).unwrap();
         for c in 0..8 {
             let dq = random_in_limits(&mut r, &[-0.6; 7][..lo.len()], &[0.6; 7][..lo.len()]);
             let q: Vec<f64> = (0..lo.len())
@@ -204,6 +210,9 @@ fn dls_converges_from_singular_seeds() {
             assert_eq!(report.status, IkStatus::Converged, "{what}");
             assert_eq!(report.attempts, 1, "{what}");
             check_converged(&model, &solver, &target, &what);
+            let report = defaults.solve(&target, Some(&seed)).unwrap();
+            assert_eq!(report.status, IkStatus::Converged, "{what}, defaults");
+            check_converged(&model, &defaults, &target, &what);
         }
     }
 }
@@ -569,4 +578,88 @@ fn default_budget_gives_the_same_answer_under_load() {
         "{converged} of {} converged",
         targets.len()
     );
+}
+
+/// Targets of the tail checks, as `arkad bench --ik-targets` draws them: from
+/// `ARKAD_IK_TAIL_TARGETS` (default 1000; the bench uses 10 000).
+fn tail_targets() -> usize {
+    std::env::var("ARKAD_IK_TAIL_TARGETS")
+        .ok()
+        .and_then(|s| s.trim().parse().ok())
+        .unwrap_or(1000)
+}
+
+#[test]
+fn stall_steps_only_shorten_an_attempt() {
+    // The creeping test stops an attempt, it never changes its path: an attempt that converges
+    // with it converges without it to the same bits in as many iterations, and the attempts it
+    // stops end sooner (issue 19: failing attempts are the tail's cost).
+    let model = builtin("panda").unwrap();
+    let mut data = model.data();
+    let seed: Vec<f64> = model.neutral().iter().copied().collect();
+    let with = NumericSettings::default();
+    assert_eq!(with.stall_steps, 2);
+    let without = NumericSettings {
+        stall_steps: 0,
+        ..with.clone()
+    };
+    let mut a = NumericSolver::new(&model, &with).unwrap();
+    let mut b = NumericSolver::new(&model, &without).unwrap();
+    let (mut failed_with, mut failed_without, mut failures) = (0, 0, 0);
+    for q in model.random_configurations(200, 3) {
+        let target = ee_pose(&model, &mut data, &q).unwrap();
+        let ra = a.run(&model, &mut data, &with, &target, &seed);
+        let rb = b.run(&model, &mut data, &without, &target, &seed);
+        if ra.converged {
+            assert!(rb.converged);
+            assert_eq!(ra.iterations, rb.iterations);
+            assert!(a
+                .q()
+                .iter()
+                .zip(b.q().iter())
+                .all(|(x, y)| x.to_bits() == y.to_bits()));
+        } else if !rb.converged {
+            assert!(ra.iterations <= rb.iterations);
+            failed_with += ra.iterations;
+            failed_without += rb.iterations;
+            failures += 1;
+        }
+    }
+    assert!(failures >= 20, "{failures} failing attempts");
+    assert!(
+        (failed_with as f64) < 0.75 * failed_without as f64,
+        "{failed_with} vs {failed_without} iterations in {failures} failing attempts"
+    );
+}
+
+#[test]
+fn the_tail_of_numeric_ik_in_iterations() {
+    // The issue-19 protocol of `arkad bench` (targets from `random_configurations(n, 3)`,
+    // solved with the defaults from the middle of the limits), counted in iterations, which
+    // do not depend on the machine: every target solved, and bounds on the p99 and the worst
+    // case about 25 % above the counts measured on 10 000 targets (panda p99 63 / max 431,
+    // ur5 91 / 598, iiwa 27 / 108).
+    let n = tail_targets();
+    for (robot, p99_bound, max_bound) in [("panda", 80, 550), ("ur5", 115, 750), ("iiwa", 35, 140)]
+    {
+        let model = builtin(robot).unwrap();
+        let mut data = model.data();
+        let mut solver = IkSolver::new(&model, IkSettings::with_method(Method::Dls)).unwrap();
+        let seed: Vec<f64> = model.neutral().iter().copied().collect();
+        let mut iterations = Vec::with_capacity(n);
+        for q in model.random_configurations(n, 3) {
+            let target = ee_pose(&model, &mut data, &q).unwrap();
+            let report = solver.solve(&target, Some(&seed)).unwrap();
+            assert_eq!(report.status, IkStatus::Converged, "{robot}: q = {q:?}");
+            check_converged(&model, &solver, &target, robot);
+            iterations.push(report.iterations);
+        }
+        iterations.sort_unstable();
+        let p99 = iterations[(n * 99 / 100).min(n - 1)];
+        let max = iterations[n - 1];
+        assert!(
+            p99 <= p99_bound && max <= max_bound,
+            "{robot}: p99 {p99} (bound {p99_bound}), max {max} (bound {max_bound}) iterations"
+        );
+    }
 }
