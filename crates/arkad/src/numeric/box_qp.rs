@@ -167,7 +167,7 @@ impl BoxQp {
             .rhs
             .iter()
             .zip(lower.iter().zip(upper.iter()))
-            .all(|(v, (lo, hi))| v >= lo && v <= hi);
+            .all(|(v, (lo, hi))| (lo..=hi).contains(&v));
         if inside {
             x.copy_from_slice(&self.rhs);
         }
