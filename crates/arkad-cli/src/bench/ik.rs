@@ -91,6 +91,8 @@ pub fn targets(model: &Model, pool: &[Vec<f64>]) -> Result<Vec<Transform>, CliEr
 /// Solves every target once from the middle of the limits with `method` (module docs).
 pub fn stats(model: &Model, targets: &[Transform], method: Method) -> Result<IkStats, CliError> {
     let mut solver = IkSolver::new(model, IkSettings::with_method(method))?;
+    // Outside the timed solves: the table would otherwise land in the first one that restarts.
+    solver.prepare_restarts()?;
     let seed: Vec<f64> = model.neutral().iter().copied().collect();
     let task = Task::for_model(model);
     let mut data = model.data();

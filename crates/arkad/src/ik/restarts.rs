@@ -26,7 +26,8 @@
 //! ChaCha8 generator re-seeded with [`IkSettings::random_seed`] at the start of every solve.
 //! Before them, [`IkSettings::table_restarts`] attempts start from the entries of a seed
 //! table (`seed_table.rs`: [`IkSettings::seed_table`] configurations drawn the same way, once
-//! per solver by [`IkSolver::new`], from a generator seeded with `random_seed` too) whose
+//! per solver — in its first solve that restarts, or earlier by
+//! [`IkSolver::prepare_restarts`] —, from a generator seeded with `random_seed` too) whose
 //! end-effector poses are nearest the target: most targets the seed misses are solved from the
 //! first of them. A failing attempt costs little — damped least squares stops as soon as it
 //! creeps ([`NumericSettings::stall_steps`]) — so trying many table entries is cheaper than a
@@ -127,8 +128,8 @@ pub struct IkSettings {
     /// revolute differences taken modulo 2π; default 1e-6).
     pub distinct_tolerance: f64,
     /// Configurations in the seed table of the numeric restarts (default
-    /// [`DEFAULT_SEED_TABLE`]; 0 for none): built once by [`IkSolver::new`] when the solver's
-    /// method is numeric (module docs).
+    /// [`DEFAULT_SEED_TABLE`]; 0 for none): built once per solver, when its method is numeric
+    /// (module docs; [`IkSolver::prepare_restarts`]).
     pub seed_table: usize,
     /// Restarts from the table entries nearest the target, after the seed and before the
     /// random restarts (default [`DEFAULT_TABLE_RESTARTS`]).
@@ -422,13 +423,24 @@ impl<'m> IkSolver<'m> {
             settings,
             model,
         };
-        // The table is built here rather than in the first solve that restarts, so that no
-        // solve pays for it (about a millisecond for 4096 entries).
-        let numeric_method = solver.analytic.is_none() && solver.algebraic.is_none();
-        if numeric_method && solver.settings.seed_table > 0 && solver.settings.table_restarts > 0 {
-            solver.build_table()?;
-        }
         Ok(solver)
+    }
+
+    /// Builds the restarts' seed table now (about a millisecond for the default 4096 entries)
+    /// instead of in the first solve that restarts, so that no later solve pays for it or
+    /// allocates: for real-time callers and benchmarks. A solver made for one call, which
+    /// needs no restart most of the time, is cheaper without it. Does nothing for the
+    /// analytic and algebraic methods or when the table is off.
+    pub fn prepare_restarts(&mut self) -> Result<()> {
+        let numeric_method = self.analytic.is_none() && self.algebraic.is_none();
+        if self.table.is_none()
+            && numeric_method
+            && self.settings.seed_table > 0
+            && self.settings.table_restarts > 0
+        {
+            self.build_table()?;
+        }
+        Ok(())
     }
 
     /// From now on, solutions must be free of collisions under `checker` (module

@@ -30,8 +30,17 @@ pub fn arkad_stdin_bytes(args: &[&str], input: &[u8]) -> Output {
         .stderr(Stdio::piped())
         .spawn()
         .expect("arkad runs");
-    child.stdin.take().unwrap().write_all(input).unwrap();
-    child.wait_with_output().unwrap()
+    // Written from a thread: an input whose answers outgrow the pipe's buffer would otherwise
+    // block both sides (arkad waiting for its output to be read, the test for its input).
+    let mut stdin = child.stdin.take().unwrap();
+    let input = input.to_vec();
+    let writer = std::thread::spawn(move || {
+        // A command that stops reading early closes the pipe; that is its answer, not a failure.
+        let _ = stdin.write_all(&input);
+    });
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    out
 }
 
 /// The standard output of a successful run, as JSON.
