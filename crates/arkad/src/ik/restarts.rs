@@ -400,7 +400,7 @@ impl<'m> IkSolver<'m> {
         let n = model.nq();
         let numeric = NumericSolver::new(model, &settings.numeric)?;
         let (lower, upper) = model.position_limits();
-        let mut solver = Self {
+        Ok(Self {
             neutral: model.neutral(),
             lower,
             upper,
@@ -422,8 +422,7 @@ impl<'m> IkSolver<'m> {
             analytic,
             settings,
             model,
-        };
-        Ok(solver)
+        })
     }
 
     /// Builds the restarts' seed table now (about a millisecond for the default 4096 entries)
