@@ -59,7 +59,7 @@ out, rounds = sys.argv[1], int(sys.argv[2])
 # arkad key -> Pinocchio row (tests/data/peers/README.md: the same work on both sides).
 PEER = {
     "fk": "fk",
-    "jacobian": "fk+framePl+frameJac(LWA)",
+    "jacobian": "frameJac(LWA) only",  # computeFrameJacobian(q, …): its own kinematics pass, as arkad's key
     "rnea": "rnea",
     "nle": "nonLinearEffects",
     "gravity": "computeGeneralizedGravity",
