@@ -56,15 +56,10 @@ impl Kernel for Aba {
         io: &mut Io,
     ) -> Result<()> {
         let nq = c.nq;
-        let a0 = Motion {
-            lin: Vec3::splat(&[-c.gravity[0], -c.gravity[1], -c.gravity[2]]),
-            ang: Vec3::zero(),
-        };
+        let a0 = c.base_acceleration();
         for first in (0..io.n).step_by(L) {
             let lanes = L.min(io.n - first);
-            Io::gather(c, io.q, first, lanes, true, &mut s.theta);
-            Io::gather(c, io.qd, first, lanes, false, &mut s.qd);
-            Io::gather(c, io.third, first, lanes, false, &mut s.third);
+            io.gather_state(c, first, lanes, s);
             velocity_pass(c, s, io);
             articulated_pass(c, s, io, first, lanes)?;
             for (i, j) in c.joints.iter().enumerate() {

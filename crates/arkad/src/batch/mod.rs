@@ -126,6 +126,17 @@ fn unit_axis(v: &Vector3<f64>) -> Option<usize> {
 }
 
 impl Consts {
+    /// The base's spatial acceleration `a_0 = [−g; 0]` on every lane: gravity as a fictitious
+    /// upward acceleration of the base (Featherstone 2008, §5.3), as the single calls start.
+    #[inline(always)]
+    pub(crate) fn base_acceleration<const L: usize, const F: bool>(&self) -> lane::Motion<L, F> {
+        let g = &self.gravity;
+        lane::Motion {
+            lin: lane::Vec3::splat(&[-g[0], -g[1], -g[2]]),
+            ang: lane::Vec3::zero(),
+        }
+    }
+
     fn new(model: &Model) -> Self {
         let joints: Vec<JointConst> = model
             .joints()
@@ -390,13 +401,13 @@ pub fn jacobian(
 }
 
 /// The checks of a dynamics batch: `batch` made for `model`, valid `options`, three named
-/// `N × nq` inputs with the first one's N, and `out` of `N × nq`; returns `(N, nq)`.
+/// `N × nq` inputs with the first one's N, and `out` of `N × width`; returns `(N, nq)`.
 fn check_states(
     model: &Model,
     batch: &BatchData,
     [(first, x0), (second, x1), (third, x2)]: [(&str, &[f64]); 3],
     options: &DynamicsOptions,
-    out: &[f64],
+    (out, width): (&[f64], usize),
 ) -> Result<(usize, usize)> {
     batch.check_model(model)?;
     options.validate()?;
@@ -404,7 +415,7 @@ fn check_states(
     let n = rows(nq, first, x0, None)?;
     rows(nq, second, x1, Some(n))?;
     rows(nq, third, x2, Some(n))?;
-    check_out(out, n, nq)?;
+    check_out(out, n, width)?;
     Ok((n, nq))
 }
 
@@ -422,7 +433,7 @@ pub fn rnea(
         batch,
         [("q", q), ("qd", qd), ("qdd", qdd)],
         options,
-        out,
+        (out, model.nq()),
     )?;
     let mut io = Io::new(model, n, q, out);
     (io.qd, io.third, io.options) = (qd, qdd, *options);
@@ -468,7 +479,7 @@ pub fn aba(
         batch,
         [("q", q), ("qd", qd), ("tau", tau)],
         options,
-        out,
+        (out, model.nq()),
     )?;
     if let Some(data) = batch.single.as_deref_mut() {
         for (k, row) in out.chunks_exact_mut(nq.max(1)).enumerate() {
@@ -510,6 +521,21 @@ impl<'a> Io<'a> {
             reference: ReferenceFrame::LocalWorldAligned,
             out,
         }
+    }
+
+    /// Gathers rows `first..first + lanes` of the state inputs into the block's lanes: `q`
+    /// (with the joint offsets) into `theta`, `qd` into `qd`, the third input into `third`.
+    #[inline(always)]
+    pub(crate) fn gather_state<const L: usize, const F: bool>(
+        &self,
+        consts: &Consts,
+        first: usize,
+        lanes: usize,
+        block: &mut dispatch::Block<L, F>,
+    ) {
+        Self::gather(consts, self.q, first, lanes, true, &mut block.theta);
+        Self::gather(consts, self.qd, first, lanes, false, &mut block.qd);
+        Self::gather(consts, self.third, first, lanes, false, &mut block.third);
     }
 
     /// Copies rows `first..first + lanes` of the `N × nq` slice `x` into joint lanes

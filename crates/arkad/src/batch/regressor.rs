@@ -57,14 +57,14 @@ pub fn regressor(
     options: &DynamicsOptions,
     out: &mut [f64],
 ) -> Result<()> {
-    batch.check_model(model)?;
-    options.validate()?;
-    let nq = model.nq();
-    let n = super::rows(nq, "q", q, (nq == 0).then_some(0))?;
-    super::rows(nq, "qd", qd, Some(n))?;
-    super::rows(nq, "qdd", qdd, Some(n))?;
-    let width = nq * ParameterSet::for_options(options).count(model);
-    super::check_out(out, n, width)?;
+    let width = model.nq() * ParameterSet::for_options(options).count(model);
+    let (n, _) = super::check_states(
+        model,
+        batch,
+        [("q", q), ("qd", qd), ("qdd", qdd)],
+        options,
+        (out, width),
+    )?;
     let mut io = Io::new(model, n, q, out);
     (io.qd, io.third, io.options) = (qd, qdd, *options);
     batch.run::<Regressor>(&mut io)?;
@@ -85,15 +85,10 @@ impl Kernel for Regressor {
         let set = ParameterSet::for_options(&io.options);
         let p = set.count(io.model);
         let width = nq * p;
-        let a0 = Motion {
-            lin: Vec3::splat(&[-c.gravity[0], -c.gravity[1], -c.gravity[2]]),
-            ang: Vec3::zero(),
-        };
+        let a0 = c.base_acceleration();
         for first in (0..io.n).step_by(L) {
             let lanes = L.min(io.n - first);
-            Io::gather(c, io.q, first, lanes, true, &mut s.theta);
-            Io::gather(c, io.qd, first, lanes, false, &mut s.qd);
-            Io::gather(c, io.third, first, lanes, false, &mut s.third);
+            io.gather_state(c, first, lanes, s);
             forward_pass(c, s, &a0);
             let rows = &mut io.out[width * first..width * (first + lanes)];
             rows.fill(0.0);

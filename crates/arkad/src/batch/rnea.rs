@@ -162,15 +162,10 @@ impl Kernel for Rnea {
     ) -> Result<()> {
         let nq = c.nq;
         let drives = io.model.joints();
-        let a0 = Motion {
-            lin: Vec3::splat(&[-c.gravity[0], -c.gravity[1], -c.gravity[2]]),
-            ang: Vec3::zero(),
-        };
+        let a0 = c.base_acceleration();
         for first in (0..io.n).step_by(L) {
             let lanes = L.min(io.n - first);
-            Io::gather(c, io.q, first, lanes, true, &mut s.theta);
-            Io::gather(c, io.qd, first, lanes, false, &mut s.qd);
-            Io::gather(c, io.third, first, lanes, false, &mut s.third);
+            io.gather_state(c, first, lanes, s);
             forward_pass(c, s, &a0);
             // Backward pass: joint torques, forces carried to the parents.
             for (i, j) in c.joints.iter().enumerate().rev() {
