@@ -394,11 +394,25 @@ pub(crate) fn track<H: Homotopy<N>, const N: usize>(
             }
         }
     }
-    // Endpoint: Newton refinement at t = 0, without the contraction test (the tracked point is
-    // already within the tracking tolerance), then the conditioning.
+    finish_path(x, steps, settings, |x| {
+        hom.evaluate(x, 0.0, &mut e.h, &mut e.hx, &mut e.ht);
+        (e.h, e.hx)
+    })
+}
+
+/// The end of a tracked path, for both trackers: Newton refinement at `t = 0` without the
+/// contraction test (the tracked point is already within the tracking tolerance), then the
+/// conditioning of `∂H/∂x` there decides between a regular endpoint and a singular one.
+/// `system(x)` returns `(H(x, 0), ∂H/∂x(x, 0))`.
+pub(crate) fn finish_path<const N: usize>(
+    mut x: SVector<C64, N>,
+    steps: usize,
+    settings: &TrackerSettings,
+    mut system: impl FnMut(&SVector<C64, N>) -> (SVector<C64, N>, SMatrix<C64, N, N>),
+) -> PathResult<N> {
     for _ in 0..8 {
-        hom.evaluate(&x, 0.0, &mut e.h, &mut e.hx, &mut e.ht);
-        let Some(dx) = solve(&e.hx, &(-e.h)) else {
+        let (h, hx) = system(&x);
+        let Some(dx) = solve(&hx, &(-h)) else {
             break;
         };
         let step = norm(&dx);
@@ -410,8 +424,8 @@ pub(crate) fn track<H: Homotopy<N>, const N: usize>(
             break;
         }
     }
-    hom.evaluate(&x, 0.0, &mut e.h, &mut e.hx, &mut e.ht);
-    let condition = condition(&e.hx);
+    let (_, hx) = system(&x);
+    let condition = condition(&hx);
     let status = if condition.is_finite() && condition <= settings.singular_condition {
         PathStatus::Success
     } else {

@@ -31,7 +31,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use super::homotopy::{condition, norm, Lu, PathResult, PathStatus, TrackerSettings};
+use super::homotopy::{finish_path, norm, Lu, PathResult, PathStatus, TrackerSettings};
 use super::C64;
 
 /// A homotopy with cheap Taylor coefficients along its paths (module docs).
@@ -187,35 +187,10 @@ pub(crate) fn track_series<H: SeriesHomotopy<N>, const N: usize, const K: usize>
             }
         }
     }
-    // Endpoint: Newton refinement at t = 0 without the contraction test, then the conditioning.
-    for _ in 0..8 {
-        hom.evaluate(&x, 0.0, &mut h, &mut hx);
-        let Some(dx) = Lu::new(&hx).and_then(|f| f.solve(&(-h))) else {
-            break;
-        };
-        let size = norm(&dx);
-        if !size.is_finite() {
-            break;
-        }
-        x += dx;
-        if size <= settings.end_tolerance * (1.0 + norm(&x)) {
-            break;
-        }
-    }
-    hom.evaluate(&x, 0.0, &mut h, &mut hx);
-    let condition = condition(&hx);
-    let status = if condition.is_finite() && condition <= settings.singular_condition {
-        PathStatus::Success
-    } else {
-        PathStatus::Singular
-    };
-    PathResult {
-        x,
-        t: 0.0,
-        status,
-        steps,
-        condition,
-    }
+    finish_path(x, steps, settings, |x| {
+        hom.evaluate(x, 0.0, &mut h, &mut hx);
+        (h, hx)
+    })
 }
 
 #[cfg(test)]
