@@ -71,6 +71,16 @@ fn pytest_suite() {
         .args(args);
         c
     };
+    // Every cargo build below (pip's through maturin, and the CLI's) gets its own target
+    // directory and none of the outer cargo's flags (module docs).
+    let in_own_target = |mut c: Command| -> Command {
+        c.current_dir(&root)
+            .env("CARGO_TARGET_DIR", base.join("cargo"))
+            .env_remove("CARGO_BUILD_TARGET_DIR")
+            .env_remove("RUSTFLAGS")
+            .env_remove("CARGO_ENCODED_RUSTFLAGS");
+        c
+    };
     // pytest and numpy first: a failure here is the package index, not the package.
     let deps = run(pip(&["install", "-q", PYTEST, "numpy"]).current_dir(&root));
     if !deps.status.success() {
@@ -81,18 +91,13 @@ fn pytest_suite() {
     }
     // The README's install line; --force-reinstall because the version does not change
     // between builds.
-    let install = run(pip(&[
+    let install = run(&mut in_own_target(pip(&[
         "install",
         "-q",
         "--no-deps",
         "--force-reinstall",
         "./crates/arkad-py",
-    ])
-    .current_dir(&root)
-    .env("CARGO_TARGET_DIR", base.join("cargo"))
-    .env_remove("CARGO_BUILD_TARGET_DIR")
-    .env_remove("RUSTFLAGS")
-    .env_remove("CARGO_ENCODED_RUSTFLAGS"));
+    ])));
     assert!(
         install.status.success(),
         "pip install ./crates/arkad-py failed: {}",
@@ -101,22 +106,18 @@ fn pytest_suite() {
     // The `arkad` command of the same sources and profile, for the tests that compare the
     // package's answers with the command's (the outer cargo's binary may not be built).
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let cli = run(Command::new(cargo)
-        .args([
-            "build",
-            "-q",
-            "--profile",
-            "pyext",
-            "-p",
-            "arkad-cli",
-            "--bin",
-            "arkad",
-        ])
-        .current_dir(&root)
-        .env("CARGO_TARGET_DIR", base.join("cargo"))
-        .env_remove("CARGO_BUILD_TARGET_DIR")
-        .env_remove("RUSTFLAGS")
-        .env_remove("CARGO_ENCODED_RUSTFLAGS"));
+    let mut build = Command::new(cargo);
+    build.args([
+        "build",
+        "-q",
+        "--profile",
+        "pyext",
+        "-p",
+        "arkad-cli",
+        "--bin",
+        "arkad",
+    ]);
+    let cli = run(&mut in_own_target(build));
     assert!(
         cli.status.success(),
         "cargo build of arkad failed: {}",
