@@ -22,7 +22,7 @@
 //!
 //! The motor inertia `G²·Jm` is a scalar added to `D_i` (what Pinocchio calls armature).
 
-use nalgebra::DVector;
+use nalgebra::{DVector, Matrix3};
 
 use super::cholesky::forward_dynamics_cholesky;
 use super::friction::joint_friction;
@@ -30,7 +30,7 @@ use super::{check_vector, singular_inertia, DynamicsOptions};
 use crate::error::Result;
 use crate::kinematics::forward::for_each_parent_from_child;
 use crate::model::{Data, Model};
-use crate::spatial::{ArticulatedInertia, Motion};
+use crate::spatial::{ArticulatedInertia, Force, Motion, Transform};
 
 /// Forward dynamics `q̈ = M⁻¹·(τ − h(q, q̇) − τ_f(q̇))` by the ABA, into `data.dynamics.qdd`.
 ///
@@ -63,6 +63,57 @@ pub fn aba<'a>(
     if data.dynamics.consts.has_mimic {
         return forward_dynamics_cholesky(model, data, q, qd, tau, options);
     }
+    passes(model, data, q, qd, tau, options)?;
+    let d = &data.dynamics;
+    super::check_result(model, "q̈", d.qdd.as_slice(), &[("qd", qd), ("tau", tau)])?;
+    Ok(&d.qdd)
+}
+
+/// The three passes (RBDA Table 7.1) into `data.dynamics.qdd`, on the widest instruction set
+/// this machine has: the same code, compiled once for AVX2 (three-operand VEX instructions,
+/// 4-wide registers) and once for the target's baseline. Without fused multiply-adds and with
+/// LLVM keeping every operation's order, both give the same bits.
+#[inline(always)]
+fn passes(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    options: &DynamicsOptions,
+) -> Result<()> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, just detected.
+        return unsafe { passes_avx2(model, data, q, qd, tau, options) };
+    }
+    passes_inline(model, data, q, qd, tau, options)
+}
+
+/// [`passes_inline`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn passes_avx2(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    options: &DynamicsOptions,
+) -> Result<()> {
+    passes_inline(model, data, q, qd, tau, options)
+}
+
+/// The passes themselves.
+#[inline(always)]
+fn passes_inline(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    options: &DynamicsOptions,
+) -> Result<()> {
     let Data {
         joint_values,
         parent_from_joint,
@@ -82,7 +133,6 @@ pub fn aba<'a>(
         let mut v = vp;
         axis.add_scaled(s, qd[i], &mut v);
         let inertia = &c.inertia[i];
-        b.x[i] = x;
         b.v[i] = v;
         ab.c[i] = axis.cross_scaled(&v, s, qd[i]);
         ab.ia[i] = ArticulatedInertia::from_rigid(inertia);
@@ -104,11 +154,10 @@ pub fn aba<'a>(
         let u = ab.u[i] - c.axis[i].dot(s, &ab.pa[i]);
         (ab.u_force[i], ab.d[i], ab.u[i]) = (u_force, dd, u);
         if let Some(p) = j.parent {
-            let mut ia = ab.ia[i];
-            ia.sub_outer(&u_force, 1.0 / dd);
+            let ia = project(&ab.ia[i], &u_force, 1.0 / dd);
             let pa = ab.pa[i] + ia.mul_motion(&ab.c[i]) + u_force * (u / dd);
-            let x = &b.x[i];
-            let moved = ia.transform(x);
+            let x = &parent_from_joint[i];
+            let moved = to_parent(&ia, x);
             ab.ia[p] += moved;
             ab.pa[p] += pa.transform(x);
         }
@@ -119,13 +168,84 @@ pub fn aba<'a>(
             Some(p) => b.a[p],
             None => a0,
         };
-        let a = ap.inverse_transform(&b.x[i]) + ab.c[i];
+        let a = ap.inverse_transform(&parent_from_joint[i]) + ab.c[i];
         let qdd = (ab.u[i] - a.dot(&ab.u_force[i])) / ab.d[i];
         let mut a = a;
         c.axis[i].add_scaled(&c.s[i], qdd, &mut a);
         b.a[i] = a;
         d.qdd[i] = qdd;
     }
-    super::check_result(model, "q̈", d.qdd.as_slice(), &[("qd", qd), ("tau", tau)])?;
-    Ok(&d.qdd)
+    Ok(())
+}
+
+/// A symmetric 3×3 matrix from its upper triangle `e(i, j)`, `i ≤ j`: the lower triangle is
+/// the mirror, so the result is exactly symmetric and nothing below the diagonal is computed.
+#[inline(always)]
+fn symmetric(e: impl Fn(usize, usize) -> f64) -> Matrix3<f64> {
+    let (xy, xz, yz) = (e(0, 1), e(0, 2), e(1, 2));
+    Matrix3::new(e(0, 0), xy, xz, xy, e(1, 1), yz, xz, yz, e(2, 2))
+}
+
+/// The projection `IA − k·U·Uᵀ` (RBDA eq. 7.39, `k = 1/D`) on the 21 distinct entries of the
+/// symmetric 6×6: the upper triangles of the blocks A and D, and all of B.
+#[inline(always)]
+pub(super) fn project(ia: &ArticulatedInertia, u: &Force, k: f64) -> ArticulatedInertia {
+    let (l, n) = (u.linear * k, &u.angular);
+    let (ul, un) = (&u.linear, n * k);
+    ArticulatedInertia {
+        a: symmetric(|i, j| ia.a[(i, j)] - l[i] * ul[j]),
+        b: ia.b - l * n.transpose(),
+        d: symmetric(|i, j| ia.d[(i, j)] - un[i] * n[j]),
+    }
+}
+
+/// `R·S·Rᵀ` for a symmetric S: `T = R·S`, then only the upper triangle of `T·Rᵀ`.
+#[inline(always)]
+fn rotate_symmetric(r: &Matrix3<f64>, s: &Matrix3<f64>) -> Matrix3<f64> {
+    let t = r * s;
+    symmetric(|i, j| t[(i, 0)] * r[(j, 0)] + t[(i, 1)] * r[(j, 1)] + t[(i, 2)] * r[(j, 2)])
+}
+
+/// The articulated inertia of a child in its parent's frame, `x*·IA·x⁻¹` with
+/// `x = parent_from_child = (R, p)` (RBDA eq. 2.66), written for its structure rather than
+/// as 6×6 products. With the blocks rotated, `A' = R·A·Rᵀ`, `B' = R·B·Rᵀ`, `D' = R·D·Rᵀ`,
+/// and `P = S(p)`: `x* = [[1, 0], [P, 1]]·diag(R, R)` and `x⁻¹ = diag(Rᵀ, Rᵀ)·[[1, −P], [0, 1]]`,
+/// so
+///
+/// ```text
+/// A_p = A',   B_p = B' − A'·P,   D_p = D' + P·B_p − B'ᵀ·P
+/// ```
+///
+/// where row r of `A'·P` is `(a'_r × p)ᵀ` (A' symmetric), column j of `P·B_p` is
+/// `p × b_p,j`, and row i of `B'ᵀ·P` is `(b'_i × p)ᵀ` (`b'_i` column i of B'): cross products,
+/// not 3×3 products, and of D_p only the upper triangle (it is symmetric).
+#[inline(always)]
+pub(super) fn to_parent(ia: &ArticulatedInertia, x: &Transform) -> ArticulatedInertia {
+    let r: &Matrix3<f64> = x.rotation.matrix();
+    let p = &x.translation.vector;
+    let a = rotate_symmetric(r, &ia.a);
+    let b = r * ia.b * r.transpose();
+    let d = rotate_symmetric(r, &ia.d);
+    let mut bp = b;
+    for k in 0..3 {
+        let ap = a.column(k).cross(p);
+        for j in 0..3 {
+            bp[(k, j)] -= ap[j];
+        }
+    }
+    let pb = Matrix3::from_columns(&[
+        p.cross(&bp.column(0)),
+        p.cross(&bp.column(1)),
+        p.cross(&bp.column(2)),
+    ]);
+    let bt = Matrix3::from_rows(&[
+        b.column(0).cross(p).transpose(),
+        b.column(1).cross(p).transpose(),
+        b.column(2).cross(p).transpose(),
+    ]);
+    ArticulatedInertia {
+        a,
+        b: bp,
+        d: symmetric(|i, j| d[(i, j)] + pb[(i, j)] - bt[(i, j)]),
+    }
 }

@@ -55,15 +55,58 @@ pub fn crba<'a>(
             .iter()
             .enumerate()
             .all(|(i, j)| j.parent == i.checked_sub(1));
+    both_passes(model, d, q, options, chain);
+    Ok(&d.mass_matrix)
+}
+
+/// Equations (1)–(4) into `d.mass_matrix`, on the widest instruction set this machine has: compiled once for AVX2 and once
+/// for the target's baseline, the same bits from both (see `aba.rs`).
+#[inline(always)]
+fn both_passes(
+    model: &Model,
+    d: &mut DynamicsData,
+    q: &[f64],
+    options: &DynamicsOptions,
+    chain: bool,
+) -> () {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, just detected.
+        return unsafe { both_passes_avx2(model, d, q, options, chain) };
+    }
+    both_passes_inline(model, d, q, options, chain)
+}
+
+/// [`both_passes_inline`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn both_passes_avx2(
+    model: &Model,
+    d: &mut DynamicsData,
+    q: &[f64],
+    options: &DynamicsOptions,
+    chain: bool,
+) -> () {
+    both_passes_inline(model, d, q, options, chain)
+}
+
+/// Equations (1)–(4).
+#[inline(always)]
+fn both_passes_inline(
+    model: &Model,
+    d: &mut DynamicsData,
+    q: &[f64],
+    options: &DynamicsOptions,
+    chain: bool,
+) {
     local_composites(model, d, q, chain);
     fill_local(model, d, options, chain);
-    Ok(&d.mass_matrix)
 }
 
 /// Equation (1) in body frames: `body.x` the parent transforms, `body.inertia` the composite
 /// inertias. On a serial chain each composite is written once, and the root's is left out
 /// (`fill_local` forms `M₀₀` from the composite of body 1 directly).
-#[inline]
+#[inline(always)]
 fn local_composites(model: &Model, d: &mut DynamicsData, q: &[f64], chain: bool) {
     let (b, c) = (&mut d.body, &d.consts);
     let joints = model.joints();
@@ -86,7 +129,7 @@ fn local_composites(model: &Model, d: &mut DynamicsData, q: &[f64], chain: bool)
 }
 
 /// Equations (2)–(4) from `body.inertia` and `body.x`.
-#[inline]
+#[inline(always)]
 fn fill_local(model: &Model, d: &mut DynamicsData, options: &DynamicsOptions, chain: bool) {
     super::square(&mut d.mass_matrix, d.nq);
     let (b, c, m) = (&mut d.body, &d.consts, &mut d.mass_matrix);
@@ -188,7 +231,7 @@ pub(crate) fn composite_pass(model: &Model, d: &mut DynamicsData) {
 /// The kinematics pass (it fills `joint_values`, `parent_from_joint`, `world_from_joint`, as
 /// [`forward_kinematics`](crate::kinematics::forward_kinematics) does) fused with the world
 /// motion subspaces `S_i` and world inertias `I_i` of every body.
-#[inline]
+#[inline(always)]
 pub(crate) fn world_bodies_from_q(model: &Model, data: &mut Data, q: &[f64]) {
     let Data {
         joint_values,

@@ -18,12 +18,13 @@
 
 use nalgebra::DMatrix;
 
+use super::aba::project;
 use super::cholesky::{factor, inverse};
 use super::crba::{crba, world_bodies_from_q};
 use super::{singular_inertia, DynamicsOptions};
 use crate::error::Result;
 use crate::model::{Data, Model};
-use crate::spatial::{ArticulatedInertia, Force, Motion};
+use crate::spatial::{ArticulatedInertia, Force};
 
 /// `M(q)⁻¹` (nq × nq) into `data.dynamics.minv`, with motor inertia in M unless
 /// [`DynamicsOptions::RIGID`]. For a model with mimic joints, by Cholesky of [`crba`]'s M. An
@@ -47,6 +48,42 @@ pub fn minv<'a>(
         inverse(&d.cholesky, &mut d.minv);
         return Ok(&d.minv);
     }
+    recursion(model, data, q, options)?;
+    Ok(&data.dynamics.minv)
+}
+
+/// The recursion into `data.dynamics.minv`, on the widest instruction set this machine has: compiled once for AVX2 and once
+/// for the target's baseline, the same bits from both (see `aba.rs`).
+#[inline(always)]
+fn recursion(model: &Model, data: &mut Data, q: &[f64], options: &DynamicsOptions) -> Result<()> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, just detected.
+        return unsafe { recursion_avx2(model, data, q, options) };
+    }
+    recursion_inline(model, data, q, options)
+}
+
+/// [`recursion_inline`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn recursion_avx2(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    options: &DynamicsOptions,
+) -> Result<()> {
+    recursion_inline(model, data, q, options)
+}
+
+/// The recursion itself.
+#[inline(always)]
+fn recursion_inline(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    options: &DynamicsOptions,
+) -> Result<()> {
     world_bodies_from_q(model, data, q);
     let d = &mut data.dynamics;
     let joints = model.joints();
@@ -58,6 +95,9 @@ pub fn minv<'a>(
         ab.ia[i] = ArticulatedInertia::from_rigid(&w.inertia[i]);
         ab.pa_cols[i * n + i..(i + 1) * n].fill(Force::zero());
     }
+    // Row i of M⁻¹ (columns i..n) is kept in column i of `out` (the lower triangle, contiguous
+    // in the column-major matrix) until pass 2 mirrors it.
+    let out = out.as_mut_slice();
     for (i, j) in joints.iter().enumerate().rev() {
         let s = &w.s[i];
         let u_force = ab.ia[i].mul_motion(s);
@@ -71,28 +111,52 @@ pub fn minv<'a>(
             return Err(singular_inertia(model, i, true));
         }
         (ab.u_force[i], ab.d[i]) = (u_force, dd);
-        for col in i..n {
-            out[(i, col)] = if col == i { 1.0 } else { 0.0 } - s.dot(&ab.pa_cols[i * n + col]);
+        let (before, after) = ab.pa_cols.split_at_mut(i * n);
+        let pa_i = &after[i..n];
+        let row = &mut out[i * n + i..(i + 1) * n];
+        for (r, pa) in row.iter_mut().zip(pa_i) {
+            *r = -s.dot(pa);
         }
+        row[0] += 1.0;
         if let Some(p) = j.parent {
-            let mut ia = ab.ia[i];
-            ia.sub_outer(&u_force, 1.0 / dd);
+            let ia = project(&ab.ia[i], &u_force, 1.0 / dd);
             ab.ia[p] += ia;
-            for col in i..n {
-                let pa = ab.pa_cols[i * n + col] + u_force * (out[(i, col)] / dd);
-                ab.pa_cols[p * n + col] += pa;
+            let scaled = u_force * (1.0 / dd);
+            for ((pp, pa), &r) in before[p * n + i..(p + 1) * n]
+                .iter_mut()
+                .zip(pa_i)
+                .zip(&*row)
+            {
+                *pp += *pa + scaled * r;
             }
         }
     }
     for (i, j) in joints.iter().enumerate() {
-        let (s, u_force, dd) = (w.s[i], ab.u_force[i], ab.d[i]);
-        for col in i..n {
-            let ap = j.parent.map_or(Motion::zero(), |p| ab.a_cols[p * n + col]);
-            let m = (out[(i, col)] - ap.dot(&u_force)) / dd;
-            out[(i, col)] = m;
-            out[(col, i)] = m;
-            ab.a_cols[i * n + col] = ap + s * m;
+        let (s, u_force, inv) = (w.s[i], ab.u_force[i], 1.0 / ab.d[i]);
+        let (before, after) = ab.a_cols.split_at_mut(i * n);
+        let a_i = &mut after[i..n];
+        let row = &mut out[i * n + i..(i + 1) * n];
+        match j.parent {
+            Some(p) => {
+                for ((a, ap), r) in a_i.iter_mut().zip(&before[p * n + i..(p + 1) * n]).zip(row) {
+                    let m = (*r - ap.dot(&u_force)) * inv;
+                    *r = m;
+                    *a = *ap + s * m;
+                }
+            }
+            None => {
+                for (a, r) in a_i.iter_mut().zip(row) {
+                    let m = *r * inv;
+                    *r = m;
+                    *a = s * m;
+                }
+            }
         }
     }
-    Ok(&d.minv)
+    for i in 0..n {
+        for col in i + 1..n {
+            out[col * n + i] = out[i * n + col];
+        }
+    }
+    Ok(())
 }
