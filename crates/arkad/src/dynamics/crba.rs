@@ -59,8 +59,9 @@ pub fn crba<'a>(
     Ok(&d.mass_matrix)
 }
 
-/// Equations (1)–(4) into `d.mass_matrix`, on the widest instruction set this machine has: compiled once for AVX2 and once
-/// for the target's baseline, the same bits from both (see `aba.rs`).
+/// Equations (1)–(4) into `d.mass_matrix`, on the widest instruction set this machine has:
+/// compiled once for AVX2 and once for the target's baseline, the same bits from both (see
+/// `aba.rs`).
 #[inline(always)]
 fn both_passes(
     model: &Model,
@@ -68,7 +69,7 @@ fn both_passes(
     q: &[f64],
     options: &DynamicsOptions,
     chain: bool,
-) -> () {
+) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2, just detected.
@@ -86,7 +87,7 @@ fn both_passes_avx2(
     q: &[f64],
     options: &DynamicsOptions,
     chain: bool,
-) -> () {
+) {
     both_passes_inline(model, d, q, options, chain)
 }
 

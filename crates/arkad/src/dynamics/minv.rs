@@ -52,8 +52,9 @@ pub fn minv<'a>(
     Ok(&data.dynamics.minv)
 }
 
-/// The recursion into `data.dynamics.minv`, on the widest instruction set this machine has: compiled once for AVX2 and once
-/// for the target's baseline, the same bits from both (see `aba.rs`).
+/// The recursion into `data.dynamics.minv`, on the widest instruction set this machine has:
+/// compiled once for AVX2 and once for the target's baseline, the same bits from both (see
+/// `aba.rs`).
 #[inline(always)]
 fn recursion(model: &Model, data: &mut Data, q: &[f64], options: &DynamicsOptions) -> Result<()> {
     #[cfg(target_arch = "x86_64")]
