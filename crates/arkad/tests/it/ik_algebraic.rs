@@ -325,3 +325,47 @@ fn an_unreachable_target_has_no_solution() {
     assert_eq!(out.status(), AlgebraicStatus::NoSolution);
     assert!(out.is_empty());
 }
+
+/// The deflated 16 × 16 problem (the spurious roots x₃ = ±i removed by their known invariant
+/// subspace, `eigen::Deflation`) has the full 24 × 24 companion's real roots, on random arms
+/// and poses: both by the same backward-stable QR on well-separated random roots, whose
+/// half angles then agree to about 1e-12 rad; 1e-8 rad allows for an ill-conditioned root.
+#[test]
+fn the_deflated_eigenproblem_keeps_every_real_root() {
+    use arkad::ik::algebraic::{eigen, elimination, equations};
+    let mut g = arkad_testkit::rng(19);
+    let (mut compared, mut worst) = (0, 0.0_f64);
+    for case in 0..cases(24) {
+        let model = random_arm(&mut g);
+        let solver = AlgebraicSolver::new(&model).unwrap();
+        let chain = solver.chain();
+        let lhs = equations::lhs(chain);
+        let deflation = eigen::Deflation::new(&lhs).expect("a general arm deflates");
+        let mut data = model.data();
+        let q: Vec<f64> = (0..6).map(|_| g.random_range(-PI..PI)).collect();
+        let target = ee_pose(&model, &mut data, &q).unwrap();
+        let rhs = equations::rhs(chain, &chain.hand(&target));
+        let elim = elimination::eliminate(&rhs);
+        let sigma = elimination::sigma(&lhs, &rhs, &elim.null);
+        let (Ok(full), Ok(reduced)) = (
+            eigen::roots(&sigma, None),
+            eigen::roots(&sigma, Some(&deflation)),
+        ) else {
+            panic!("case {case}: no roots");
+        };
+        let sorted = |r: &eigen::Roots| {
+            let mut v = r.half[..r.len].to_vec();
+            v.sort_by(f64::total_cmp);
+            v
+        };
+        let (a, b) = (sorted(&full), sorted(&reduced));
+        assert_eq!(a.len(), b.len(), "case {case}: {a:?} vs {b:?}");
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() < 1e-8, "case {case}: {a:?} vs {b:?}");
+            worst = worst.max((x - y).abs());
+        }
+        compared += a.len();
+    }
+    eprintln!("{compared} real roots compared, largest difference {worst:e} rad");
+    assert!(compared >= 24, "{compared} roots compared");
+}

@@ -34,6 +34,9 @@ use crate::spatial::{log_so3, Transform};
 const NEWTON_STEPS: usize = 12;
 /// Newton stops when the closure error (m in units of the scale, rad) is below this.
 const NEWTON_TOLERANCE: f64 = 1e-15;
+/// A Newton step shorter than this (rad) ends the iteration: the next would be of order its
+/// square, below round-off (`refine`).
+const CONVERGED_STEP: f64 = 1e-9;
 /// A Newton step longer than this (rad) means the start was not near a solution.
 const NEWTON_MAX_STEP: f64 = 0.5;
 
@@ -299,7 +302,9 @@ pub fn refine(chain: &DhChain, hand: &Transform, theta: &mut [f64; 6]) -> bool {
         for i in 0..6 {
             theta[i] += step[i];
         }
-        if step.amax() < 1e-15 {
+        // Quadratic convergence: a step of δ leaves an error of order δ², below round-off
+        // once δ is below √ε·10⁻¹ — the forward-kinematics check that follows confirms it.
+        if step.amax() < CONVERGED_STEP {
             return true;
         }
     }

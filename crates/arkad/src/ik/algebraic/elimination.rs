@@ -39,23 +39,65 @@ pub struct Elimination {
     pub rank_ratio: f64,
 }
 
-/// The QR factorisation of Q (columns 1…8 of the right side), completed to a square orthogonal
-/// factor.
+/// The QR factorisation of Q (columns 1…8 of the right side) by 8 Householder reflectors,
+/// their product formed as the square orthogonal factor (Golub & Van Loan 2013, Alg. 5.2.1
+/// and §5.1.6, backward accumulation): its last 6 columns span the left null space.
 pub fn eliminate(rhs: &Coefficients) -> Elimination {
-    let mut square = SMatrix::<f64, EQUATIONS, EQUATIONS>::zeros();
-    for c in 0..8 {
-        square.set_column(c, &rhs.column(c + 1));
+    const M: usize = EQUATIONS;
+    // Column-major copy of Q: a[c][r].
+    let mut a = [[0.0; M]; 8];
+    for (c, col) in a.iter_mut().enumerate() {
+        for (r, x) in col.iter_mut().enumerate() {
+            *x = rhs[(r, c + 1)];
+        }
     }
-    // Any columns complete the factorisation; fixed independent ones keep it deterministic.
-    for c in 8..EQUATIONS {
-        square[((c * 5 + 3) % EQUATIONS, c)] = 1.0;
-        square[((c * 7 + 1) % EQUATIONS, c)] = 0.5;
-    }
-    let qr = square.qr();
-    let q = qr.q();
-    let rr = qr.r();
+    // Reflector k: I − β_k·v_k·v_kᵀ with v_k zero above row k.
+    let mut v = [[0.0; M]; 8];
+    let mut beta = [0.0; 8];
     let mut r = SMatrix::<f64, 8, 8>::zeros();
-    r.copy_from(&rr.fixed_view::<8, 8>(0, 0));
+    for k in 0..8 {
+        let norm2: f64 = a[k][k..].iter().map(|x| x * x).sum();
+        let norm = norm2.sqrt();
+        let x0 = a[k][k];
+        let alpha = if x0 > 0.0 { -norm } else { norm };
+        if norm > 0.0 {
+            v[k][k..].copy_from_slice(&a[k][k..]);
+            v[k][k] -= alpha;
+            // vᵀv = 2(‖x‖² − α·x₀).
+            beta[k] = 1.0 / (norm2 - alpha * x0);
+            for c in k + 1..8 {
+                let s = beta[k]
+                    * v[k][k..]
+                        .iter()
+                        .zip(&a[c][k..])
+                        .map(|(p, q)| p * q)
+                        .sum::<f64>();
+                for (x, y) in a[c][k..].iter_mut().zip(&v[k][k..]) {
+                    *x -= s * y;
+                }
+            }
+        }
+        r[(k, k)] = alpha;
+        for c in k + 1..8 {
+            r[(k, c)] = a[c][k];
+        }
+    }
+    // The orthogonal factor H₁⋯H₈, column by column (columns as rows of `q`).
+    let mut q = [[0.0; M]; M];
+    for (c, col) in q.iter_mut().enumerate() {
+        col[c] = 1.0;
+        for k in (0..8).rev() {
+            let s = beta[k]
+                * v[k][k..]
+                    .iter()
+                    .zip(&col[k..])
+                    .map(|(p, x)| p * x)
+                    .sum::<f64>();
+            for (x, y) in col[k..].iter_mut().zip(&v[k][k..]) {
+                *x -= s * y;
+            }
+        }
+    }
     let diag: SVector<f64, 8> = r.diagonal().map(f64::abs);
     let rank_ratio = if diag.max() > 0.0 {
         diag.min() / diag.max()
@@ -63,15 +105,15 @@ pub fn eliminate(rhs: &Coefficients) -> Elimination {
         0.0
     };
     Elimination {
-        null: q.fixed_view::<EQUATIONS, 6>(0, 8).transpose(),
-        range: q.fixed_view::<EQUATIONS, 8>(0, 0).into_owned(),
+        null: SMatrix::from_fn(|i, e| q[8 + i][e]),
+        range: SMatrix::from_fn(|e, c| q[c][e]),
         r,
         rank_ratio,
     }
 }
 
 /// `(1 + x²)·φ(θ)` as polynomials in x: row b holds the coefficients of `x⁰, x¹, x²`.
-const HALF_ANGLE: [[f64; 3]; 3] = [[1.0, 0.0, 1.0], [1.0, 0.0, -1.0], [0.0, 2.0, 0.0]];
+pub const HALF_ANGLE: [[f64; 3]; 3] = [[1.0, 0.0, 1.0], [1.0, 0.0, -1.0], [0.0, 2.0, 0.0]];
 
 /// `(Σ₀, Σ₁, Σ₂)` of the module docs from the left-side coefficients `lhs` (over φ(θ₃)) and the
 /// right side `rhs`.

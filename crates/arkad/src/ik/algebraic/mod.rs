@@ -248,6 +248,8 @@ pub struct RootConditioning {
 pub struct AlgebraicSolver {
     chain: DhChain,
     lhs: [Coefficients; 3],
+    /// The spurious roots' deflation ([`eigen`]), `None` on arms where it does not separate.
+    deflation: Option<eigen::Deflation>,
     revolute_lower: [f64; 6],
     revolute_upper: [f64; 6],
     task: Task,
@@ -280,6 +282,7 @@ impl AlgebraicSolver {
         let lhs = equations::lhs(&chain);
         let (lower, upper) = model.position_limits();
         Ok(Self {
+            deflation: eigen::Deflation::new(&lhs),
             lhs,
             revolute_lower: std::array::from_fn(|k| lower[k]),
             revolute_upper: std::array::from_fn(|k| upper[k]),
@@ -352,7 +355,7 @@ impl AlgebraicSolver {
             out.status = AlgebraicStatus::Degenerate(Degeneracy::EliminationRank);
             return Ok(());
         }
-        let roots = match eigen::roots(&sys.sigma) {
+        let roots = match eigen::roots(&sys.sigma, self.deflation.as_ref()) {
             Ok(r) => r,
             Err(RootFailure::SingularPencil(rcond)) => {
                 out.diagnostics.leading_rcond = rcond;
