@@ -18,11 +18,11 @@
 use nalgebra::{DVector, Vector3};
 
 use super::friction::joint_friction;
-use super::{check_result, check_vector, DynamicsData, DynamicsOptions};
+use super::{check_result, check_vector, AxisSubspace, DynamicsData, DynamicsOptions};
 use crate::error::{Error, Result};
 use crate::kinematics::forward::{for_each_parent_from_child, forward_pass as kinematics_pass};
 use crate::model::{Data, Model};
-use crate::spatial::{Force, Motion};
+use crate::spatial::{Force, Motion, SpatialInertia};
 
 /// Where an external wrench acts.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -157,13 +157,26 @@ pub fn gravity<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a D
         h.mass = body.mass;
         h.first_moment = x.rotation * body.first_moment + x.translation.vector * body.mass;
     }
-    for i in (0..model.njoints()).rev() {
-        let (mass, h) = (w.inertia[i].mass, w.inertia[i].first_moment);
+    // The previous body's subtree mass and first moment when its parent is the next body
+    // handled (a serial chain), kept in registers and added last, as in memory.
+    let mut from_child: Option<(f64, Vector3<f64>)> = None;
+    for (i, j) in model.joints().iter().enumerate().rev() {
+        let (mut mass, mut h) = (w.inertia[i].mass, w.inertia[i].first_moment);
+        if let Some((m, hc)) = from_child.take() {
+            mass += m;
+            h += hc;
+            w.inertia[i].mass = mass;
+            w.inertia[i].first_moment = h;
+        }
         let s = c.axis[i].transform(&c.s[i], &world_from_joint[i]);
         d.joint.tau[i] = s.dot(&Force::new(-g * mass, g.cross(&h)));
-        if let Some(p) = model.joints()[i].parent {
-            w.inertia[p].mass += mass;
-            w.inertia[p].first_moment += h;
+        if let Some(p) = j.parent {
+            if p + 1 == i {
+                from_child = Some((mass, h));
+            } else {
+                w.inertia[p].mass += mass;
+                w.inertia[p].first_moment += h;
+            }
         }
     }
     d.gravity.fill(0.0);
@@ -224,48 +237,125 @@ pub(crate) fn forward_pass<const VEL: bool, const ACC: bool>(
         ..
     } = d;
     let a0 = Motion::new(-model.gravity(), Vector3::zeros());
+    // The previous body's velocity and acceleration, kept in registers: on a serial chain they
+    // are the parent's, and reading them back from the stores just made would wait on those.
+    let (mut previous_v, mut previous_a) = (Motion::zero(), Motion::zero());
     for_each_parent_from_child(model, q, |i, j, _, x| {
-        let (s, axis) = (&consts.s[i], consts.axis[i]);
-        let (mut v, mut a) = match j.parent {
-            Some(p) => (
-                if VEL {
-                    body.v[p].inverse_transform(&x)
+        let (v, a) = match j.parent {
+            Some(p) => {
+                let (vp, ap) = if p + 1 == i {
+                    (previous_v, previous_a)
+                } else {
+                    (body.v[p], body.a[p])
+                };
+                let v = if VEL {
+                    vp.inverse_transform(&x)
                 } else {
                     Motion::zero()
-                },
-                body.a[p].inverse_transform(&x),
-            ),
+                };
+                (v, ap.inverse_transform(&x))
+            }
             None => (Motion::zero(), a0.inverse_transform(&x)),
         };
-        if VEL {
-            let qd = joint.qd[i];
-            axis.add_scaled(s, qd, &mut v);
-            a += axis.cross_scaled(&v, s, qd);
-        }
-        if ACC {
-            axis.add_scaled(s, joint.qdd[i], &mut a);
-        }
-        let inertia = &consts.inertia[i];
-        let mut f = inertia.mul_motion(&a);
-        if VEL {
-            f += v.cross_force(&inertia.mul_motion(&v));
-        }
+        let qd = if VEL { joint.qd[i] } else { 0.0 };
+        let qdd = if ACC { joint.qdd[i] } else { 0.0 };
+        let (s, inertia) = (&consts.s[i], &consts.inertia[i]);
+        let (v, a, f) = match consts.axis[i] {
+            AxisSubspace::Angular(0) => body_terms::<VEL, ACC, 0>(s, inertia, qd, qdd, v, a),
+            AxisSubspace::Angular(1) => body_terms::<VEL, ACC, 1>(s, inertia, qd, qdd, v, a),
+            AxisSubspace::Angular(2) => body_terms::<VEL, ACC, 2>(s, inertia, qd, qdd, v, a),
+            AxisSubspace::Linear(0) => body_terms::<VEL, ACC, 3>(s, inertia, qd, qdd, v, a),
+            AxisSubspace::Linear(1) => body_terms::<VEL, ACC, 4>(s, inertia, qd, qdd, v, a),
+            AxisSubspace::Linear(2) => body_terms::<VEL, ACC, 5>(s, inertia, qd, qdd, v, a),
+            _ => body_terms::<VEL, ACC, GENERAL>(s, inertia, qd, qdd, v, a),
+        };
         body.x[i] = x;
         body.v[i] = v;
         body.a[i] = a;
         body.f[i] = f;
+        (previous_v, previous_a) = (v, a);
     });
+}
+
+/// The code of [`static_axis`] for a subspace that is not a frame axis.
+const GENERAL: usize = 6;
+
+/// The subspace of code `AXIS`: 0–2 revolute about frame axis `AXIS`, 3–5 prismatic along
+/// frame axis `AXIS − 3`, [`GENERAL`] any other (read from `s`). A constant, so that the
+/// entries a frame axis picks are known when compiling: an index known only at run time sends
+/// the vectors it indexes through the stack.
+#[inline(always)]
+fn static_axis<const AXIS: usize>() -> AxisSubspace {
+    match AXIS {
+        0..=2 => AxisSubspace::Angular(AXIS),
+        3..=5 => AxisSubspace::Linear(AXIS - 3),
+        _ => AxisSubspace::General,
+    }
+}
+
+/// The joint's terms of equations (1)–(3) for body velocity `v` and acceleration `a` carried
+/// from the parent (`x⁻¹·v_λ`, `x⁻¹·a_λ`): returns `(v_i, a_i, f_i)`.
+#[inline(always)]
+fn body_terms<const VEL: bool, const ACC: bool, const AXIS: usize>(
+    s: &Motion,
+    inertia: &SpatialInertia,
+    qd: f64,
+    qdd: f64,
+    mut v: Motion,
+    mut a: Motion,
+) -> (Motion, Motion, Force) {
+    let axis = static_axis::<AXIS>();
+    if VEL {
+        axis.add_scaled(s, qd, &mut v);
+        a += axis.cross_scaled(&v, s, qd);
+    }
+    if ACC {
+        axis.add_scaled(s, qdd, &mut a);
+    }
+    let mut f = inertia.mul_motion(&a);
+    if VEL {
+        f += v.cross_force(&inertia.mul_motion(&v));
+    }
+    (v, a, f)
+}
+
+/// `sᵀ·f` (equation 4), the entry a frame axis picks named in the code rather than indexed,
+/// so that `f` stays in registers.
+#[inline(always)]
+fn joint_torque(axis: AxisSubspace, s: &Motion, f: &Force) -> f64 {
+    match axis {
+        AxisSubspace::Angular(0) => f.angular.x,
+        AxisSubspace::Angular(1) => f.angular.y,
+        AxisSubspace::Angular(2) => f.angular.z,
+        AxisSubspace::Linear(0) => f.linear.x,
+        AxisSubspace::Linear(1) => f.linear.y,
+        AxisSubspace::Linear(2) => f.linear.z,
+        _ => s.dot(f),
+    }
 }
 
 /// Equation (4): joint torques into `d.joint.tau`, forces accumulated towards the root.
 #[inline]
 pub(crate) fn backward_pass(model: &Model, d: &mut DynamicsData) {
     let (body, joint, c) = (&mut d.body, &mut d.joint, &d.consts);
+    // The force the previous body passes to its parent when that is the next body handled (a
+    // serial chain): kept in registers rather than added to the parent's stored force and read
+    // back at once. It is added last, as it would have been in memory.
+    let mut from_child: Option<Force> = None;
     for (i, j) in model.joints().iter().enumerate().rev() {
-        let f = body.f[i];
-        joint.tau[i] = c.axis[i].dot(&c.s[i], &f);
+        let mut f = body.f[i];
+        if let Some(t) = from_child.take() {
+            f += t;
+        }
+        body.f[i] = f;
+        joint.tau[i] = joint_torque(c.axis[i], &c.s[i], &f);
         if let Some(p) = j.parent {
-            body.f[p] += f.transform(&body.x[i]);
+            let t = f.transform(&body.x[i]);
+            if p + 1 == i {
+                from_child = Some(t);
+            } else {
+                body.f[p] += t;
+            }
         }
     }
 }

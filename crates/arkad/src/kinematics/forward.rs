@@ -23,13 +23,19 @@ pub(crate) fn forward_pass(model: &Model, data: &mut Data, q: &[f64]) {
         world_from_joint,
         ..
     } = data;
+    // The previous joint's world pose, kept in registers: on a serial chain it is the parent's,
+    // and reading it back from the store just made would wait on that store.
+    let mut previous = Transform::identity();
     for_each_parent_from_child(model, q, |i, joint, qi, parent_from_child| {
         joint_values[i] = qi;
         parent_from_joint[i] = parent_from_child;
-        world_from_joint[i] = match joint.parent {
+        let world = match joint.parent {
+            Some(p) if p + 1 == i => previous * parent_from_child,
             Some(p) => world_from_joint[p] * parent_from_child,
             None => parent_from_child,
         };
+        world_from_joint[i] = world;
+        previous = world;
     });
 }
 

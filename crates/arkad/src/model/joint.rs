@@ -265,17 +265,14 @@ impl Joint {
         match self.kind {
             JointKind::Revolute => {
                 let r = p.rotation.matrix();
-                let (i, j) = match self.fast_axis {
-                    Axis::X => (1, 2),
-                    Axis::Y => (2, 0),
-                    Axis::Z => (0, 1),
+                // Constant column indices, so that the matrix stays in registers (an index known
+                // only at run time sends it through the stack).
+                let m = match self.fast_axis {
+                    Axis::X => turn_columns::<1, 2>(r, s, c),
+                    Axis::Y => turn_columns::<2, 0>(r, s, c),
+                    Axis::Z => turn_columns::<0, 1>(r, s, c),
                     Axis::General(_) => return p * self.motion(q),
                 };
-                // Columns i, j rotate in their plane: R·Rk(q) = [.., c·ri + s·rj, −s·ri + c·rj, ..].
-                let (ri, rj) = (r.column(i).into_owned(), r.column(j).into_owned());
-                let mut m: Matrix3<f64> = *r;
-                m.set_column(i, &(ri * c + rj * s));
-                m.set_column(j, &(rj * c - ri * s));
                 Transform::from_parts(p.translation, Rotation3::from_matrix_unchecked(m))
             }
             JointKind::Prismatic => {
@@ -284,4 +281,18 @@ impl Joint {
             }
         }
     }
+}
+
+/// `r·Rk(q)` for the rotation Rk about frame axis k, given `s = sin q`, `c = cos q`, with
+/// `(k, I, J)` cyclic: columns I and J turn in their plane,
+/// `[.., c·r_I + s·r_J, −s·r_I + c·r_J, ..]`, and column k stays (Siciliano et al. 2009, eq. 2.6–2.8).
+#[inline(always)]
+fn turn_columns<const I: usize, const J: usize>(r: &Matrix3<f64>, s: f64, c: f64) -> Matrix3<f64> {
+    let mut m = *r;
+    for k in 0..3 {
+        let (ri, rj) = (r[(k, I)], r[(k, J)]);
+        m[(k, I)] = ri * c + rj * s;
+        m[(k, J)] = rj * c - ri * s;
+    }
+    m
 }
