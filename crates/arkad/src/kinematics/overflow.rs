@@ -28,8 +28,7 @@ pub(crate) fn check_result<I>(
 where
     I: IntoIterator<Item = f64>,
 {
-    // Every value tested, without an exit per value: a fold the compiler vectorises.
-    if values.into_iter().fold(true, |ok, v| ok & v.is_finite()) {
+    if values.into_iter().all(f64::is_finite) {
         return Ok(());
     }
     let tool = model.map(|m| ("tool", m.tool().translation.vector.as_slice()));
