@@ -28,7 +28,6 @@ use super::cholesky::forward_dynamics_cholesky;
 use super::friction::joint_friction;
 use super::{check_vector, singular_inertia, DynamicsOptions};
 use crate::error::Result;
-use crate::kinematics::forward::for_each_parent_from_child;
 use crate::model::{Data, Model};
 use crate::spatial::{ArticulatedInertia, Force, Motion, Transform};
 
@@ -114,23 +113,23 @@ fn passes_inline(
     tau: &[f64],
     options: &DynamicsOptions,
 ) -> Result<()> {
+    // The kinematics pass first (its sines and cosines in blocks), then the velocity pass as
+    // a plain loop, which compiles into the AVX2 instantiation as a whole.
+    crate::kinematics::forward::forward_pass(model, data, q);
     let Data {
-        joint_values,
         parent_from_joint,
-        world_from_joint,
         dynamics: d,
         ..
     } = data;
     let (b, ab, c) = (&mut d.body, &mut d.articulated, &d.consts);
     let joints = model.joints();
-    for_each_parent_from_child(model, q, |i, j, qi, x| {
-        let (world, vp) = match j.parent {
-            Some(p) => (world_from_joint[p] * x, b.v[p].inverse_transform(&x)),
-            None => (x, Motion::zero()),
+    for (i, j) in joints.iter().enumerate() {
+        let x = &parent_from_joint[i];
+        let mut v = match j.parent {
+            Some(p) => b.v[p].inverse_transform(x),
+            None => Motion::zero(),
         };
-        (joint_values[i], parent_from_joint[i], world_from_joint[i]) = (qi, x, world);
         let (s, axis) = (&c.s[i], c.axis[i]);
-        let mut v = vp;
         axis.add_scaled(s, qd[i], &mut v);
         let inertia = &c.inertia[i];
         b.v[i] = v;
@@ -138,7 +137,7 @@ fn passes_inline(
         ab.ia[i] = ArticulatedInertia::from_rigid(inertia);
         ab.pa[i] = v.cross_force(&inertia.mul_motion(&v));
         ab.u[i] = tau[i] - joint_friction(&j.drive, qd[i], options.friction);
-    });
+    }
     for (i, j) in joints.iter().enumerate().rev() {
         let s = &c.s[i];
         let u_force = c.axis[i].articulated_times(&ab.ia[i], s);

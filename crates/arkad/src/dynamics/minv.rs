@@ -20,7 +20,7 @@ use nalgebra::DMatrix;
 
 use super::aba::project;
 use super::cholesky::{factor, inverse};
-use super::crba::{crba, world_bodies_from_q};
+use super::crba::crba;
 use super::{singular_inertia, DynamicsOptions};
 use crate::error::Result;
 use crate::model::{Data, Model};
@@ -85,8 +85,19 @@ fn recursion_inline(
     q: &[f64],
     options: &DynamicsOptions,
 ) -> Result<()> {
-    world_bodies_from_q(model, data, q);
-    let d = &mut data.dynamics;
+    // The kinematics pass first, then the world subspaces and inertias as a plain loop, which
+    // compiles into the AVX2 instantiation as a whole.
+    crate::kinematics::forward::forward_pass(model, data, q);
+    let Data {
+        world_from_joint,
+        dynamics: d,
+        ..
+    } = data;
+    for (i, world) in world_from_joint.iter().enumerate() {
+        let c = &d.consts;
+        d.world.s[i] = c.axis[i].transform(&c.s[i], world);
+        d.world.inertia[i] = c.inertia[i].transform(world);
+    }
     let joints = model.joints();
     let n = joints.len();
     super::square(&mut d.minv, d.nq);
