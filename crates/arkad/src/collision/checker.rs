@@ -12,6 +12,7 @@ use parry3d_f64::query::{ClosestPoints, DefaultQueryDispatcher, PointQuery, Quer
 use parry3d_f64::shape::{SharedShape, SupportMap};
 
 use super::hull::{Hull, HullSupport};
+use super::mesh_distance::{self, MeshPair, MeshTree};
 use super::scene::Scene;
 use super::shapes::{element_shape, to_point, to_pose, MeshMode};
 use crate::error::{Error, Result};
@@ -63,15 +64,22 @@ struct PlacedShape {
     /// mesh, tested first (module documentation, "How a query runs"). `None` for a convex
     /// shape, which is its own bound.
     hull: Option<Hull>,
+    /// For an exact mesh, the hierarchy of its triangles that the mesh–mesh closest points
+    /// walk (`mesh_distance.rs`).
+    tree: Option<MeshTree>,
     frame_from_shape: Pose,
 }
 
 impl PlacedShape {
     fn new(shape: SharedShape, frame_from_shape: Pose) -> Self {
-        let hull = shape.as_trimesh().and_then(|m| Hull::new(m.vertices()));
+        let hull = shape.as_trimesh().and_then(|m| {
+            Hull::new(m.vertices()).map(|h| h.with_incident_triangles(m.vertices(), m.indices()))
+        });
+        let tree = shape.as_trimesh().map(MeshTree::new);
         Self {
             shape,
             hull,
+            tree,
             frame_from_shape,
         }
     }
@@ -87,15 +95,27 @@ impl PlacedShape {
 
     /// `p` (shape frame, on the bound's surface) projected onto this shape's surface, and
     /// whether it lay on it to [`ON_SURFACE`]; a convex shape's bound is the shape itself,
-    /// so `p` is on it.
-    fn project(&self, p: Vector) -> (Vector, bool) {
-        match self.shape.as_trimesh() {
-            Some(mesh) if self.hull.is_some() => {
-                let proj = mesh.project_local_point(p, false).point;
-                (proj, proj.distance(p) <= ON_SURFACE)
+    /// so `p` is on it. `dir` is the outward normal of a plane supporting the hull at `p`
+    /// (towards the other shape), `start` a hull vertex to walk from.
+    ///
+    /// The cheap certificate first: the hull vertex extreme along `dir` is a corner of the
+    /// hull's face (or edge) that holds `p`; where that face is made of mesh triangles, as it
+    /// is where the mesh is convex, `p` lies on one of the triangles with a corner at that
+    /// vertex, and testing those few settles it. Otherwise (a face bridging a concavity, or a
+    /// mesh face without a corner there) the whole mesh is projected in its hierarchy.
+    fn project(&self, p: Vector, dir: Vector, start: u32) -> (Vector, bool) {
+        let (Some(mesh), Some(hull)) = (self.shape.as_trimesh(), &self.hull) else {
+            return (p, true);
+        };
+        let v = hull.climb(dir, start);
+        for &t in hull.incident_triangles(v) {
+            let proj = mesh.triangle(t).project_local_point(p, false).point;
+            if proj.distance(p) <= ON_SURFACE {
+                return (proj, true);
             }
-            _ => (p, true),
         }
+        let proj = mesh.project_local_point(p, false).point;
+        (proj, proj.distance(p) <= ON_SURFACE)
     }
 }
 
@@ -105,6 +125,17 @@ enum Bound<'a> {
     Hull(HullSupport<'a>),
     /// A convex shape, its own bound.
     Convex(&'a dyn SupportMap),
+}
+
+impl Bound<'_> {
+    /// Where a hull walk for `dir` should start after this query: the last support vertex
+    /// (0 for a convex shape, which walks nothing).
+    fn last_vertex(&self, dir: Vector) -> u32 {
+        match self {
+            Bound::Hull(h) => h.last_vertex(dir),
+            Bound::Convex(_) => 0,
+        }
+    }
 }
 
 impl SupportMap for Bound<'_> {
@@ -459,8 +490,15 @@ impl CollisionChecker {
             // Not returned for an unbounded margin; the exact query settles it.
             ClosestPoints::Disjoint => return Bounded::Undecided,
         };
-        // Each point comes in its own shape's frame.
-        let ((pa, on_a), (pb, on_b)) = (si.project(pa), sj.project(pb));
+        // Each point comes in its own shape's frame; the normals of the planes supporting the
+        // hulls at them point from each witness to the other.
+        let dir_a = pos12 * pb - pa;
+        let dir_b = pos12.rotation.inverse() * -dir_a;
+        let (on_a, on_b) = (
+            si.project(pa, dir_a, a.last_vertex(dir_a)),
+            sj.project(pb, dir_b, b.last_vertex(dir_b)),
+        );
+        let ((pa, on_a), (pb, on_b)) = (on_a, on_b);
         let (pa, pb) = (d.world[i] * pa, d.world[j] * pb);
         if !(on_a && on_b) {
             return Bounded::Apart(pa.distance(pb));
@@ -499,6 +537,32 @@ impl CollisionChecker {
         bound: f64,
     ) -> Option<PairDistance> {
         let pos12 = d.world[i].inv_mul(&d.world[j]);
+        let (si, sj) = (&self.shapes[i], &self.shapes[j]);
+        if let (Some(a), Some(b), Some(ta), Some(tb)) = (
+            si.shape.as_trimesh(),
+            sj.shape.as_trimesh(),
+            &si.tree,
+            &sj.tree,
+        ) {
+            return match mesh_distance::closest_points(
+                (a, ta),
+                (b, tb),
+                &pos12,
+                bound.min(f64::MAX),
+            ) {
+                MeshPair::Closest(pa, pb) => {
+                    let (pa, pb) = (d.world[i] * pa, d.world[j] * pb);
+                    Some(PairDistance {
+                        collision: false,
+                        distance: pa.distance(pb),
+                        point_a: to_point(pa),
+                        point_b: to_point(pb),
+                    })
+                }
+                MeshPair::Intersecting => Some(self.overlap(d, i, j)),
+                MeshPair::Beyond => None,
+            };
+        }
         let points = DefaultQueryDispatcher.closest_points(
             &pos12,
             self.shapes[i].shape.as_ref(),

@@ -40,6 +40,11 @@ pub(crate) struct Hull {
     neighbours: Vec<u32>,
     /// The vertices of least and greatest x, y and z: where a query's first walk starts.
     extremes: [u32; 6],
+    /// Per vertex, the triangles of the mesh the hull was built from that have a corner at
+    /// that point: `incident[incident_first[v]..incident_first[v + 1]]` (empty until
+    /// [`Hull::with_incident_triangles`]).
+    incident_first: Vec<u32>,
+    incident: Vec<u32>,
 }
 
 impl Hull {
@@ -100,11 +105,56 @@ impl Hull {
             extreme(|p, q| p.z > q.z),
         ];
         Self {
+            incident_first: vec![0; points.len() + 1],
+            incident: Vec::new(),
             points,
             first,
             neighbours,
             extremes,
         }
+    }
+
+    /// This hull with, for each of its vertices, the triangles of `triangles` over `vertices`
+    /// (the mesh it was built from) that have a corner exactly at it. Hull vertices are copies
+    /// of mesh vertices, and a mesh read from STL repeats a vertex per triangle, so corners are
+    /// matched by coordinates.
+    pub(crate) fn with_incident_triangles(
+        mut self,
+        vertices: &[Vector],
+        triangles: &[[u32; 3]],
+    ) -> Self {
+        let bits = |p: &Vector| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
+        let mut by_point: Vec<([u64; 3], u32)> = (0..self.points.len() as u32)
+            .map(|v| (bits(&self.points[v as usize]), v))
+            .collect();
+        by_point.sort_unstable();
+        let mut pairs: Vec<(u32, u32)> = Vec::new();
+        for (t, tri) in triangles.iter().enumerate() {
+            for &corner in tri {
+                let key = bits(&vertices[corner as usize]);
+                if let Ok(k) = by_point.binary_search_by(|e| e.0.cmp(&key)) {
+                    pairs.push((by_point[k].1, t as u32));
+                }
+            }
+        }
+        pairs.sort_unstable();
+        pairs.dedup();
+        let mut first = vec![0u32; self.points.len() + 1];
+        for &(v, _) in &pairs {
+            first[v as usize + 1] += 1;
+        }
+        for v in 0..self.points.len() {
+            first[v + 1] += first[v];
+        }
+        self.incident_first = first;
+        self.incident = pairs.into_iter().map(|(_, t)| t).collect();
+        self
+    }
+
+    /// The mesh triangles with a corner at vertex `v` ([`Hull::with_incident_triangles`]).
+    pub(crate) fn incident_triangles(&self, v: u32) -> &[u32] {
+        let v = v as usize;
+        &self.incident[self.incident_first[v] as usize..self.incident_first[v + 1] as usize]
     }
 
     /// The hull's vertices.
@@ -135,7 +185,7 @@ impl Hull {
 
     /// The best start of the six extreme vertices for `dir`: the one along the axis where
     /// `dir` is largest, on its side.
-    fn start(&self, dir: Vector) -> u32 {
+    pub(crate) fn start(&self, dir: Vector) -> u32 {
         let a = dir.abs();
         let axis = if a.x >= a.y && a.x >= a.z {
             0
@@ -183,13 +233,20 @@ pub(crate) struct HullSupport<'a> {
     last: Cell<u32>,
 }
 
-impl SupportMap for HullSupport<'_> {
-    fn local_support_point(&self, dir: Vector) -> Vector {
-        let start = match self.last.get() {
+impl HullSupport<'_> {
+    /// The last support vertex of this query, where a walk for a nearby direction should
+    /// start; the start for `dir` before any.
+    pub(crate) fn last_vertex(&self, dir: Vector) -> u32 {
+        match self.last.get() {
             u32::MAX => self.hull.start(dir),
             v => v,
-        };
-        let v = self.hull.climb(dir, start);
+        }
+    }
+}
+
+impl SupportMap for HullSupport<'_> {
+    fn local_support_point(&self, dir: Vector) -> Vector {
+        let v = self.hull.climb(dir, self.last_vertex(dir));
         self.last.set(v);
         self.hull.points[v as usize]
     }

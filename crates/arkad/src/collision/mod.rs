@@ -28,13 +28,17 @@
 //!    whose GJK support points come from hill climbing, `hull.rs`; a convex shape is its own
 //!    bound): hulls apart means meshes apart. For a distance, the hulls' closest points
 //!    (GJK) give a lower bound of the meshes' distance — a mesh lies inside its hull — and
-//!    where both witness points lie on the meshes themselves (within 1e-10 m, checked by
-//!    projecting them) they are two points of the meshes that far apart, so the distance is
-//!    the meshes' and the projected points are its witnesses;
+//!    where both witness points lie on the meshes themselves (within 1e-10 m) they are two
+//!    points of the meshes that far apart, so the distance is the meshes' and the projected
+//!    points are its witnesses. Whether a witness lies on its mesh is checked first against
+//!    the few mesh triangles with a corner at the hull vertex extreme along the separating
+//!    direction (where the hull's face is made of mesh triangles), and only otherwise by
+//!    projecting it onto the whole mesh;
 //! 3. hulls that meet: the meshes' triangles are tested for intersection in their
 //!    bounding-volume hierarchies first, and a hit settles the pair;
-//! 4. otherwise (meshes apart, a witness in a concavity) the meshes' closest triangles in
-//!    their hierarchies, a distance pruned by the best one so far.
+//! 4. otherwise (meshes apart, a witness in a concavity) the meshes' closest triangles, by a
+//!    simultaneous descent of the two meshes' hierarchies (`mesh_distance.rs`) pruned by the
+//!    best distance so far, which starts at the distance of the hull witnesses' projections.
 //!
 //! # What a distance means
 //!
@@ -53,6 +57,7 @@ pub(crate) mod checker;
 pub(crate) mod first_collision;
 pub(crate) mod gradient;
 pub(crate) mod hull;
+pub(crate) mod mesh_distance;
 pub(crate) mod scene;
 pub(crate) mod shapes;
 
