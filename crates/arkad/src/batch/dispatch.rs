@@ -85,6 +85,9 @@ pub(crate) struct Block<const L: usize, const F: bool> {
     pub(crate) x: Vec<Pose<L, F>>,
     /// `world_from_joint`.
     pub(crate) world: Vec<Pose<L, F>>,
+    /// `world_from_ee` (fk): stored before its lanes are scattered, so that LLVM's
+    /// vectoriser, which starts from consecutive stores, keeps its product in vector registers.
+    pub(crate) ee: Pose<L, F>,
     /// Body velocities.
     pub(crate) v: Vec<Motion<L, F>>,
     /// Body accelerations.
@@ -116,6 +119,7 @@ impl<const L: usize, const F: bool> Block<L, F> {
             third: vec![V::zero(); n],
             x: vec![Pose::identity(); n],
             world: vec![Pose::identity(); n],
+            ee: Pose::identity(),
             v: vec![Motion::zero(); n],
             a: vec![Motion::zero(); n],
             f: vec![Force::zero(); n],

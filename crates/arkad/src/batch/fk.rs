@@ -10,15 +10,6 @@ use super::lane::{Mat3, Pose, Vec3, V};
 use super::{Consts, Io, JointConst, JointMotion};
 use crate::error::Result;
 
-/// `(sin x, cos x)` in every lane: the single call's fdlibm kernels
-/// ([`sin_cos_block`](crate::numeric::sincos::sin_cos_block)) over the lanes.
-#[inline(always)]
-pub(crate) fn sin_cos<const L: usize, const F: bool>(x: V<L, F>) -> (V<L, F>, V<L, F>) {
-    let (mut s, mut c) = ([0.0; L], [0.0; L]);
-    crate::numeric::sincos::sin_cos_block(&x.0, &mut s, &mut c);
-    (V(s), V(c))
-}
-
 /// `parent_from_child(θ) = parent_from_joint · motion(θ)` of joint `j` in every lane, as
 /// [`Joint::parent_from_child`](crate::model::Joint::parent_from_child) forms it.
 #[inline(always)]
@@ -30,7 +21,7 @@ pub(crate) fn parent_from_child<const L: usize, const F: bool>(
     match j.motion {
         JointMotion::RotateColumns(a, b) => {
             // Columns a, b rotate in their plane: R·Rk(θ) = [.., c·ra + s·rb, −s·ra + c·rb, ..].
-            let (s, c) = sin_cos(theta);
+            let (s, c) = theta.sin_cos();
             let mut r = placement.r.0;
             for row in &mut r {
                 let (ra, rb) = (row[a], row[b]);
@@ -44,7 +35,7 @@ pub(crate) fn parent_from_child<const L: usize, const F: bool>(
         }
         JointMotion::Rotate(u) => {
             // Rodrigues' formula, written as nalgebra's `Rotation3::from_axis_angle`.
-            let (s, c) = sin_cos(theta);
+            let (s, c) = theta.sin_cos();
             let one = V::splat(1.0);
             let omc = one - c;
             let [x, y, z] = u.map(V::splat);
@@ -102,7 +93,8 @@ impl Kernel for Fk {
         for first in (0..io.n).step_by(L) {
             let lanes = L.min(io.n - first);
             Io::gather(c, io.q, first, lanes, true, &mut s.theta);
-            let ee = chain_poses(c, s);
+            s.ee = chain_poses(c, s);
+            let ee = std::hint::black_box(&s.ee);
             for (l, out) in io.out[16 * first..16 * (first + lanes)]
                 .chunks_exact_mut(16)
                 .enumerate()

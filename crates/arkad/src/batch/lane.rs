@@ -81,6 +81,104 @@ impl<const L: usize, const F: bool> V<L, F> {
     }
 }
 
+/// The largest |x| whose sine and cosine [`V::sin_cos`] reduces itself; beyond it (and for
+/// a non-finite x) libm's reduction keeps the digits.
+const SIN_COS_LIMIT: f64 = 1.0e5;
+/// 2/π.
+const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
+/// π/2 in three parts (fdlibm `e_rem_pio2.c`): the first two of 33 bits, so that `n·part` is
+/// exact for |n| < 2²⁰, and the tail.
+const PIO2: [f64; 3] = [
+    1.5707963267341256,
+    6.077100506303966e-11,
+    2.0222662487959506e-21,
+];
+/// 1.5·2⁵²: `x + ROUNDER` rounds x (|x| < 2⁵¹) to an integer held in the low bits of the sum.
+const ROUNDER: f64 = 6_755_399_441_055_744.0;
+/// Minimax coefficients of sin r = r + r³·(S₁ + z·S₂ + … + z⁵·S₆), z = r², |r| ≤ π/4 (fdlibm
+/// `k_sin.c`, error below 2⁻⁵⁸).
+const SIN_POLY: [f64; 6] = [
+    -1.66666666666666324348e-01,
+    8.33333333332248946124e-03,
+    -1.98412698298579493134e-04,
+    2.75573137070700676789e-06,
+    -2.50507602534068634195e-08,
+    1.58969099521155010221e-10,
+];
+/// Minimax coefficients of cos r = 1 − z/2 + z²·(C₁ + z·C₂ + … + z⁵·C₆) (fdlibm `k_cos.c`).
+const COS_POLY: [f64; 6] = [
+    4.16666666666666019037e-02,
+    -1.38888888888741095749e-03,
+    2.48015872894767294178e-05,
+    -2.75573143513906633035e-07,
+    2.08757232129817482790e-09,
+    -1.13596475577881948265e-11,
+];
+
+impl<const L: usize, const F: bool> V<L, F> {
+    /// `z·(a₀ + z·(a₁ + … + z·a_last))` by Horner's rule.
+    #[inline(always)]
+    fn horner(z: Self, a: &[f64]) -> Self {
+        let (last, rest) = a.split_last().expect("a polynomial has coefficients");
+        let mut p = Self::splat(*last);
+        for &k in rest.iter().rev() {
+            p = p.mul_add(z, Self::splat(k));
+        }
+        p * z
+    }
+
+    /// `(sin x, cos x)` in every lane, branch-free over the lanes so that it stays in vector
+    /// registers: Cody-Waite reduction `r = x − n·π/2` by the three-part π/2 (exact products
+    /// for |x| ≤ 10⁵, so r carries the rounding of the last two steps only), the minimax
+    /// polynomials of fdlibm on |r| ≤ π/4 (within 1 ulp; Cody & Waite 1980, ch. 8; Sun
+    /// fdlibm 1993), then the quadrant `n mod 4` read from the low bits of the rounded n
+    /// swaps and negates the pair by bit masks. Lanes beyond 10⁵ or not finite are redone by
+    /// libm (a cold branch: joint angles are never there).
+    #[inline(always)]
+    pub(crate) fn sin_cos(self) -> (Self, Self) {
+        let x = self;
+        let t = x.mul_add(Self::splat(TWO_OVER_PI), Self::splat(ROUNDER));
+        let n = t - Self::splat(ROUNDER);
+        // x − n·PIO2[0] and n·PIO2[1] are exact: only the last two steps round.
+        let r =
+            ((x - n * Self::splat(PIO2[0])) - n * Self::splat(PIO2[1])) - n * Self::splat(PIO2[2]);
+        let z = r * r;
+        // sin r = r + z·r·(S₁ + z·P(z)), fdlibm's order of the sum.
+        let sin_r = (z * r).mul_add(
+            Self::horner(z, &SIN_POLY[1..]) + Self::splat(SIN_POLY[0]),
+            r,
+        );
+        // cos r = w + ((1 − w) − z/2 + z²·Q(z)) with w = 1 − z/2: fdlibm's compensated form.
+        let hz = Self::splat(0.5) * z;
+        let w = Self::splat(1.0) - hz;
+        let cos_r = w + (((Self::splat(1.0) - w) - hz) + z * Self::horner(z, &COS_POLY));
+        let (mut s, mut c) = ([0.0; L], [0.0; L]);
+        for k in 0..L {
+            let q = t.0[k].to_bits();
+            // Odd quadrants swap sine and cosine; quadrants 2, 3 negate the sine, 1, 2 the
+            // cosine (the sign bit set by a XOR).
+            let swap = 0u64.wrapping_sub(q & 1);
+            let (sr, cr) = (sin_r.0[k].to_bits(), cos_r.0[k].to_bits());
+            let a = (sr & !swap) | (cr & swap);
+            let b = (cr & !swap) | (sr & swap);
+            s[k] = f64::from_bits(a ^ ((q & 2) << 62));
+            c[k] = f64::from_bits(b ^ ((q.wrapping_add(1) & 2) << 62));
+        }
+        let mut far = false;
+        for k in 0..L {
+            far |= !(x.0[k].abs() <= SIN_COS_LIMIT);
+        }
+        if far {
+            for k in 0..L {
+                if !(x.0[k].abs() <= SIN_COS_LIMIT) {
+                    (s[k], c[k]) = x.0[k].sin_cos();
+                }
+            }
+        }
+        (Self(s), Self(c))
+    }
+}
+
 macro_rules! lane_op {
     ($tr:ident, $f:ident, $tra:ident, $fa:ident, $op:tt) => {
         impl<const L: usize, const F: bool> $tra for V<L, F> {
@@ -624,5 +722,72 @@ impl<const L: usize, const F: bool> Articulated<L, F> {
             b: self.b.add(&o.b),
             d: self.d.add(&o.d),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// The error of `got` against libm's `want` (itself within 1 ulp): in units of the last
+    /// place of `want`, or of 1 where |want| < 10⁻³ (near a zero of sin or cos the reduction's
+    /// absolute error, ~10⁻²¹·n, is what counts).
+    fn error(got: f64, want: f64) -> f64 {
+        let scale = if want.abs() > 1e-3 { want.abs() } else { 1.0 };
+        (got - want).abs() / (scale * f64::EPSILON)
+    }
+
+    fn check<const F: bool>(xs: &[f64]) -> f64 {
+        let mut worst = 0.0_f64;
+        for chunk in xs.chunks(4) {
+            let mut lanes = [chunk[0]; 4];
+            lanes[..chunk.len()].copy_from_slice(chunk);
+            let (s, c) = V::<4, F>(lanes).sin_cos();
+            for k in 0..4 {
+                let (ws, wc) = lanes[k].sin_cos();
+                for (got, want) in [(s.0[k], ws), (c.0[k], wc)] {
+                    let e = error(got, want);
+                    assert!(e <= 2.0, "x = {:e}: {got:e}, libm {want:e}", lanes[k]);
+                    worst = worst.max(e);
+                }
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn lane_sin_cos_is_within_two_ulp_of_libm() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut xs: Vec<f64> = (0..20_000)
+            .map(|k| {
+                let scale = [4.0, 40.0, 1e3, 1e5][k % 4];
+                rng.random_range(-scale..scale)
+            })
+            .collect();
+        // Multiples of π/4 (the quadrant edges), tiny and signed-zero angles, the limit.
+        let edges = (-400..=400).map(|k| f64::from(k) * std::f64::consts::FRAC_PI_4);
+        xs.extend(edges);
+        xs.extend([
+            0.0,
+            -0.0,
+            1e-300,
+            -1e-10,
+            5e-324,
+            SIN_COS_LIMIT,
+            -SIN_COS_LIMIT,
+        ]);
+        assert!(check::<true>(&xs) > 0.0, "the comparison ran");
+        check::<false>(&xs);
+    }
+
+    #[test]
+    fn lane_sin_cos_sends_far_and_non_finite_angles_to_libm() {
+        let xs = [1.5e5, -3e9, 1e300, 0.3, f64::MAX, -1e17, 2.0, 1e22];
+        check::<true>(&xs);
+        let (s, c) = V::<4, true>([f64::NAN, f64::INFINITY, 1.0, -f64::INFINITY]).sin_cos();
+        assert!(s.0[0].is_nan() && c.0[1].is_nan() && s.0[3].is_nan());
+        let (ws, wc) = 1.0_f64.sin_cos();
+        assert!(error(s.0[2], ws) <= 2.0 && error(c.0[2], wc) <= 2.0);
     }
 }

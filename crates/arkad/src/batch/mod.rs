@@ -306,7 +306,7 @@ fn rows(nq: usize, what: &str, values: &[f64], n: Option<usize>) -> Result<usize
             ),
         ));
     }
-    if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+    if let Some(k) = first_non_finite(values) {
         return Err(Error::invalid(
             what,
             format!(
@@ -318,6 +318,27 @@ fn rows(nq: usize, what: &str, values: &[f64], n: Option<usize>) -> Result<usize
         ));
     }
     Ok(n)
+}
+
+/// The index of the first value of `x` that is not finite. The common all-finite case is
+/// decided by a sum of `v·0` (0 for a finite v, NaN otherwise) in four independent partial
+/// sums, a loop the compiler vectorises (a search stops at each element), and only a slice
+/// that fails it is searched.
+fn first_non_finite(x: &[f64]) -> Option<usize> {
+    let mut acc = [0.0; 4];
+    let mut chunks = x.chunks_exact(4);
+    for c in &mut chunks {
+        for (a, v) in acc.iter_mut().zip(c) {
+            *a += v * 0.0;
+        }
+    }
+    for (a, v) in acc.iter_mut().zip(chunks.remainder()) {
+        *a += v * 0.0;
+    }
+    if acc.iter().all(|a| *a == 0.0) {
+        return None;
+    }
+    x.iter().position(|v| !v.is_finite())
 }
 
 /// Checks the output slice: `n` rows of `width`.
@@ -338,7 +359,7 @@ fn check_out(out: &[f64], n: usize, width: usize) -> Result<()> {
 /// The first configuration whose row of `out` is not finite: an error naming it and the
 /// largest input of that row, the one to make smaller.
 fn check_rows(out: &[f64], width: usize, what: &str, inputs: &[(&str, &[f64])]) -> Result<()> {
-    let Some(k) = out.iter().position(|v| !v.is_finite()) else {
+    let Some(k) = first_non_finite(out) else {
         return Ok(());
     };
     let row = k / width.max(1);
@@ -551,12 +572,19 @@ impl<'a> Io<'a> {
         out: &mut [lane::V<L, F>],
     ) {
         let nq = consts.nq;
-        for (o, j) in out.iter_mut().zip(&consts.joints) {
-            let base = first * nq + j.index;
-            let add = if offset { j.offset } else { 0.0 };
-            for l in 0..L {
-                let row = if l < lanes { l } else { 0 };
-                o.0[l] = j.multiplier * x[base + row * nq] + add;
+        let add = |j: &JointConst| if offset { j.offset } else { 0.0 };
+        for l in 0..L {
+            let row = first + if l < lanes { l } else { 0 };
+            let row = &x[row * nq..(row + 1) * nq];
+            if consts.has_mimic {
+                for (o, j) in out.iter_mut().zip(&consts.joints) {
+                    o.0[l] = j.multiplier * row[j.index] + add(j);
+                }
+            } else {
+                // One joint per variable, in order, multiplier 1: `1·x + o` is `x + o`.
+                for ((o, j), v) in out.iter_mut().zip(&consts.joints).zip(row) {
+                    o.0[l] = v + add(j);
+                }
             }
         }
     }
