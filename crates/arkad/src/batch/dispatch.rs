@@ -143,6 +143,8 @@ impl<const L: usize, const F: bool> Block<L, F> {
 /// The scratch of the instruction set a [`BatchData`](super::BatchData) runs on: on the AVX
 /// paths one block for the kernels that fuse multiply-adds and one for those that keep the
 /// single call's rounding ([`Kernel::FUSED`]).
+// Made once per `BatchData` and never moved in a hot path: the size of a variant costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub(crate) enum Scratch {
     Portable(Block<4, false>),
