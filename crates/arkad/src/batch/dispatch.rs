@@ -85,6 +85,9 @@ pub(crate) struct Block<const L: usize, const F: bool> {
     pub(crate) x: Vec<Pose<L, F>>,
     /// `world_from_joint`.
     pub(crate) world: Vec<Pose<L, F>>,
+    /// `world_from_ee` (fk): stored before its lanes are scattered, so that LLVM's
+    /// vectoriser, which starts from consecutive stores, keeps its product in vector registers.
+    pub(crate) ee: Pose<L, F>,
     /// Body velocities.
     pub(crate) v: Vec<Motion<L, F>>,
     /// Body accelerations.
@@ -116,6 +119,7 @@ impl<const L: usize, const F: bool> Block<L, F> {
             third: vec![V::zero(); n],
             x: vec![Pose::identity(); n],
             world: vec![Pose::identity(); n],
+            ee: Pose::identity(),
             v: vec![Motion::zero(); n],
             a: vec![Motion::zero(); n],
             f: vec![Force::zero(); n],
@@ -139,6 +143,8 @@ impl<const L: usize, const F: bool> Block<L, F> {
 /// The scratch of the instruction set a [`BatchData`](super::BatchData) runs on: on the AVX
 /// paths one block for the kernels that fuse multiply-adds and one for those that keep the
 /// single call's rounding ([`Kernel::FUSED`]).
+// Made once per `BatchData` and never moved in a hot path: the size of a variant costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub(crate) enum Scratch {
     Portable(Block<4, false>),
