@@ -94,6 +94,10 @@ impl Kernel for Fk {
             let lanes = L.min(io.n - first);
             Io::gather(c, io.q, first, lanes, true, &mut s.theta);
             s.ee = chain_poses(c, s);
+            // Read back through an opaque reference, so the pose is stored to its lanes first:
+            // otherwise LLVM forwards each lane straight into the strided rows below and
+            // scalarises the products that form it (callgrind: 1082 → 657 instructions per
+            // panda configuration with the store).
             let ee = std::hint::black_box(&s.ee);
             for (l, out) in io.out[16 * first..16 * (first + lanes)]
                 .chunks_exact_mut(16)

@@ -17,6 +17,13 @@
 
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
+// The constants of the reduction and the polynomials are the single call's
+// (`numeric::sincos`, fdlibm's), so both take the same steps.
+use crate::numeric::sincos::{
+    C as COS_POLY, FAST_LIMIT as SIN_COS_LIMIT, PIO2_1, PIO2_2, PIO2_2T, ROUNDER, S as SIN_POLY,
+    TWO_OVER_PI,
+};
+
 /// One number of `L` configurations; fused multiply-adds when `F`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(transparent)]
@@ -81,40 +88,6 @@ impl<const L: usize, const F: bool> V<L, F> {
     }
 }
 
-/// The largest |x| whose sine and cosine [`V::sin_cos`] reduces itself; beyond it (and for
-/// a non-finite x) libm's reduction keeps the digits.
-const SIN_COS_LIMIT: f64 = 1.0e5;
-/// 2/π.
-const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
-/// π/2 in three parts (fdlibm `e_rem_pio2.c`): the first two of 33 bits, so that `n·part` is
-/// exact for |n| < 2²⁰, and the tail.
-const PIO2: [f64; 3] = [
-    1.5707963267341256,
-    6.077100506303966e-11,
-    2.0222662487959506e-21,
-];
-/// 1.5·2⁵²: `x + ROUNDER` rounds x (|x| < 2⁵¹) to an integer held in the low bits of the sum.
-const ROUNDER: f64 = 6_755_399_441_055_744.0;
-/// Minimax coefficients of sin r = r + r³·(S₁ + z·S₂ + … + z⁵·S₆), z = r², |r| ≤ π/4 (fdlibm
-/// `k_sin.c`, error below 2⁻⁵⁸).
-const SIN_POLY: [f64; 6] = [
-    -0.16666666666666632,
-    0.00833333333332249,
-    -0.0001984126982985795,
-    2.7557313707070068e-06,
-    -2.5050760253406863e-08,
-    1.58969099521155e-10,
-];
-/// Minimax coefficients of cos r = 1 − z/2 + z²·(C₁ + z·C₂ + … + z⁵·C₆) (fdlibm `k_cos.c`).
-const COS_POLY: [f64; 6] = [
-    0.0416666666666666,
-    -0.001388888888887411,
-    2.480158728947673e-05,
-    -2.7557314351390663e-07,
-    2.087572321298175e-09,
-    -1.1359647557788195e-11,
-];
-
 impl<const L: usize, const F: bool> V<L, F> {
     /// `z·(a₀ + z·(a₁ + … + z·a_last))` by Horner's rule.
     #[inline(always)]
@@ -139,9 +112,9 @@ impl<const L: usize, const F: bool> V<L, F> {
         let x = self;
         let t = x.mul_add(Self::splat(TWO_OVER_PI), Self::splat(ROUNDER));
         let n = t - Self::splat(ROUNDER);
-        // x − n·PIO2[0] and n·PIO2[1] are exact: only the last two steps round.
+        // x − n·PIO2_1 and n·PIO2_2 are exact: only the last two steps round.
         let r =
-            ((x - n * Self::splat(PIO2[0])) - n * Self::splat(PIO2[1])) - n * Self::splat(PIO2[2]);
+            ((x - n * Self::splat(PIO2_1)) - n * Self::splat(PIO2_2)) - n * Self::splat(PIO2_2T);
         let z = r * r;
         // sin r = r + z·r·(S₁ + z·P(z)), fdlibm's order of the sum.
         let sin_r = (z * r).mul_add(

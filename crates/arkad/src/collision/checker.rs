@@ -194,6 +194,18 @@ pub struct PairDistance {
     pub point_b: Point3<f64>,
 }
 
+impl PairDistance {
+    /// Shapes apart, with their closest points `pa` and `pb` in the world frame.
+    fn apart(pa: Vector, pb: Vector) -> Self {
+        Self {
+            collision: false,
+            distance: pa.distance(pb),
+            point_a: to_point(pa),
+            point_b: to_point(pb),
+        }
+    }
+}
+
 impl Default for PairDistance {
     fn default() -> Self {
         Self {
@@ -503,12 +515,7 @@ impl CollisionChecker {
         if !(on_a && on_b) {
             return Bounded::Apart(pa.distance(pb));
         }
-        Bounded::Distance(PairDistance {
-            collision: false,
-            distance: pa.distance(pb),
-            point_a: to_point(pa),
-            point_b: to_point(pb),
-        })
+        Bounded::Distance(PairDistance::apart(pa, pb))
     }
 
     /// The answer for intersecting shapes `i` and `j`: distance 0 and both witness points at
@@ -551,13 +558,7 @@ impl CollisionChecker {
                 bound.min(f64::MAX),
             ) {
                 MeshPair::Closest(pa, pb) => {
-                    let (pa, pb) = (d.world[i] * pa, d.world[j] * pb);
-                    Some(PairDistance {
-                        collision: false,
-                        distance: pa.distance(pb),
-                        point_a: to_point(pa),
-                        point_b: to_point(pb),
-                    })
+                    Some(PairDistance::apart(d.world[i] * pa, d.world[j] * pb))
                 }
                 MeshPair::Intersecting => Some(self.overlap(d, i, j)),
                 MeshPair::Beyond => None,
@@ -572,13 +573,7 @@ impl CollisionChecker {
         match points {
             Ok(ClosestPoints::WithinMargin(pa, pb)) => {
                 // Each point comes in its own shape's frame.
-                let (pa, pb) = (d.world[i] * pa, d.world[j] * pb);
-                Some(PairDistance {
-                    collision: false,
-                    distance: pa.distance(pb),
-                    point_a: to_point(pa),
-                    point_b: to_point(pb),
-                })
+                Some(PairDistance::apart(d.world[i] * pa, d.world[j] * pb))
             }
             Ok(ClosestPoints::Intersecting) => Some(self.overlap(d, i, j)),
             // Farther than `bound`, or a pair of shapes parry cannot answer (none built here).

@@ -12,19 +12,19 @@
 pub(crate) const FAST_LIMIT: f64 = 1.0e5;
 
 /// 2/π.
-const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
+pub(crate) const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
 /// The first 33 bits of π/2: `n·PIO2_1` is exact for |n| < 2²⁰.
-const PIO2_1: f64 = 1.5707963267341256;
+pub(crate) const PIO2_1: f64 = 1.5707963267341256;
 /// The next 33 bits of π/2.
-const PIO2_2: f64 = 6.077100506303966e-11;
+pub(crate) const PIO2_2: f64 = 6.077100506303966e-11;
 /// π/2 − `PIO2_1` − `PIO2_2`.
-const PIO2_2T: f64 = 2.0222662487959506e-21;
+pub(crate) const PIO2_2T: f64 = 2.0222662487959506e-21;
 /// 1.5·2⁵²: adding and subtracting it rounds a double below 2⁵¹ to the nearest integer, and
 /// the low bits of the sum hold that integer (no libm `round`, which baseline x86-64 calls).
-const ROUNDER: f64 = 6_755_399_441_055_744.0;
+pub(crate) const ROUNDER: f64 = 6_755_399_441_055_744.0;
 
 /// Coefficients of sin(r) = r + r³·(S1 + z·(S2 + … + z·S6)), z = r² (fdlibm `k_sin.c`).
-const S: [f64; 6] = [
+pub(crate) const S: [f64; 6] = [
     -0.16666666666666632,
     0.00833333333332249,
     -0.0001984126982985795,
@@ -33,7 +33,7 @@ const S: [f64; 6] = [
     1.58969099521155e-10,
 ];
 /// Coefficients of cos(r) = 1 − z/2 + z²·(C1 + z·(C2 + … + z·C6)) (fdlibm `k_cos.c`).
-const C: [f64; 6] = [
+pub(crate) const C: [f64; 6] = [
     0.0416666666666666,
     -0.001388888888887411,
     2.480158728947673e-05,
