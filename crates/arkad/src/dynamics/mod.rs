@@ -131,8 +131,8 @@ impl Default for DynamicsOptions {
 /// | block | filled by |
 /// |---|---|
 /// | `joint` | every algorithm (joint rates gathered from q̇, q̈, joint torques) |
-/// | `body` | [`crba`](crba::crba) (`x`, `inertia`), [`rnea`](rnea::rnea), [`gravity`], [`nonlinear_effects`], [`kinetic_energy`] |
-/// | `world` | [`coriolis`](coriolis::coriolis), [`rnea_derivatives`], [`aba`](aba::aba), [`minv`](minv::minv), [`mass_matrix_derivatives`] |
+/// | `body` | [`crba`](crba::crba) (`x`, `inertia`), [`rnea`](rnea::rnea), [`gravity`], [`nonlinear_effects`], [`kinetic_energy`], [`aba`](aba::aba) (`v`, `a`) |
+/// | `world` | [`coriolis`](coriolis::coriolis), [`rnea_derivatives`], [`minv`](minv::minv), [`mass_matrix_derivatives`] |
 /// | `articulated` | [`aba`](aba::aba), [`minv`](minv::minv) |
 /// | results | the algorithm named in each field's documentation |
 #[derive(Debug, Clone)]
@@ -410,7 +410,8 @@ pub struct WorldBlock {
     pub rho: Vec<Force>,
 }
 
-/// Articulated-body quantities (RBDA Table 7.1), in the world frame.
+/// Articulated-body quantities (RBDA Table 7.1): in each body's frame for [`aba`](aba::aba),
+/// in the world frame for [`minv`](minv::minv).
 #[derive(Debug, Clone)]
 pub struct ArticulatedBlock {
     /// Articulated inertia `IA_i`.
