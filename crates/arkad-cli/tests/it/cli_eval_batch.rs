@@ -3,11 +3,10 @@
 //! as when the lines come at once.
 
 use std::io::{BufRead, BufReader, Write};
-use std::process::{Command, Stdio};
 use std::sync::mpsc;
 use std::time::Duration;
 
-use crate::common::arkad_stdin;
+use crate::common::{self, arkad_stdin};
 
 /// How long an answer may take on a loaded two-core machine: far more than one line costs
 /// (tens of µs), far less than forever (the old stream wrote nothing before the end of its
@@ -17,13 +16,7 @@ const ANSWER_WAIT: Duration = Duration::from_secs(60);
 /// Feeds `lines` to one `arkad eval panda` one at a time, each written only after the answer
 /// to the one before has been read (so every group holds one line), and returns the answers.
 fn answers_one_line_at_a_time(lines: &[String]) -> Vec<String> {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_arkad"))
-        .args(["eval", "panda"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("arkad runs");
+    let mut child = common::spawn_arkad(&["eval", "panda"]);
     let mut stdin = child.stdin.take().unwrap();
     let stdout = child.stdout.take().unwrap();
     let (send, receive) = mpsc::channel();

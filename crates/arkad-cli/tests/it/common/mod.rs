@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use std::io::Write;
-use std::process::{Command, Output, Stdio};
+use std::process::{Child, Command, Output, Stdio};
 
 use serde_json::Value;
 
@@ -23,13 +23,7 @@ pub fn arkad_stdin(args: &[&str], input: &str) -> Output {
 /// Runs `arkad` with `args`, feeding the bytes `input` (not necessarily UTF-8) on standard
 /// input.
 pub fn arkad_stdin_bytes(args: &[&str], input: &[u8]) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_arkad"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("arkad runs");
+    let mut child = spawn_arkad(args);
     // Written from a thread: an input whose answers outgrow the pipe's buffer would otherwise
     // block both sides (arkad waiting for its output to be read, the test for its input).
     let mut stdin = child.stdin.take().unwrap();
@@ -41,6 +35,17 @@ pub fn arkad_stdin_bytes(args: &[&str], input: &[u8]) -> Output {
     let out = child.wait_with_output().unwrap();
     writer.join().unwrap();
     out
+}
+
+/// Starts `arkad` with `args` and its standard input, output and error piped to the test.
+pub fn spawn_arkad(args: &[&str]) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_arkad"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("arkad runs")
 }
 
 /// The standard output of a successful run, as JSON.
